@@ -1,0 +1,121 @@
+#include "cli_common.hpp"
+
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+
+#include "fabl_core/baxter_reader.hpp"
+#include "fabl_core/errors.hpp"
+
+namespace fabl_cli
+{
+
+bool g_quiet = false;
+
+void progress(const std::string & line)
+{
+  if (!g_quiet) {std::cerr << "fabl: " << line << std::endl;}
+}
+
+void add_data_options(CLI::App & app, DataOptions & o)
+{
+  app.add_option("--dataset", o.dataset, "Data set format")->check(CLI::IsMember({"baxter"}))->capture_default_str();
+  app.add_option("--data", o.data, "Folder with the recordings (Baxter: s{S}_a{A}_e{E}.txt)")->required();
+  app.add_option("--layout", o.layout,
+    "Joint layout: a YAML file or a name in config/layouts (default: the data set's own, openni15 for baxter)");
+}
+
+void add_model_options(CLI::App & app, ModelOptions & o)
+{
+  app.add_option("--recipe", o.recipe,
+    "Feature recipe: 'paper' (the authors' histograms) or 'default' (currently the same histograms)")
+  ->check(CLI::IsMember({"paper", "default"}))->capture_default_str();
+  app.add_option("--ranges", o.ranges_csv,
+    "Histogram ranges from a CSV in the authors' format; default: fitted on the training subjects only")
+  ->check(CLI::ExistingFile);
+  app.add_option("--gamma-modality", o.gamma_modality, "Weight of the norm over feature modalities")
+  ->check(CLI::NonNegativeNumber)->capture_default_str();
+  app.add_option("--gamma-joint", o.gamma_joint, "Weight of the norm over body parts (joints)")
+  ->check(CLI::NonNegativeNumber)->capture_default_str();
+  app.add_option("--intercept", o.intercept,
+    "'fitted' (centre X, b = mean(Y) - W^T mean(X)) or 'paper' (b = class frequencies, X not centred)")
+  ->check(CLI::IsMember({"fitted", "paper"}))->capture_default_str();
+  app.add_option("--max-iterations", o.max_iterations, "IRLS iteration limit")
+  ->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--tolerance", o.tolerance, "Stop when the objective changes by at most this")
+  ->check(CLI::NonNegativeNumber)->capture_default_str();
+  app.add_option("--solve-form", o.form,
+    "Linear systems: 'samples' (n x n), 'features' (d x d) or 'automatic' (the smaller)")
+  ->check(CLI::IsMember({"automatic", "samples", "features"}))->capture_default_str();
+}
+
+std::vector<std::string> layout_search_dirs()
+{
+  std::vector<std::string> dirs;
+  if (const char * env = std::getenv("FABL_LAYOUT_PATH")) {
+    std::stringstream ss(env);
+    for (std::string d; std::getline(ss, d, ':'); ) {
+      if (!d.empty()) {dirs.push_back(d);}
+    }
+  }
+  std::error_code ec;
+  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) {dirs.push_back((exe.parent_path().parent_path() / FABL_SHARE_DIR / "layouts").string());}
+  dirs.push_back(std::string(FABL_CONFIG_SOURCE_DIR) + "/layouts");
+  return dirs;
+}
+
+fabl_core::JointLayout resolve_layout(const std::string & name_or_path)
+{
+  return fabl_core::find_joint_layout(name_or_path, layout_search_dirs());
+}
+
+fabl_core::Dataset load_dataset(const DataOptions & o)
+{
+  const auto layout = resolve_layout(o.layout.empty() ? std::string("openni15") : o.layout);
+  progress("reading " + o.dataset + " recordings from " + o.data);
+  auto ds = fabl_core::read_baxter_dataset(o.data, layout);
+  progress("read " + std::to_string(ds.sequences.size()) + " sequences of " +
+    std::to_string(ds.subjects().size()) + " subjects");
+  return ds;
+}
+
+fabl_core::TrainingOptions make_training_options(const ModelOptions & o, const fabl_core::JointLayout & layout)
+{
+  fabl_core::TrainingOptions t;
+  t.recipe = fabl_core::HistogramRecipe{};
+  t.recipe.name = o.recipe;
+  t.solver.gamma_modality = o.gamma_modality;
+  t.solver.gamma_joint = o.gamma_joint;
+  t.solver.intercept = o.intercept == "paper" ? fabl_core::InterceptMode::paper : fabl_core::InterceptMode::fitted;
+  t.solver.max_iterations = o.max_iterations;
+  t.solver.tolerance = o.tolerance;
+  t.solver.form = o.form == "samples" ? fabl_core::SolveForm::samples :
+    o.form == "features" ? fabl_core::SolveForm::features : fabl_core::SolveForm::automatic;
+  if (!o.ranges_csv.empty()) {
+    t.fixed_ranges = fabl_core::load_histogram_ranges_csv(o.ranges_csv, layout.size());
+  }
+  return t;
+}
+
+std::vector<int> parse_subject_list(const std::string & text, const std::string & option)
+{
+  std::vector<int> out;
+  std::stringstream ss(text);
+  for (std::string tok; std::getline(ss, tok, ','); ) {
+    try {
+      std::size_t used = 0;
+      out.push_back(std::stoi(tok, &used));
+      if (used != tok.size()) {throw std::invalid_argument(tok);}
+    } catch (const std::exception &) {
+      throw fabl_core::ConfigError(option + ": '" + tok + "' is not a subject number (expected e.g. 1,3,5)");
+    }
+  }
+  if (out.empty()) {throw fabl_core::ConfigError(option + ": no subjects given");}
+  return out;
+}
+
+}  // namespace fabl_cli

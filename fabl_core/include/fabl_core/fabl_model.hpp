@@ -1,0 +1,59 @@
+#pragma once
+/// @file fabl_model.hpp
+/// A trained FABL model: everything needed to turn a skeleton sequence into class scores.
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "fabl_core/fabl_solver.hpp"
+#include "fabl_core/histogram_features.hpp"
+#include "fabl_core/joint_layout.hpp"
+
+namespace fabl_core
+{
+
+/// Label and the score of every class of one observation.
+struct Classification
+{
+  int label{-1};              ///< argmax of scores
+  Eigen::VectorXd scores;     ///< [classes], x^T w_i + b_i
+};
+
+struct FablModel
+{
+  JointLayout layout;
+  HistogramRecipe recipe;
+  HistogramRanges ranges;             ///< raw [lo, hi] the features were computed with
+  SolverSettings solver;              ///< the settings it was trained with (gammas, intercept, ...)
+  std::vector<std::string> class_names;
+  Eigen::MatrixXd weights;            ///< [d x classes]
+  Eigen::VectorXd bias;               ///< [classes]
+
+  int feature_dimension() const {return static_cast<int>(weights.rows());}
+  int class_count() const {return static_cast<int>(class_names.size());}
+
+  /// Checks that all parts agree in shape and are finite.
+  /// @throws InvalidInput naming the part at fault.
+  void validate() const;
+
+  /// The feature vector of @p sequence, [feature_dimension()].
+  /// @throws InvalidInput when the sequence does not fit the layout or is empty.
+  Eigen::VectorXd features(const SkeletonSequence & sequence) const;
+
+  /// Scores of a feature vector. No checks: this is the hot path; the caller guarantees the size.
+  Classification classify_features(const Eigen::Ref<const Eigen::VectorXd> & x) const
+  {
+    Classification c;
+    c.scores.noalias() = weights.transpose() * x;
+    c.scores += bias;
+    c.scores.maxCoeff(&c.label);
+    return c;
+  }
+
+  /// Features and classification of a whole sequence.
+  Classification classify(const SkeletonSequence & sequence) const {return classify_features(features(sequence));}
+};
+
+}  // namespace fabl_core

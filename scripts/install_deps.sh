@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages this workspace builds and tests with.
+# Idempotent: packages already present are skipped, so a second run costs one dpkg query.
+# Usage: scripts/install_deps.sh   (as root, or with sudo available)
+set -euo pipefail
+
+packages=(
+  # toolchain
+  build-essential cmake
+  # fabl_core
+  libeigen3-dev libyaml-cpp-dev libcli11-dev libfmt-dev nlohmann-json3-dev
+  # tests and benchmarks
+  libgtest-dev libgmock-dev googletest libbenchmark-dev
+  # colcon and the extensions this workspace relies on; without recursive-crawl
+  # colcon finds no packages and still exits 0
+  python3-colcon-core python3-colcon-recursive-crawl python3-colcon-cmake
+  python3-colcon-ros python3-catkin-pkg
+  python3-colcon-test-result python3-colcon-package-selection
+  python3-colcon-parallel-executor python3-colcon-defaults python3-colcon-metadata
+  python3-colcon-library-path python3-colcon-bash python3-colcon-output
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install_deps: all ${#packages[@]} packages present"
+  exit 0
+fi
+
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+echo "install_deps: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
