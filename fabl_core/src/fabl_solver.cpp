@@ -157,42 +157,58 @@ private:
 };
 
 /// One IRLS pass over all classes in the n x n form. Returns the objective of the new iterate.
-/// The residual of class i is X^T w_i - r_i = -z_i (from M z = r with M = I + X^T A^-1 X), so the
-/// data term costs nothing extra.
+///
+/// M_i = I + X^T A_i^-1 X = I + sum_c s_ci G_c, with G_c = X_c^T X_c the Gram matrix of cell c and
+/// s_ci = 1 / A_i on that cell. The lower triangles of all G_c are packed as the columns of one
+/// matrix, so that assembling every class's M is a single [tri x cells] x [cells x classes] product
+/// that streams the Gram matrices once per iteration instead of once per class.
+/// The residual of class i is X^T w_i - r_i = -z_i (from M z = r), so the data term costs nothing extra.
 class SamplesFormSolver
 {
 public:
   SamplesFormSolver(const Eigen::MatrixXd & Xp, const Cells & cells)
-  : Xp_(Xp), cells_(cells), n_(Xp.cols())
+  : Xp_(Xp), cells_(cells), n_(Xp.cols()), packed_grams_(n_ * (n_ + 1) / 2, cells.count())
   {
-    grams_.resize(static_cast<std::size_t>(cells.count()));
+    Eigen::MatrixXd G(n_, n_);
     for (int c = 0; c < cells.count(); ++c) {
-      auto & G = grams_[static_cast<std::size_t>(c)];
-      G.setZero(n_, n_);
+      G.setZero();
       G.selfadjointView<Eigen::Lower>().rankUpdate(
         Xp.middleRows(cells.start[static_cast<std::size_t>(c)], cells.length(c)).transpose());
+      Eigen::Index p = 0;
+      for (Eigen::Index col = 0; col < n_; ++col) {
+        packed_grams_.col(c).segment(p, n_ - col) = G.col(col).tail(n_ - col);
+        p += n_ - col;
+      }
     }
     M_.resize(n_, n_);
   }
 
   double iterate(const Eigen::MatrixXd & R, GroupWeights & weights, Eigen::MatrixXd & Wp)
   {
-    double objective = 0.0;
-    for (int i = 0; i < R.cols(); ++i) {
-      M_.setIdentity();
-      for (int c = 0; c < cells_.count(); ++c) {
-        const double s = 1.0 / weights.coefficient(c, i);
-        const auto & G = grams_[static_cast<std::size_t>(c)];
-        for (Eigen::Index col = 0; col < n_; ++col) {M_.col(col).tail(n_ - col) += s * G.col(col).tail(n_ - col);}
+    const Eigen::Index classes = R.cols();
+    S_.resize(cells_.count(), classes);
+    for (Eigen::Index i = 0; i < classes; ++i) {
+      for (int c = 0; c < cells_.count(); ++c) {S_(c, i) = 1.0 / weights.coefficient(c, static_cast<int>(i));}
+    }
+    packed_M_.noalias() = packed_grams_ * S_;
+    Z_.resize(n_, classes);
+    for (Eigen::Index i = 0; i < classes; ++i) {
+      Eigen::Index p = 0;
+      for (Eigen::Index col = 0; col < n_; ++col) {
+        M_.col(col).tail(n_ - col) = packed_M_.col(i).segment(p, n_ - col);
+        p += n_ - col;
       }
+      M_.diagonal().array() += 1.0;
       llt_.compute(M_);
-      z_ = llt_.solve(R.col(i));
+      Z_.col(i) = llt_.solve(R.col(i));
+    }
+    Wp.noalias() = Xp_ * Z_;
+    double objective = 0.5 * Z_.squaredNorm();
+    for (Eigen::Index i = 0; i < classes; ++i) {
       for (int c = 0; c < cells_.count(); ++c) {
-        const int st = cells_.start[static_cast<std::size_t>(c)];
-        const int len = cells_.length(c);
-        Wp.col(i).segment(st, len).noalias() = (1.0 / weights.coefficient(c, i)) * (Xp_.middleRows(st, len) * z_);
+        Wp.col(i).segment(cells_.start[static_cast<std::size_t>(c)], cells_.length(c)) *= S_(c, i);
       }
-      objective += 0.5 * z_.squaredNorm() + weights.update(i, Wp.col(i));
+      objective += weights.update(static_cast<int>(i), Wp.col(i));
     }
     return objective;
   }
@@ -201,10 +217,12 @@ private:
   const Eigen::MatrixXd & Xp_;
   const Cells & cells_;
   Eigen::Index n_;
-  std::vector<Eigen::MatrixXd> grams_;   // per cell, [n x n], lower triangle
+  Eigen::MatrixXd packed_grams_;   // [n(n+1)/2 x cells], lower triangles, column by column
+  Eigen::MatrixXd S_;              // [cells x classes]
+  Eigen::MatrixXd packed_M_;       // [n(n+1)/2 x classes]
   Eigen::MatrixXd M_;
+  Eigen::MatrixXd Z_;              // [n x classes]
   Eigen::LLT<Eigen::MatrixXd, Eigen::Lower> llt_;
-  Eigen::VectorXd z_;
 };
 
 /// One IRLS pass over all classes in the d x d form.

@@ -1,0 +1,184 @@
+// Benchmarks on the real Baxter data: training one fold (n x n and d x d forms, and a plain n x n
+// implementation as the baseline), feature extraction, and classifying one observation.
+// Skips with a message when the data set is absent. Data folder: $FABL_DATASETS or the build-time default.
+
+#include <benchmark/benchmark.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+
+#include <Eigen/Cholesky>
+
+#include "fabl_core/baxter_reader.hpp"
+#include "fabl_core/histogram_features.hpp"
+#include "fabl_core/joint_layout.hpp"
+#include "fabl_core/training.hpp"
+
+namespace
+{
+
+struct Fold
+{
+  fabl_core::Dataset dataset;
+  fabl_core::FablModel model;          // trained on subject 2, for classification
+  std::vector<const fabl_core::LabeledSequence *> train, test;
+  Eigen::MatrixXd X, Y, X_test;        // [d x n], [n x c], [d x n_test]
+  fabl_core::GroupStructure groups;
+  fabl_core::SolverSettings solver;    // the authors' settings
+};
+
+Fold & fold()
+{
+  static Fold f;
+  return f;
+}
+
+bool load(const std::string & datasets)
+{
+  const std::string dir = datasets + "/baxter_fabl";
+  if (!std::filesystem::is_directory(dir)) {return false;}
+  auto & f = fold();
+  const auto layout = fabl_core::load_joint_layout(std::string(FABL_CONFIG_SOURCE_DIR) + "/layouts/openni15.yaml");
+  f.dataset = fabl_core::read_baxter_dataset(dir, layout);
+  std::vector<int> labels;
+  for (const auto & s : f.dataset.sequences) {
+    (s.subject == 2 ? f.train : f.test).push_back(&s);
+    if (s.subject == 2) {labels.push_back(s.label);}
+  }
+  fabl_core::TrainingOptions options;
+  options.solver.intercept = fabl_core::InterceptMode::paper;
+  f.solver = options.solver;
+  f.model = fabl_core::train_model(f.train, layout, f.dataset.class_names, options);
+  f.X = fabl_core::feature_matrix(f.model, f.train);
+  f.X_test = fabl_core::feature_matrix(f.model, f.test);
+  f.Y = fabl_core::one_hot(labels, f.model.class_count());
+  f.groups = fabl_core::histogram_feature_groups(f.model.recipe, layout.size());
+  return true;
+}
+
+void BM_TrainFold(benchmark::State & state, fabl_core::SolveForm form)
+{
+  auto s = fold().solver;
+  s.form = form;
+  int iterations = 0;
+  for (auto _ : state) {
+    const auto fit = fabl_core::fit_fabl(fold().X, fold().Y, fold().groups, s);
+    iterations = fit.iterations;
+    benchmark::DoNotOptimize(fit.weights.data());
+  }
+  state.counters["irls_iterations"] = iterations;
+  state.counters["n"] = static_cast<double>(fold().X.cols());
+  state.counters["d"] = static_cast<double>(fold().X.rows());
+}
+
+/// Baseline: the n x n form as one would first write it, a fresh d-long Gram product per class and
+/// iteration (what the cell decomposition in fabl_solver.cpp avoids). Same iteration count as the
+/// library run, so the two times compare like for like.
+void BM_TrainFold_PlainSamplesForm(benchmark::State & state)
+{
+  const auto & f = fold();
+  const auto & g = f.groups;
+  const Eigen::MatrixXd R = f.Y.rowwise() - f.Y.colwise().mean();
+  const auto ref = fabl_core::fit_fabl(f.X, f.Y, g, f.solver);
+  const int d = static_cast<int>(f.X.rows()), n = static_cast<int>(f.X.cols()), c = static_cast<int>(f.Y.cols());
+  for (auto _ : state) {
+    Eigen::MatrixXd W = Eigen::MatrixXd::Zero(d, c);
+    Eigen::MatrixXd p = Eigen::MatrixXd::Ones(g.joint_count, c), v = Eigen::MatrixXd::Ones(g.modality_count, c);
+    for (int it = 0; it < ref.iterations; ++it) {
+      for (int i = 0; i < c; ++i) {
+        Eigen::VectorXd a_inv(d);
+        for (int k = 0; k < d; ++k) {
+          a_inv(k) = 1.0 / (f.solver.gamma_joint * p(g.joint_of[k], i) + f.solver.gamma_modality * v(g.modality_of[k], i));
+        }
+        const Eigen::MatrixXd Xs = a_inv.cwiseSqrt().asDiagonal() * f.X;
+        Eigen::MatrixXd M = Eigen::MatrixXd::Identity(n, n);
+        M.selfadjointView<Eigen::Lower>().rankUpdate(Xs.transpose());
+        const Eigen::VectorXd z = M.selfadjointView<Eigen::Lower>().llt().solve(R.col(i));
+        W.col(i) = a_inv.asDiagonal() * (f.X * z);
+        const Eigen::MatrixXd wi = W.col(i);
+        p.col(i) = (fabl_core::joint_norms(wi, g).array() + f.solver.epsilon).inverse();
+        v.col(i) = (fabl_core::modality_norms(wi, g).array() + f.solver.epsilon).inverse();
+      }
+    }
+    benchmark::DoNotOptimize(W.data());
+  }
+  state.counters["irls_iterations"] = ref.iterations;
+}
+
+void BM_Classify(benchmark::State & state)
+{
+  const auto & f = fold();
+  Eigen::Index k = 0;
+  for (auto _ : state) {
+    const auto c = f.model.classify_features(f.X_test.col(k));
+    benchmark::DoNotOptimize(c.label);
+    k = (k + 1) % f.X_test.cols();
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
+/// Baseline: the same scores by a plain double loop, no Eigen.
+void BM_Classify_PlainLoop(benchmark::State & state)
+{
+  const auto & f = fold();
+  const auto & W = f.model.weights;
+  const Eigen::Index d = W.rows(), c = W.cols();
+  std::vector<double> scores(static_cast<std::size_t>(c));
+  Eigen::Index k = 0;
+  for (auto _ : state) {
+    const double * x = f.X_test.col(k).data();
+    int best = 0;
+    for (Eigen::Index i = 0; i < c; ++i) {
+      double s = f.model.bias(i);
+      const double * w = W.col(i).data();
+      for (Eigen::Index j = 0; j < d; ++j) {s += w[j] * x[j];}
+      scores[static_cast<std::size_t>(i)] = s;
+      if (s > scores[static_cast<std::size_t>(best)]) {best = static_cast<int>(i);}
+    }
+    benchmark::DoNotOptimize(best);
+    k = (k + 1) % f.X_test.cols();
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
+void BM_FeaturesOfOneSequence(benchmark::State & state)
+{
+  const auto & f = fold();
+  std::size_t k = 0;
+  long frames = 0;
+  for (auto _ : state) {
+    const auto & seq = f.test[k]->skeleton;
+    benchmark::DoNotOptimize(f.model.features(seq).data());
+    frames += seq.frames();
+    k = (k + 1) % f.test.size();
+  }
+  state.counters["frames_per_s"] = benchmark::Counter(static_cast<double>(frames), benchmark::Counter::kIsRate);
+}
+
+}  // namespace
+
+int main(int argc, char ** argv)
+{
+  const char * env = std::getenv("FABL_DATASETS");
+  const std::string datasets = env ? env : FABL_DATASETS_DIR;
+  if (!load(datasets)) {
+    std::cout << "bench_fabl: skipped: no Baxter data in " << datasets
+              << "/baxter_fabl (set FABL_DATASETS to the folder holding baxter_fabl/)" << std::endl;
+    return 0;
+  }
+  benchmark::RegisterBenchmark("TrainFold/samples_form", BM_TrainFold, fabl_core::SolveForm::samples)
+  ->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("TrainFold/plain_samples_form_baseline", BM_TrainFold_PlainSamplesForm)
+  ->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("TrainFold/features_form", BM_TrainFold, fabl_core::SolveForm::features)
+  ->Unit(benchmark::kMillisecond)->Iterations(1);
+  benchmark::RegisterBenchmark("Classify/eigen", BM_Classify)->Unit(benchmark::kNanosecond);
+  benchmark::RegisterBenchmark("Classify/plain_loop_baseline", BM_Classify_PlainLoop)->Unit(benchmark::kNanosecond);
+  benchmark::RegisterBenchmark("Features/one_sequence", BM_FeaturesOfOneSequence)->Unit(benchmark::kMicrosecond);
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) {return 1;}
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -1,0 +1,123 @@
+// Model files: exact round trip, and a clear error for every kind of corruption.
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <fstream>
+#include <random>
+
+#include "fabl_core/errors.hpp"
+#include "fabl_core/model_io.hpp"
+#include "fabl_core/training.hpp"
+#include "synthetic_data.hpp"
+
+namespace
+{
+
+fabl_core::FablModel trained_model()
+{
+  const auto ds = fabl_test::synthetic_dataset(1, 4);
+  std::vector<const fabl_core::LabeledSequence *> train;
+  for (const auto & s : ds.sequences) {train.push_back(&s);}
+  return fabl_core::train_model(train, ds.layout, ds.class_names, fabl_core::TrainingOptions{});
+}
+
+class ModelIo : public ::testing::Test
+{
+protected:
+  void SetUp() override {text_ = fabl_core::model_to_yaml(model_);}
+
+  /// Parses @p text expecting an error that mentions @p fragment.
+  static void expect_error(const std::string & text, const std::string & fragment)
+  {
+    try {
+      fabl_core::parse_model(text, "model.yaml");
+      FAIL() << "expected ParseError mentioning " << fragment;
+    } catch (const fabl_core::ParseError & e) {
+      EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("model.yaml"), std::string::npos) << e.what();
+    }
+  }
+
+  std::string replaced(const std::string & from, const std::string & to) const
+  {
+    auto t = text_;
+    const auto pos = t.find(from);
+    EXPECT_NE(pos, std::string::npos) << from;
+    return pos == std::string::npos ? t : t.replace(pos, from.size(), to);
+  }
+
+  static inline const fabl_core::FablModel model_ = trained_model();
+  std::string text_;
+};
+
+TEST_F(ModelIo, round_trip_is_exact)
+{
+  const auto path = ::testing::TempDir() + "model_io_test.yaml";
+  fabl_core::save_model(model_, path);
+  const auto back = fabl_core::load_model(path);
+  std::remove(path.c_str());
+  // Bit-for-bit: 17 significant digits.
+  EXPECT_TRUE((back.weights.array() == model_.weights.array()).all());
+  EXPECT_TRUE((back.bias.array() == model_.bias.array()).all());
+  for (int m = 0; m < fabl_core::kModalityCount; ++m) {
+    EXPECT_TRUE((back.ranges.lo[m].array() == model_.ranges.lo[m].array()).all());
+    EXPECT_TRUE((back.ranges.hi[m].array() == model_.ranges.hi[m].array()).all());
+  }
+  EXPECT_EQ(back.class_names, model_.class_names);
+  EXPECT_EQ(back.layout.name, model_.layout.name);
+  EXPECT_EQ(back.recipe.bins, model_.recipe.bins);
+  EXPECT_EQ(back.solver.gamma_joint, model_.solver.gamma_joint);
+  EXPECT_EQ(back.solver.intercept, model_.solver.intercept);
+  // Same predictions.
+  const auto seq = fabl_test::synthetic_skeleton(2, 5, 1);
+  EXPECT_TRUE((back.classify(seq).scores.array() == model_.classify(seq).scores.array()).all());
+}
+
+TEST_F(ModelIo, trained_model_classifies_its_own_kind_of_data)
+{
+  for (int c = 0; c < 3; ++c) {EXPECT_EQ(model_.classify(fabl_test::synthetic_skeleton(c, 3, 7)).label, c);}
+}
+
+TEST_F(ModelIo, rejects_another_format_version)
+{
+  expect_error(replaced("format_version: 1", "format_version: 99"), "version 99 is not supported");
+}
+
+TEST_F(ModelIo, rejects_missing_keys)
+{
+  expect_error(replaced("bias:", "bias_typo:"), "unknown key 'bias_typo'");
+  expect_error(replaced("format: fabl_model\n", ""), "missing key 'format'");
+}
+
+TEST_F(ModelIo, rejects_wrong_shapes)
+{
+  expect_error(replaced("bias: [", "bias: [1, "), "key 'bias': expected 3 numbers, found 4");
+  expect_error(replaced("bins: [12, 13, 13, 12]", "bins: [12, 13, 13, 11]"), "weights[0]");
+}
+
+TEST_F(ModelIo, rejects_non_finite_and_non_numeric_weights)
+{
+  expect_error(replaced("bias: [", "bias: [.nan, "), "bias");
+  auto t = text_;
+  const auto w = t.find("weights:");
+  const auto first = t.find('[', w);
+  t.insert(first + 1, "abc, ");
+  expect_error(t, "weights[0][0]");
+}
+
+TEST_F(ModelIo, rejects_truncated_and_foreign_files)
+{
+  expect_error(text_.substr(0, text_.size() / 2), "model.yaml");
+  expect_error("just a string", "not a FABL model file");
+  expect_error("format: something_else\nformat_version: 1\n", "expected 'fabl_model'");
+  EXPECT_THROW(fabl_core::load_model("/nonexistent/model.yaml"), fabl_core::ParseError);
+}
+
+TEST_F(ModelIo, rejects_a_layout_that_does_not_fit_the_weights)
+{
+  expect_error(replaced("- {name: foot, parent: torso}", "- {name: foot, parent: torso}\n    - {name: extra, parent: torso}"),
+    "ranges");
+}
+
+}  // namespace

@@ -1,0 +1,264 @@
+// The IRLS solver: monotone objective, optimality conditions, the two solve forms, limits in gamma.
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include <Eigen/Cholesky>
+
+#include "fabl_core/errors.hpp"
+#include "fabl_core/fabl_solver.hpp"
+#include "synthetic_data.hpp"
+
+namespace
+{
+
+using fabl_core::FablFit;
+using fabl_core::InterceptMode;
+using fabl_core::SolveForm;
+using fabl_core::SolverSettings;
+
+// IRLS is a majorise-minimise method, so the objective may only rise by rounding (relative to its size).
+constexpr double kMonotoneSlack = 1e-10;
+// The n x n and d x d forms solve the same systems in different arithmetic.
+constexpr double kFormAgreement = 1e-7;
+// First-order optimality after a long run; IRLS converges linearly, so this is loose but meaningful
+// against gradients of order 1 at a non-optimal point.
+constexpr double kStationarity = 1e-5;
+// Groups with a norm below this are taken as zeroed: their subgradient condition is an inequality.
+constexpr double kZeroGroup = 1e-6;
+
+struct Problem
+{
+  Eigen::MatrixXd X, Y;
+  fabl_core::GroupStructure groups;
+};
+
+Problem random_problem(unsigned seed, int n, int classes = 3)
+{
+  std::mt19937 rng(seed);
+  Problem p;
+  p.groups = fabl_test::random_groups(rng, 4, 5, 4);
+  p.X = fabl_test::random_matrix(rng, p.groups.dimension(), n);
+  p.Y = fabl_test::random_one_hot(rng, n, classes);
+  return p;
+}
+
+SolverSettings settings(double gm, double gj, InterceptMode mode, SolveForm form = SolveForm::automatic)
+{
+  SolverSettings s;
+  s.gamma_modality = gm;
+  s.gamma_joint = gj;
+  s.intercept = mode;
+  s.form = form;
+  return s;
+}
+
+/// [X (X^T W + 1 b^T - Y)]_{k,i} + gm w_ki/|w_mod| + gj w_ki/|w_joint|, for groups that are not zero.
+double max_stationarity_violation(const Problem & p, const FablFit & f, const SolverSettings & s)
+{
+  const Eigen::MatrixXd residual = (p.X.transpose() * f.weights).rowwise() + f.bias.transpose() - p.Y;
+  const Eigen::MatrixXd grad = p.X * residual;
+  const Eigen::MatrixXd mn = fabl_core::modality_norms(f.weights, p.groups);
+  const Eigen::MatrixXd jn = fabl_core::joint_norms(f.weights, p.groups);
+  double worst = 0.0;
+  for (int k = 0; k < p.groups.dimension(); ++k) {
+    for (Eigen::Index i = 0; i < f.weights.cols(); ++i) {
+      const double m_norm = mn(p.groups.modality_of[k], i), j_norm = jn(p.groups.joint_of[k], i);
+      if (m_norm < kZeroGroup || j_norm < kZeroGroup) {continue;}
+      const double g = grad(k, i) + s.gamma_modality * f.weights(k, i) / m_norm +
+        s.gamma_joint * f.weights(k, i) / j_norm;
+      worst = std::max(worst, std::abs(g));
+    }
+  }
+  return worst;
+}
+
+TEST(FablSolver, objective_never_increases_on_random_problems)
+{
+  for (unsigned seed = 0; seed < 40; ++seed) {
+    const auto p = random_problem(seed, seed % 2 ? 12 : 90);   // n < d and n > d
+    const auto mode = seed % 4 < 2 ? InterceptMode::fitted : InterceptMode::paper;
+    auto s = settings(0.5 + seed % 3, 0.1 + 0.4 * (seed % 5), mode);
+    s.tolerance = 0.0;
+    s.max_iterations = 30;
+    const auto f = fabl_core::fit_fabl(p.X, p.Y, p.groups, s);
+    // tolerance 0 stops only when the objective repeats exactly
+    ASSERT_GE(f.objective.size(), 2u);
+    for (std::size_t t = 1; t < f.objective.size(); ++t) {
+      EXPECT_LE(f.objective[t], f.objective[t - 1] * (1.0 + kMonotoneSlack)) << "seed " << seed << ", iteration " << t;
+    }
+  }
+}
+
+TEST(FablSolver, reported_objective_is_the_objective_at_the_returned_weights)
+{
+  for (auto mode : {InterceptMode::fitted, InterceptMode::paper}) {
+    for (int n : {10, 80}) {
+      const auto p = random_problem(7, n);
+      const auto s = settings(1.0, 0.3, mode);
+      const auto f = fabl_core::fit_fabl(p.X, p.Y, p.groups, s);
+      EXPECT_NEAR(f.objective.back(), fabl_core::fabl_objective(p.X, p.Y, f.weights, f.bias, p.groups, s),
+        1e-9 * f.objective.back());
+    }
+  }
+}
+
+TEST(FablSolver, optimality_conditions_hold_at_the_solution)
+{
+  for (unsigned seed = 0; seed < 10; ++seed) {
+    const auto p = random_problem(100 + seed, seed % 2 ? 15 : 70);
+    for (auto mode : {InterceptMode::fitted, InterceptMode::paper}) {
+      auto s = settings(0.3, 0.2, mode);
+      s.tolerance = 0.0;
+      s.max_iterations = 3000;
+      const auto f = fabl_core::fit_fabl(p.X, p.Y, p.groups, s);
+      EXPECT_LT(max_stationarity_violation(p, f, s), kStationarity) << "seed " << seed;
+      // The fitted intercept is optimal too: residuals sum to zero per class.
+      if (mode == InterceptMode::fitted) {
+        const Eigen::MatrixXd residual = (p.X.transpose() * f.weights).rowwise() + f.bias.transpose() - p.Y;
+        EXPECT_LT(residual.colwise().sum().cwiseAbs().maxCoeff(), 1e-9);
+      }
+    }
+  }
+}
+
+TEST(FablSolver, samples_and_features_forms_give_the_same_weights)
+{
+  for (unsigned seed = 0; seed < 8; ++seed) {
+    const auto p = random_problem(200 + seed, seed % 2 ? 12 : 100);
+    for (auto mode : {InterceptMode::fitted, InterceptMode::paper}) {
+      const auto a = fabl_core::fit_fabl(p.X, p.Y, p.groups, settings(1.0, 0.1, mode, SolveForm::samples));
+      const auto b = fabl_core::fit_fabl(p.X, p.Y, p.groups, settings(1.0, 0.1, mode, SolveForm::features));
+      EXPECT_EQ(a.form, SolveForm::samples);
+      EXPECT_EQ(b.form, SolveForm::features);
+      EXPECT_EQ(a.iterations, b.iterations);
+      EXPECT_LT((a.weights - b.weights).norm(), kFormAgreement * (1.0 + b.weights.norm())) << "seed " << seed;
+      EXPECT_LT((a.bias - b.bias).norm(), kFormAgreement * (1.0 + b.bias.norm()));
+    }
+  }
+}
+
+TEST(FablSolver, automatic_form_picks_the_smaller_system)
+{
+  const auto wide = random_problem(1, 10);     // d > n
+  const auto tall = random_problem(1, 200);    // n > d
+  EXPECT_EQ(fabl_core::fit_fabl(wide.X, wide.Y, wide.groups, settings(1, 1, InterceptMode::fitted)).form, SolveForm::samples);
+  EXPECT_EQ(fabl_core::fit_fabl(tall.X, tall.Y, tall.groups, settings(1, 1, InterceptMode::fitted)).form, SolveForm::features);
+}
+
+TEST(FablSolver, vanishing_gammas_give_least_squares)
+{
+  const auto p = random_problem(5, 150);   // n > d: least squares has a unique solution
+  auto s = settings(1e-9, 1e-9, InterceptMode::fitted);
+  const auto f = fabl_core::fit_fabl(p.X, p.Y, p.groups, s);
+  // Least squares with intercept: centre, solve the normal equations.
+  const Eigen::VectorXd xm = p.X.rowwise().mean();
+  const Eigen::MatrixXd Xc = p.X.colwise() - xm;
+  const Eigen::RowVectorXd ym = p.Y.colwise().mean();
+  const Eigen::MatrixXd Yc = p.Y.rowwise() - ym;
+  const Eigen::MatrixXd W = (Xc * Xc.transpose()).ldlt().solve(Xc * Yc);
+  const Eigen::VectorXd b = ym.transpose() - W.transpose() * xm;
+  EXPECT_LT((f.weights - W).norm(), 1e-6 * W.norm());
+  EXPECT_LT((f.bias - b).norm(), 1e-6 * (1.0 + b.norm()));
+}
+
+TEST(FablSolver, irrelevant_body_part_gets_a_norm_near_zero)
+{
+  // Targets depend on joints 0..3 only; joint 4's features are independent noise.
+  std::mt19937 rng(11);
+  Problem p;
+  p.groups = fabl_test::random_groups(rng, 4, 5, 4);
+  const int d = p.groups.dimension(), n = 120;
+  p.X = fabl_test::random_matrix(rng, d, n);
+  Eigen::MatrixXd W_true = fabl_test::random_matrix(rng, d, 2);
+  for (int k = 0; k < d; ++k) {
+    if (p.groups.joint_of[k] == 4) {W_true.row(k).setZero();}
+  }
+  p.Y = p.X.transpose() * W_true + 0.01 * fabl_test::random_matrix(rng, n, 2);
+  auto s = settings(0.0, 20.0, InterceptMode::fitted);
+  s.max_iterations = 500;
+  const auto f = fabl_core::fit_fabl(p.X, p.Y, p.groups, s);
+  const Eigen::MatrixXd jn = fabl_core::joint_norms(f.weights, p.groups);
+  for (int i = 0; i < 2; ++i) {
+    // IRLS shrinks a dead group geometrically but never to exactly zero.
+    EXPECT_LT(jn(4, i), 1e-3 * jn.col(i).head(4).minCoeff()) << "class " << i << "\n" << jn;
+  }
+}
+
+TEST(FablSolver, large_gammas_drive_the_weights_to_zero)
+{
+  const auto p = random_problem(3, 30);
+  const auto f = fabl_core::fit_fabl(p.X, p.Y, p.groups, settings(1e6, 1e6, InterceptMode::fitted));
+  EXPECT_LT(f.weights.cwiseAbs().maxCoeff(), 1e-5);
+  // With W = 0 the fitted bias is the class frequencies.
+  EXPECT_LT((f.bias - p.Y.colwise().mean().transpose()).norm(), 1e-5);
+}
+
+TEST(FablSolver, both_gammas_zero_uses_a_ridge_and_stays_finite)
+{
+  const auto p = random_problem(4, 12);   // n < d: plain least squares is singular
+  const auto s = settings(0.0, 0.0, InterceptMode::paper);
+  EXPECT_EQ(s.effective_ridge(), fabl_core::kAblationRidge);
+  const auto f = fabl_core::fit_fabl(p.X, p.Y, p.groups, s);
+  EXPECT_TRUE(f.weights.allFinite());
+  EXPECT_TRUE(f.bias.allFinite());
+  // A tiny ridge interpolates the training targets.
+  const Eigen::MatrixXd residual = (p.X.transpose() * f.weights).rowwise() + f.bias.transpose() - p.Y;
+  EXPECT_LT(residual.norm(), 1e-3);
+}
+
+TEST(FablSolver, one_ablation_gamma_zero_is_handled)
+{
+  const auto p = random_problem(9, 20);
+  for (auto s : {settings(0.0, 0.5, InterceptMode::fitted), settings(0.5, 0.0, InterceptMode::fitted)}) {
+    const auto f = fabl_core::fit_fabl(p.X, p.Y, p.groups, s);
+    EXPECT_TRUE(f.weights.allFinite());
+    EXPECT_GT(f.weights.norm(), 0.0);
+  }
+}
+
+TEST(FablSolver, stops_when_the_objective_settles)
+{
+  const auto p = random_problem(2, 20);
+  auto s = settings(1.0, 0.1, InterceptMode::fitted);
+  s.tolerance = 1e-4;
+  const auto f = fabl_core::fit_fabl(p.X, p.Y, p.groups, s);
+  ASSERT_TRUE(f.converged);
+  ASSERT_GE(f.objective.size(), 2u);
+  EXPECT_LE(std::abs(f.objective.back() - f.objective[f.objective.size() - 2]), s.tolerance);
+  EXPECT_LT(f.iterations, s.max_iterations);
+}
+
+TEST(FablSolver, rejects_mismatched_shapes_and_non_finite_input)
+{
+  auto p = random_problem(1, 10);
+  const auto s = settings(1, 1, InterceptMode::fitted);
+  EXPECT_THROW(fabl_core::fit_fabl(p.X, p.Y.topRows(5), p.groups, s), fabl_core::InvalidInput);
+  EXPECT_THROW(fabl_core::fit_fabl(p.X.topRows(3), p.Y, p.groups, s), fabl_core::InvalidInput);
+  p.X(0, 0) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(fabl_core::fit_fabl(p.X, p.Y, p.groups, s), fabl_core::InvalidInput);
+}
+
+TEST(FablSolver, rejects_invalid_settings_naming_the_setting)
+{
+  const auto p = random_problem(1, 10);
+  auto s = settings(-1.0, 1, InterceptMode::fitted);
+  try {
+    fabl_core::fit_fabl(p.X, p.Y, p.groups, s);
+    FAIL() << "expected ConfigError";
+  } catch (const fabl_core::ConfigError & e) {
+    EXPECT_NE(std::string(e.what()).find("gamma_modality"), std::string::npos) << e.what();
+  }
+  s = settings(1, 1, InterceptMode::fitted);
+  s.max_iterations = 0;
+  EXPECT_THROW(fabl_core::fit_fabl(p.X, p.Y, p.groups, s), fabl_core::ConfigError);
+}
+
+TEST(FablSolver, one_hot_rejects_labels_out_of_range)
+{
+  EXPECT_EQ(fabl_core::one_hot({0, 2, 1}, 3), (Eigen::MatrixXd(3, 3) << 1, 0, 0, 0, 0, 1, 0, 1, 0).finished());
+  EXPECT_THROW(fabl_core::one_hot({0, 3}, 3), fabl_core::InvalidInput);
+}
+
+}  // namespace
