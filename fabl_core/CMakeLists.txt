@@ -97,7 +97,7 @@ install(FILES
 set(FABL_DATASETS_DIR ${CMAKE_CURRENT_SOURCE_DIR}/../../shared/datasets CACHE PATH "Folder with the real data sets")
 
 if(BUILD_TESTING)
-  enable_testing()
+  include(CTest)
   find_package(GTest REQUIRED)
   include(GoogleTest)
   set(FABL_TESTS

@@ -1,0 +1,194 @@
+// The installed `fabl` tool end to end: train, eval --json, predict, and its errors.
+// The recordings are synthetic, written here in the Baxter format (15 OpenNI joints).
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace
+{
+
+namespace fs = std::filesystem;
+
+struct Result
+{
+  int exit_code{-1};
+  std::string out, err;
+};
+
+std::string slurp(const fs::path & p)
+{
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+/// Runs fabl with @p args (already shell-quoted where needed), capturing stdout and stderr.
+Result fabl(const std::string & args, const fs::path & scratch)
+{
+  const auto out = scratch / "stdout.txt", err = scratch / "stderr.txt";
+  const std::string cmd = std::string(FABL_EXECUTABLE) + " " + args + " >" + out.string() + " 2>" + err.string();
+  const int status = std::system(cmd.c_str());
+  Result r;
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = slurp(out);
+  r.err = slurp(err);
+  return r;
+}
+
+/// A standing person (OpenNI order, z up) whose right hand (joint 6) rises in action 1, whose left hand
+/// (joint 9) rises in action 2, and whose right hand moves forward in action 3.
+std::string recording(int subject, int action, int repetition)
+{
+  std::mt19937 rng(static_cast<unsigned>(100 * subject + 10 * action + repetition));
+  std::normal_distribution<double> noise(0.0, 0.005);
+  const double base[15][3] = {
+    {0, 0, 0.45}, {0, 0, 0.22}, {0, 0, 0}, {0, 0.15, 0.22}, {0, 0.18, -0.05}, {0, 0.2, -0.3},
+    {0, -0.15, 0.22}, {0, -0.18, -0.05}, {0, -0.2, -0.3}, {0, 0.1, -0.45}, {0, 0.1, -0.9}, {0, 0.1, -1.3},
+    {0, -0.1, -0.45}, {0, -0.1, -0.9}, {0, -0.1, -1.3}};
+  const double size = 0.9 + 0.15 * subject;
+  const int frames = 45 + 5 * repetition;
+  std::ostringstream s;
+  s.precision(4);
+  for (int t = 0; t < frames; ++t) {
+    const double lift = std::sin(M_PI * t / (frames - 1));
+    for (int j = 0; j < 15; ++j) {
+      double p[3] = {1.4 + base[j][0] * size, base[j][1] * size, base[j][2] * size};
+      if (action == 1 && j == 5) {p[2] += 0.6 * lift * size;}
+      if (action == 2 && j == 8) {p[2] += 0.6 * lift * size;}
+      if (action == 3 && j == 5) {p[0] -= 0.4 * lift * size;}
+      s << (t + 1) << ' ' << (j + 1) << ' ' << p[0] + noise(rng) << ' ' << p[1] + noise(rng) << ' ' << p[2] + noise(rng) << '\n';
+    }
+  }
+  return s.str();
+}
+
+class FablCli : public ::testing::Test
+{
+protected:
+  void SetUp() override
+  {
+    scratch_ = fs::path(::testing::TempDir()) / ("fabl_cli_" + std::to_string(::getpid()) + "_" +
+      ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    data_ = scratch_ / "data";
+    fs::create_directories(data_);
+    for (int s = 1; s <= 2; ++s) {
+      for (int a = 1; a <= 3; ++a) {
+        for (int e = 1; e <= 5; ++e) {
+          std::ofstream(data_ / ("s" + std::to_string(s) + "_a" + std::to_string(a) + "_e" + std::to_string(e) + ".txt"))
+            << recording(s, a, e);
+        }
+      }
+    }
+  }
+  void TearDown() override {fs::remove_all(scratch_);}
+
+  Result run(const std::string & args) {return fabl(args, scratch_);}
+
+  fs::path scratch_, data_;
+};
+
+TEST_F(FablCli, help_lists_the_subcommands)
+{
+  const auto r = run("--help");
+  EXPECT_EQ(r.exit_code, 0);
+  for (const char * sub : {"train", "eval", "predict"}) {EXPECT_NE(r.out.find(sub), std::string::npos) << r.out;}
+  EXPECT_EQ(run("eval --help").exit_code, 0);
+}
+
+TEST_F(FablCli, eval_json_reports_accuracies_confusion_and_folds)
+{
+  const auto r = run("-q eval --dataset baxter --data " + data_.string() + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["folds"].size(), 2u);
+  EXPECT_EQ(j["classes"].size(), 8u);
+  EXPECT_EQ(j["confusion"].size(), 8u);
+  // Three clearly different motions, tested on the other person.
+  EXPECT_GT(j["mean_class_accuracy"].get<double>(), 90.0);
+  EXPECT_LE(j["overall_accuracy"].get<double>(), 100.0);
+  int total = 0;
+  for (const auto & row : j["confusion"]) {for (const auto & v : row) {total += v.get<int>();}}
+  EXPECT_EQ(total, 30);
+  EXPECT_EQ(j["folds"][0]["test_samples"].get<int>(), 15);
+}
+
+TEST_F(FablCli, eval_paper_settings_and_ablations_run)
+{
+  const auto r = run("-q eval --data " + data_.string() + " --recipe paper --intercept paper --gamma-joint 0.1 "
+      "--gamma-modality 1 --ablations --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char * v : {"fabl", "feature_only", "body_part_only"}) {
+    EXPECT_TRUE(j["variants"].contains(v)) << v;
+  }
+  EXPECT_EQ(j["variants"]["feature_only"]["settings"]["gamma_joint"].get<double>(), 0.0);
+  EXPECT_EQ(j["variants"]["body_part_only"]["settings"]["gamma_modality"].get<double>(), 0.0);
+}
+
+TEST_F(FablCli, train_then_predict_recognises_a_new_recording)
+{
+  const auto model = (scratch_ / "model.yaml").string();
+  const auto t = run("-q train --data " + data_.string() + " --subjects 1 -o " + model);
+  ASSERT_EQ(t.exit_code, 0) << t.err;
+  ASSERT_TRUE(fs::exists(model));
+  const auto probe = scratch_ / "probe.txt";
+  std::ofstream(probe) << recording(3, 2, 9);   // another person, action 2
+  const auto p = run("predict --model " + model + " " + probe.string() + " --json");
+  ASSERT_EQ(p.exit_code, 0) << p.err;
+  const auto j = nlohmann::json::parse(p.out);
+  ASSERT_EQ(j.size(), 1u);
+  EXPECT_EQ(j[0]["label"].get<std::string>(), "left arm up");
+  EXPECT_EQ(j[0]["scores"].size(), 8u);
+}
+
+TEST_F(FablCli, missing_data_directory_fails_naming_it)
+{
+  const auto r = run("eval --data " + (scratch_ / "nowhere").string());
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("nowhere"), std::string::npos) << r.err;
+}
+
+TEST_F(FablCli, malformed_recording_fails_naming_file_and_line)
+{
+  std::ofstream(data_ / "s1_a1_e1.txt") << "1 1 0.1 0.2 0.3\n1 2 0.1 oops 0.3\n";
+  const auto r = run("eval --data " + data_.string());
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("s1_a1_e1.txt:2"), std::string::npos) << r.err;
+}
+
+TEST_F(FablCli, corrupt_model_fails_naming_the_file)
+{
+  const auto model = scratch_ / "bad.yaml";
+  std::ofstream(model) << "format: fabl_model\nformat_version: 1\nlayout: [\n";
+  const auto probe = scratch_ / "probe.txt";
+  std::ofstream(probe) << recording(1, 1, 1);
+  const auto r = run("predict --model " + model.string() + " " + probe.string());
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("bad.yaml"), std::string::npos) << r.err;
+}
+
+TEST_F(FablCli, bad_option_values_are_refused)
+{
+  EXPECT_NE(run("eval --data " + data_.string() + " --gamma-joint -1").exit_code, 0);
+  EXPECT_NE(run("eval --data " + data_.string() + " --intercept sideways").exit_code, 0);
+  EXPECT_NE(run("frobnicate").exit_code, 0);
+  const auto csv = scratch_ / "ranges.csv";
+  std::ofstream(csv) << "feature,joint,lo,hi\nHJPD_x,1,0,zero\n";
+  const auto r = run("eval --data " + data_.string() + " --ranges " + csv.string());
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("ranges.csv:2"), std::string::npos) << r.err;
+}
+
+}  // namespace
