@@ -17,3 +17,6 @@ if(BUILD_TESTING)
   target_compile_definitions(test_fabl_cli PRIVATE FABL_EXECUTABLE="$<TARGET_FILE:fabl_core::fabl>")
   gtest_discover_tests(test_fabl_cli DISCOVERY_TIMEOUT 60)
 endif()
+
+# Nothing to install but the manifest; colcon warns about packages without an install step.
+install(FILES package.xml DESTINATION share/${PROJECT_NAME})
