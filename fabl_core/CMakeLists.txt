@@ -27,6 +27,7 @@ add_library(fabl_core
   src/joint_layout.cpp
   src/model_io.cpp
   src/skeleton_sequence.cpp
+  src/streaming_recognizer.cpp
   src/training.cpp
 )
 add_library(fabl_core::fabl_core ALIAS fabl_core)
@@ -107,6 +108,7 @@ if(BUILD_TESTING)
     test_joint_layout
     test_model_io
     test_solver
+    test_streaming_recognizer
   )
   foreach(t ${FABL_TESTS})
     add_executable(${t} test/${t}.cpp)

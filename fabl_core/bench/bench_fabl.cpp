@@ -6,13 +6,17 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <algorithm>
+#include <fstream>
 #include <iostream>
+#include <random>
 
 #include <Eigen/Cholesky>
 
 #include "fabl_core/baxter_reader.hpp"
 #include "fabl_core/histogram_features.hpp"
 #include "fabl_core/joint_layout.hpp"
+#include "fabl_core/streaming_recognizer.hpp"
 #include "fabl_core/training.hpp"
 
 namespace
@@ -156,17 +160,133 @@ void BM_FeaturesOfOneSequence(benchmark::State & state)
   state.counters["frames_per_s"] = benchmark::Counter(static_cast<double>(frames), benchmark::Counter::kIsRate);
 }
 
+/// A 20-joint (Kinect v1) stream: the real MSR Action3D recordings played back to back when the data
+/// set is there, else a smooth synthetic motion (0.5 Hz swings of a few centimetres). The model has random
+/// weights over ranges fitted on the stream: the streaming cost does not depend on what the weights are.
+struct StreamFixture
+{
+  std::shared_ptr<fabl_core::FablModel> model;
+  fabl_core::SkeletonSequence sequence;
+  std::string source;
+};
+
+/// Reads up to @p files MSR Action3D skeleton files (lines "x y z c", 20 per frame), skipping all-zero frames.
+std::vector<Eigen::VectorXd> msr_frames(const std::string & dir, int files)
+{
+  std::vector<Eigen::VectorXd> frames;
+  if (!std::filesystem::is_directory(dir)) {return frames;}
+  std::vector<std::filesystem::path> paths;
+  for (const auto & e : std::filesystem::directory_iterator(dir)) {paths.push_back(e.path());}
+  std::sort(paths.begin(), paths.end());
+  for (int i = 0; i < files && i < static_cast<int>(paths.size()); ++i) {
+    std::ifstream in(paths[static_cast<std::size_t>(i)]);
+    Eigen::VectorXd f(60);
+    double x, y, z, c;
+    int j = 0;
+    while (in >> x >> y >> z >> c) {
+      f.segment<3>(3 * j) << x, y, z;
+      if (++j == 20) {
+        if (f.cwiseAbs().sum() > 0) {frames.push_back(f);}
+        j = 0;
+      }
+    }
+  }
+  return frames;
+}
+
+const StreamFixture & stream_fixture()
+{
+  static const StreamFixture f = [] {
+      StreamFixture s;
+      const auto layout = fabl_core::load_joint_layout(std::string(FABL_CONFIG_SOURCE_DIR) + "/layouts/kinect_v1_20.yaml");
+      const int J = layout.size();
+      const char * env = std::getenv("FABL_DATASETS");
+      auto frames = msr_frames(std::string(env ? env : FABL_DATASETS_DIR) + "/msr_action3d/MSRAction3DSkeletonReal3D", 60);
+      s.source = frames.empty() ? "synthetic" : "MSR Action3D";
+      if (frames.empty()) {
+        std::mt19937 rng(42);
+        std::normal_distribution<double> jitter(0.0, 0.002);
+        for (int t = 0; t < 3000; ++t) {
+          Eigen::VectorXd x(3 * J);
+          for (int k = 0; k < 3 * J; ++k) {x(k) = 0.05 * std::sin(2 * M_PI * 0.5 * t / 30.0 + k) + 0.1 * k + jitter(rng);}
+          frames.push_back(x);
+        }
+      }
+      s.sequence.joint_count = J;
+      s.sequence.positions.resize(static_cast<Eigen::Index>(frames.size()), 3 * J);
+      for (std::size_t t = 0; t < frames.size(); ++t) {
+        s.sequence.positions.row(static_cast<Eigen::Index>(t)) = frames[t].transpose();
+        s.sequence.timestamps.push_back(static_cast<double>(t) / 30.0);
+      }
+      s.model = std::make_shared<fabl_core::FablModel>();
+      s.model->layout = layout;
+      s.model->class_names = {"a", "b", "c", "d", "e", "f", "g", "h"};
+      s.model->ranges = fabl_core::fit_histogram_ranges({&s.sequence}, layout.torso);
+      const int d = s.model->recipe.dimension(J);
+      s.model->weights = Eigen::MatrixXd::Random(d, 8);
+      s.model->bias = Eigen::VectorXd::Random(8);
+      return s;
+    }();
+  return f;
+}
+
+/// One frame through the streaming recogniser: window update and a decision, 45-frame window.
+void BM_StreamingFrame(benchmark::State & state)
+{
+  const auto & f = stream_fixture();
+  fabl_core::StreamingSettings settings;
+  settings.window_frames = 45;
+  fabl_core::StreamingRecognizer r(f.model, settings);
+  fabl_core::Decision d;
+  const auto & P = f.sequence.positions;
+  Eigen::VectorXd x(P.cols());
+  long t = 0, decided = 0;
+  for (auto _ : state) {
+    const auto row = t % P.rows();
+    x = P.row(row).transpose();
+    decided += r.push(0, static_cast<double>(t) / 30.0, x, d).decided;
+    ++t;
+  }
+  benchmark::DoNotOptimize(decided);
+  state.SetItemsProcessed(state.iterations());
+  state.counters["decisions"] = static_cast<double>(decided);
+  state.SetLabel(f.source);
+}
+
+/// Baseline: the same window recomputed from scratch per frame (batch features, then W^T x + b).
+void BM_StreamingFrame_RecomputeBaseline(benchmark::State & state)
+{
+  const auto & f = stream_fixture();
+  const auto & P = f.sequence.positions;
+  const int W = 45;
+  fabl_core::SkeletonSequence window;
+  window.joint_count = f.sequence.joint_count;
+  window.timestamps.resize(W);
+  long t = W;
+  for (auto _ : state) {
+    const auto end = t % (P.rows() - W) + W;
+    window.positions = P.middleRows(end - W, W);
+    for (int i = 0; i < W; ++i) {window.timestamps[static_cast<std::size_t>(i)] = static_cast<double>(end - W + i);}
+    benchmark::DoNotOptimize(f.model->classify(window).label);
+    ++t;
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
 }  // namespace
 
 int main(int argc, char ** argv)
 {
+  benchmark::RegisterBenchmark("Streaming/frame_20_joints", BM_StreamingFrame)->Unit(benchmark::kNanosecond);
+  benchmark::RegisterBenchmark("Streaming/recompute_window_baseline", BM_StreamingFrame_RecomputeBaseline)
+  ->Unit(benchmark::kNanosecond);
   const char * env = std::getenv("FABL_DATASETS");
   const std::string datasets = env ? env : FABL_DATASETS_DIR;
-  if (!load(datasets)) {
-    std::cout << "bench_fabl: skipped: no Baxter data in " << datasets
+  const bool have_data = load(datasets);
+  if (!have_data) {
+    std::cout << "bench_fabl: skipping the Baxter benchmarks: no data in " << datasets
               << "/baxter_fabl (set FABL_DATASETS to the folder holding baxter_fabl/)" << std::endl;
-    return 0;
-  }
+  } else {
   benchmark::RegisterBenchmark("TrainFold/samples_form", BM_TrainFold, fabl_core::SolveForm::samples)
   ->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("TrainFold/plain_samples_form_baseline", BM_TrainFold_PlainSamplesForm)
@@ -176,6 +296,7 @@ int main(int argc, char ** argv)
   benchmark::RegisterBenchmark("Classify/eigen", BM_Classify)->Unit(benchmark::kNanosecond);
   benchmark::RegisterBenchmark("Classify/plain_loop_baseline", BM_Classify_PlainLoop)->Unit(benchmark::kNanosecond);
   benchmark::RegisterBenchmark("Features/one_sequence", BM_FeaturesOfOneSequence)->Unit(benchmark::kMicrosecond);
+  }
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) {return 1;}
   benchmark::RunSpecifiedBenchmarks();

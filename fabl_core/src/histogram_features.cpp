@@ -155,10 +155,10 @@ Eigen::VectorXd histogram_features(
         const double lo = ranges.lo[static_cast<std::size_t>(m)](j, a);
         const double hi = ranges.hi[static_cast<std::size_t>(m)](j, a);
         const double margin = (hi - lo) * recipe.shrink_bins / B;
-        const double width = (hi - lo - 2.0 * margin) / B;
+        const double inv_width = B / (hi - lo - 2.0 * margin);
         auto h = f.segment(offset, B);
         const int col = j * axes_of(m) + a;
-        for (int t = 0; t < v.rows(); ++t) {h(histogram_bin(v(t, col), lo + margin, width, B)) += 1.0;}
+        for (int t = 0; t < v.rows(); ++t) {h(histogram_bin(v(t, col), lo + margin, inv_width, B)) += 1.0;}
         normalize_histogram(h);
       }
     }

@@ -87,7 +87,7 @@ TEST(HistogramFeatures, temporal_modalities_by_hand)
   const auto f = fabl_core::histogram_features(s, 0, HistogramRecipe{}, unit_ranges(2));
   const double lo = 3.0 / 13.0, width = (7.0 / 13.0) / 13.0;
   // 0.4 falls in bin (0.4 - 3/13) / (7/169) = 4.09 -> 4; 0 clamps into bin 0.
-  ASSERT_EQ(fabl_core::histogram_bin(0.4, lo, width, 13), 4);
+  ASSERT_EQ(fabl_core::histogram_bin(0.4, lo, 1.0 / width, 13), 4);
   // Frame displacement: counts 2 in bin 0, 1 in bin 4 -> freq 2/3, 1/3; mean 1/13.
   Eigen::VectorXd expected = Eigen::VectorXd::Zero(13);
   expected(0) = 2.0 / 3.0;

@@ -9,6 +9,7 @@
 ///  (4) torso distance            |p_j(t) - p_torso(t)|        (one value)
 /// The feature vector is modality-major, then joint, then axis, then bin (the authors' layout).
 
+#include <algorithm>
 #include <array>
 #include <string>
 #include <vector>
@@ -78,13 +79,13 @@ std::array<Eigen::MatrixXd, kModalityCount> modality_values(const SkeletonSequen
 /// @throws InvalidInput when @p sequences is empty or joint counts differ.
 HistogramRanges fit_histogram_ranges(const std::vector<const SkeletonSequence *> & sequences, int torso);
 
-/// Bin of @p value in a histogram of @p bins bins over [lo, lo + bins * width); outside values go to the end bins.
-inline int histogram_bin(double value, double lo, double width, int bins)
+/// Bin of @p value in a histogram of @p bins bins of width 1 / @p inv_width starting at @p lo; values
+/// outside go to the end bins. Batch and streaming features both bin through this one expression (a
+/// multiplication, so that it vectorises), which keeps them equal to the last bit.
+inline int histogram_bin(double value, double lo, double inv_width, int bins)
 {
-  const double pos = (value - lo) / width;
-  if (!(pos >= 0.0)) {return 0;}          // also catches NaN, which validate() rules out earlier
-  const int b = static_cast<int>(pos);
-  return b >= bins ? bins - 1 : b;
+  // Branch-free clamp into [0, bins - 1] (max(0, NaN) is 0), so that loops over values vectorise.
+  return static_cast<int>(std::min(std::max(0.0, (value - lo) * inv_width), static_cast<double>(bins - 1)));
 }
 
 /// Turns bin counts into the authors' normalised histogram in place: frequencies, mean removed,

@@ -1,0 +1,269 @@
+// The streaming recogniser: incremental windows equal batch features, decisions, bad frames, persons.
+
+#include <gtest/gtest.h>
+
+#include <deque>
+#include <random>
+
+#include "fabl_core/errors.hpp"
+#include "fabl_core/streaming_recognizer.hpp"
+#include "fabl_core/training.hpp"
+#include "synthetic_data.hpp"
+
+namespace
+{
+
+using fabl_core::Decision;
+using fabl_core::FrameStatus;
+using fabl_core::StreamingRecognizer;
+using fabl_core::StreamingSettings;
+
+// Running sums of integer counts: only the final normalisation rounds.
+constexpr double kFeatureTolerance = 1e-12;
+constexpr double kScoreTolerance = 1e-9;
+
+std::shared_ptr<const fabl_core::FablModel> model()
+{
+  static const auto m = [] {
+      const auto ds = fabl_test::synthetic_dataset(2, 4);
+      std::vector<const fabl_core::LabeledSequence *> train;
+      for (const auto & s : ds.sequences) {train.push_back(&s);}
+      return std::make_shared<const fabl_core::FablModel>(
+        fabl_core::train_model(train, ds.layout, ds.class_names, fabl_core::TrainingOptions{}));
+    }();
+  return m;
+}
+
+/// A long stream: the three motions one after another, with noise, 30 Hz.
+fabl_core::SkeletonSequence stream(int subject)
+{
+  fabl_core::SkeletonSequence all;
+  all.joint_count = 3;
+  std::vector<Eigen::RowVectorXd> rows;
+  for (int c : {0, 2, 1, 0}) {
+    const auto s = fabl_test::synthetic_skeleton(c, subject, 5);
+    for (int t = 0; t < s.frames(); ++t) {rows.push_back(s.positions.row(t));}
+  }
+  all.positions.resize(static_cast<Eigen::Index>(rows.size()), 9);
+  for (std::size_t t = 0; t < rows.size(); ++t) {
+    all.positions.row(static_cast<Eigen::Index>(t)) = rows[t];
+    all.timestamps.push_back(static_cast<double>(t) / 30.0);
+  }
+  return all;
+}
+
+fabl_core::SkeletonSequence window_of(const std::deque<std::pair<double, Eigen::VectorXd>> & frames)
+{
+  fabl_core::SkeletonSequence s;
+  s.joint_count = 3;
+  s.positions.resize(static_cast<Eigen::Index>(frames.size()), 9);
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    s.positions.row(static_cast<Eigen::Index>(i)) = frames[i].second.transpose();
+    s.timestamps.push_back(frames[i].first);
+  }
+  return s;
+}
+
+/// Streams @p s as person @p id and checks every window against the batch computation.
+void expect_matches_batch(StreamingRecognizer & r, std::uint32_t id, const fabl_core::SkeletonSequence & s,
+  const std::vector<double> & stamps, const StreamingSettings & settings)
+{
+  const auto & m = r.model();
+  std::deque<std::pair<double, Eigen::VectorXd>> window;
+  Decision d;
+  int decisions = 0;
+  for (int t = 0; t < s.frames(); ++t) {
+    const Eigen::VectorXd x = s.positions.row(t).transpose();
+    const auto out = r.push(id, stamps[static_cast<std::size_t>(t)], x, d);
+    ASSERT_EQ(out.status, FrameStatus::accepted);
+    window.emplace_back(stamps[static_cast<std::size_t>(t)], x);
+    if (settings.window_seconds > 0) {
+      while (window.size() > 1 && window.back().first - window.front().first > settings.window_seconds) {window.pop_front();}
+    } else if (static_cast<int>(window.size()) > settings.window_frames) {
+      window.pop_front();
+    }
+    ASSERT_EQ(r.window_size(id), static_cast<int>(window.size()));
+    const Eigen::VectorXd batch = m.features(window_of(window));
+    const Eigen::VectorXd incremental = r.window_features(id);
+    ASSERT_LT((batch - incremental).cwiseAbs().maxCoeff(), kFeatureTolerance) << "frame " << t;
+    if (out.decided) {
+      ++decisions;
+      const auto expected = m.classify_features(batch);
+      EXPECT_LT((d.scores - expected.scores).cwiseAbs().maxCoeff(), kScoreTolerance) << "frame " << t;
+      EXPECT_EQ(d.best_class, expected.label);
+      EXPECT_EQ(d.frames, static_cast<int>(window.size()));
+      EXPECT_EQ(d.person, id);
+    }
+  }
+  EXPECT_GT(decisions, 0);
+}
+
+TEST(StreamingRecognizer, every_window_equals_the_batch_features)
+{
+  StreamingSettings s;
+  s.window_frames = 20;
+  StreamingRecognizer r(model(), s);
+  const auto seq = stream(3);
+  expect_matches_batch(r, 7, seq, seq.timestamps, s);
+}
+
+TEST(StreamingRecognizer, seconds_window_with_irregular_timestamps_equals_the_batch_features)
+{
+  StreamingSettings s;
+  s.window_seconds = 0.5;
+  StreamingRecognizer r(model(), s);
+  const auto seq = stream(4);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> gap(0.01, 0.07);
+  std::vector<double> stamps{0.0};
+  for (int t = 1; t < seq.frames(); ++t) {stamps.push_back(stamps.back() + gap(rng));}
+  expect_matches_batch(r, 1, seq, stamps, s);
+}
+
+TEST(StreamingRecognizer, periodic_refresh_does_not_change_the_scores)
+{
+  StreamingSettings often, never;
+  often.window_frames = never.window_frames = 15;
+  often.refresh_interval = 1;
+  never.refresh_interval = 1 << 30;
+  StreamingRecognizer a(model(), often), b(model(), never);
+  const auto seq = stream(2);
+  Decision da, db;
+  for (int t = 0; t < seq.frames(); ++t) {
+    const Eigen::VectorXd x = seq.positions.row(t).transpose();
+    const bool decided = a.push(0, seq.timestamps[t], x, da).decided;
+    ASSERT_EQ(b.push(0, seq.timestamps[t], x, db).decided, decided);
+    if (decided) {EXPECT_LT((da.scores - db.scores).cwiseAbs().maxCoeff(), kScoreTolerance);}
+  }
+}
+
+TEST(StreamingRecognizer, recognises_the_motion_in_the_window)
+{
+  StreamingSettings s;
+  s.window_frames = 40;
+  StreamingRecognizer r(model(), s);
+  for (int c = 0; c < 3; ++c) {
+    const auto seq = fabl_test::synthetic_skeleton(c, 5, 2);
+    Decision d;
+    bool decided = false;
+    for (int t = 0; t < seq.frames(); ++t) {
+      decided = r.push(static_cast<std::uint32_t>(10 + c), seq.timestamps[t], seq.positions.row(t).transpose(), d).decided;
+    }
+    ASSERT_TRUE(decided);
+    EXPECT_EQ(d.class_index, c);
+  }
+}
+
+TEST(StreamingRecognizer, decides_every_stride_frames_once_the_window_is_full)
+{
+  StreamingSettings s;
+  s.window_frames = 10;
+  s.stride = 3;
+  StreamingRecognizer r(model(), s);
+  const auto seq = stream(1);
+  Decision d;
+  std::vector<int> decided_at;
+  for (int t = 0; t < 25; ++t) {
+    if (r.push(0, seq.timestamps[t], seq.positions.row(t).transpose(), d).decided) {decided_at.push_back(t);}
+  }
+  // Full at frame 9 (10 frames), then every third accepted frame: 11, 14, ... (the counter starts at 9).
+  ASSERT_FALSE(decided_at.empty());
+  EXPECT_GE(decided_at.front(), 9);
+  for (std::size_t i = 1; i < decided_at.size(); ++i) {EXPECT_EQ(decided_at[i] - decided_at[i - 1], 3);}
+}
+
+TEST(StreamingRecognizer, rejects_weak_decisions_as_none)
+{
+  StreamingSettings s;
+  s.window_frames = 10;
+  s.min_score = 1e6;   // no score reaches it
+  StreamingRecognizer r(model(), s);
+  const auto seq = stream(1);
+  Decision d;
+  for (int t = 0; t < 12; ++t) {r.push(0, seq.timestamps[t], seq.positions.row(t).transpose(), d);}
+  EXPECT_TRUE(d.rejected());
+  EXPECT_GE(d.best_class, 0);
+  s.min_score = -1e6;
+  s.min_margin = 1e6;   // no margin reaches it
+  StreamingRecognizer by_margin(model(), s);
+  for (int t = 0; t < 12; ++t) {by_margin.push(0, seq.timestamps[t], seq.positions.row(t).transpose(), d);}
+  EXPECT_TRUE(d.rejected());
+}
+
+TEST(StreamingRecognizer, bad_frames_are_reported_and_change_nothing)
+{
+  StreamingSettings s;
+  s.window_frames = 5;
+  StreamingRecognizer r(model(), s);
+  Decision d;
+  const Eigen::VectorXd good = fabl_test::synthetic_skeleton(0, 1, 1).positions.row(0).transpose();
+  ASSERT_EQ(r.push(1, 1.0, good, d).status, FrameStatus::accepted);
+  EXPECT_EQ(r.push(1, 2.0, Eigen::VectorXd::Zero(6), d).status, FrameStatus::wrong_joint_count);
+  Eigen::VectorXd nan = good;
+  nan(4) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(r.push(1, 2.0, nan, d).status, FrameStatus::non_finite);
+  Eigen::VectorXd inf = good;
+  inf(0) = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(r.push(1, 2.0, inf, d).status, FrameStatus::non_finite);
+  EXPECT_EQ(r.push(1, std::numeric_limits<double>::quiet_NaN(), good, d).status, FrameStatus::non_finite);
+  EXPECT_EQ(r.push(1, 0.5, good, d).status, FrameStatus::timestamp_backwards);
+  EXPECT_EQ(r.push(1, 1.0, good, d).status, FrameStatus::duplicate_timestamp);
+  EXPECT_EQ(r.window_size(1), 1);
+  EXPECT_EQ(r.push(1, 1.1, good, d).status, FrameStatus::accepted);
+  EXPECT_EQ(r.window_size(1), 2);
+}
+
+TEST(StreamingRecognizer, interleaved_persons_keep_separate_windows)
+{
+  StreamingSettings s;
+  s.window_frames = 12;
+  StreamingRecognizer together(model(), s), alone_a(model(), s), alone_b(model(), s);
+  const auto a = stream(1), b = stream(2);
+  Decision d1, d2;
+  for (int t = 0; t < 60; ++t) {
+    together.push(100, a.timestamps[t], a.positions.row(t).transpose(), d1);
+    together.push(200, b.timestamps[t] + 0.001, b.positions.row(t).transpose(), d2);
+    alone_a.push(100, a.timestamps[t], a.positions.row(t).transpose(), d1);
+    alone_b.push(200, b.timestamps[t] + 0.001, b.positions.row(t).transpose(), d2);
+  }
+  EXPECT_EQ(together.person_count(), 2u);
+  EXPECT_LT((together.window_features(100) - alone_a.window_features(100)).norm(), kFeatureTolerance);
+  EXPECT_LT((together.window_features(200) - alone_b.window_features(200)).norm(), kFeatureTolerance);
+}
+
+TEST(StreamingRecognizer, persons_time_out)
+{
+  StreamingSettings s;
+  s.person_timeout = 0.5;
+  StreamingRecognizer r(model(), s);
+  Decision d;
+  const Eigen::VectorXd x = fabl_test::synthetic_skeleton(0, 1, 1).positions.row(0).transpose();
+  r.push(1, 10.0, x, d);
+  r.push(2, 10.4, x, d);
+  EXPECT_TRUE(r.expire(10.45).empty());
+  EXPECT_EQ(r.expire(10.6), std::vector<std::uint32_t>{1});   // 10.0 < 10.6 - 0.5
+  EXPECT_EQ(r.person_count(), 1u);
+  r.forget(2);
+  EXPECT_EQ(r.person_count(), 0u);
+  EXPECT_THROW(r.window_features(2), fabl_core::InvalidInput);
+}
+
+TEST(StreamingRecognizer, invalid_settings_name_the_setting)
+{
+  StreamingSettings s;
+  s.stride = 0;
+  try {
+    StreamingRecognizer r(model(), s);
+    FAIL();
+  } catch (const fabl_core::ConfigError & e) {
+    EXPECT_NE(std::string(e.what()).find("stride"), std::string::npos) << e.what();
+  }
+  s = StreamingSettings{};
+  s.window_frames = 1;
+  EXPECT_THROW(StreamingRecognizer(model(), s), fabl_core::ConfigError);
+  s = StreamingSettings{};
+  s.person_timeout = 0;
+  EXPECT_THROW(StreamingRecognizer(model(), s), fabl_core::ConfigError);
+}
+
+}  // namespace
