@@ -26,6 +26,7 @@ add_library(fabl_core
   src/histogram_features.cpp
   src/joint_layout.cpp
   src/model_io.cpp
+  src/msr_reader.cpp
   src/skeleton_sequence.cpp
   src/streaming_recognizer.cpp
   src/training.cpp

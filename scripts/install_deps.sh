@@ -9,6 +9,9 @@ packages=(
   build-essential cmake
   # fabl_core
   libeigen3-dev libyaml-cpp-dev libcli11-dev libfmt-dev nlohmann-json3-dev
+  # fabl_idl and fabl_dds_node: Fast DDS, its code generator and ROS 2's message translator;
+  # Cyclone DDS (and its idlc) as the second vendor of the interoperability test
+  libfastrtps-dev fastddsgen rosidl-tools cyclonedds-dev cyclonedds-tools
   # tests and benchmarks
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   # colcon and the extensions this workspace relies on; without recursive-crawl

@@ -7,7 +7,7 @@
 
 #include "fabl_core/baxter_reader.hpp"
 #include "fabl_core/errors.hpp"
-#include "synthetic_data.hpp"
+#include "fabl_core/testing/synthetic_data.hpp"
 
 namespace
 {
@@ -127,7 +127,7 @@ TEST_F(BaxterReader, dataset_reads_subject_and_action_from_file_names)
   write("s2_a8_e3.txt", recording(5));
   write("notes.txt", "ignored");
   const auto layout = fabl_core::load_joint_layout(std::string(FABL_CONFIG_SOURCE_DIR) + "/layouts/openni15.yaml");
-  auto three = fabl_test::three_joint_layout();
+  auto three = fabl_core::testing::three_joint_layout();
   const auto ds = fabl_core::read_baxter_dataset(dir_.string(), three);
   ASSERT_EQ(ds.sequences.size(), 3u);
   EXPECT_EQ(ds.subjects(), (std::vector<int>{1, 2}));
@@ -146,7 +146,7 @@ TEST_F(BaxterReader, dataset_reads_subject_and_action_from_file_names)
 
 TEST_F(BaxterReader, dataset_errors_for_missing_or_empty_directories)
 {
-  const auto three = fabl_test::three_joint_layout();
+  const auto three = fabl_core::testing::three_joint_layout();
   EXPECT_THROW(fabl_core::read_baxter_dataset((dir_ / "nope").string(), three), fabl_core::ParseError);
   EXPECT_THROW(fabl_core::read_baxter_dataset(dir_.string(), three), fabl_core::ParseError);
   write("s1_a9_e1.txt", recording(2));

@@ -4,7 +4,7 @@
 
 #include "fabl_core/errors.hpp"
 #include "fabl_core/evaluation.hpp"
-#include "synthetic_data.hpp"
+#include "fabl_core/testing/synthetic_data.hpp"
 
 namespace
 {
@@ -34,7 +34,7 @@ TEST(ConfusionMatrix, classes_without_test_samples_do_not_count)
 
 TEST(CrossValidation, leave_one_subject_out_tests_each_subject_once)
 {
-  const auto ds = fabl_test::synthetic_dataset(3, 5);
+  const auto ds = fabl_core::testing::synthetic_dataset(3, 5);
   const auto folds = fabl_core::leave_one_subject_out(ds);
   ASSERT_EQ(folds.size(), 3u);
   const auto r = fabl_core::cross_validate(ds, folds, fabl_core::TrainingOptions{});
@@ -51,14 +51,14 @@ TEST(CrossValidation, leave_one_subject_out_tests_each_subject_once)
 
 TEST(CrossValidation, fold_without_training_data_is_an_error)
 {
-  const auto ds = fabl_test::synthetic_dataset(1, 3);
+  const auto ds = fabl_core::testing::synthetic_dataset(1, 3);
   EXPECT_THROW(fabl_core::cross_validate(ds, {{1}}, fabl_core::TrainingOptions{}), fabl_core::InvalidInput);
   EXPECT_THROW(fabl_core::cross_validate(ds, {{7}}, fabl_core::TrainingOptions{}), fabl_core::InvalidInput);
 }
 
 TEST(CrossValidation, reports_progress_per_fold)
 {
-  const auto ds = fabl_test::synthetic_dataset(2, 2);
+  const auto ds = fabl_core::testing::synthetic_dataset(2, 2);
   std::vector<std::string> stages;
   fabl_core::cross_validate(ds, fabl_core::leave_one_subject_out(ds), fabl_core::TrainingOptions{},
     [&](int fold, int folds, const std::string & stage) {

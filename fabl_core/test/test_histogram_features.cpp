@@ -7,7 +7,7 @@
 
 #include "fabl_core/errors.hpp"
 #include "fabl_core/histogram_features.hpp"
-#include "synthetic_data.hpp"
+#include "fabl_core/testing/synthetic_data.hpp"
 
 namespace
 {
@@ -108,7 +108,7 @@ TEST(HistogramFeatures, temporal_modalities_by_hand)
 
 TEST(HistogramFeatures, every_histogram_is_centred_and_unit_length)
 {
-  const auto s = fabl_test::synthetic_skeleton(1, 2, 3);
+  const auto s = fabl_core::testing::synthetic_skeleton(1, 2, 3);
   const auto r = fabl_core::fit_histogram_ranges({&s}, 0);
   const HistogramRecipe recipe;
   const auto f = fabl_core::histogram_features(s, 0, recipe, r);
@@ -154,7 +154,7 @@ TEST(HistogramFeatures, fitted_ranges_are_min_and_max_with_a_dummy_for_the_torso
 
 TEST(HistogramFeatures, invariant_to_translating_the_whole_skeleton)
 {
-  const auto s = fabl_test::synthetic_skeleton(0, 1, 2);
+  const auto s = fabl_core::testing::synthetic_skeleton(0, 1, 2);
   const auto r = fabl_core::fit_histogram_ranges({&s}, 0);
   const HistogramRecipe recipe;
   const auto f = fabl_core::histogram_features(s, 0, recipe, r);

@@ -9,14 +9,14 @@
 #include "fabl_core/errors.hpp"
 #include "fabl_core/model_io.hpp"
 #include "fabl_core/training.hpp"
-#include "synthetic_data.hpp"
+#include "fabl_core/testing/synthetic_data.hpp"
 
 namespace
 {
 
 fabl_core::FablModel trained_model()
 {
-  const auto ds = fabl_test::synthetic_dataset(1, 4);
+  const auto ds = fabl_core::testing::synthetic_dataset(1, 4);
   std::vector<const fabl_core::LabeledSequence *> train;
   for (const auto & s : ds.sequences) {train.push_back(&s);}
   return fabl_core::train_model(train, ds.layout, ds.class_names, fabl_core::TrainingOptions{});
@@ -70,13 +70,13 @@ TEST_F(ModelIo, round_trip_is_exact)
   EXPECT_EQ(back.solver.gamma_joint, model_.solver.gamma_joint);
   EXPECT_EQ(back.solver.intercept, model_.solver.intercept);
   // Same predictions.
-  const auto seq = fabl_test::synthetic_skeleton(2, 5, 1);
+  const auto seq = fabl_core::testing::synthetic_skeleton(2, 5, 1);
   EXPECT_TRUE((back.classify(seq).scores.array() == model_.classify(seq).scores.array()).all());
 }
 
 TEST_F(ModelIo, trained_model_classifies_its_own_kind_of_data)
 {
-  for (int c = 0; c < 3; ++c) {EXPECT_EQ(model_.classify(fabl_test::synthetic_skeleton(c, 3, 7)).label, c);}
+  for (int c = 0; c < 3; ++c) {EXPECT_EQ(model_.classify(fabl_core::testing::synthetic_skeleton(c, 3, 7)).label, c);}
 }
 
 TEST_F(ModelIo, rejects_another_format_version)

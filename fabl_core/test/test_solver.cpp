@@ -8,7 +8,7 @@
 
 #include "fabl_core/errors.hpp"
 #include "fabl_core/fabl_solver.hpp"
-#include "synthetic_data.hpp"
+#include "fabl_core/testing/synthetic_data.hpp"
 
 namespace
 {
@@ -38,9 +38,9 @@ Problem random_problem(unsigned seed, int n, int classes = 3)
 {
   std::mt19937 rng(seed);
   Problem p;
-  p.groups = fabl_test::random_groups(rng, 4, 5, 4);
-  p.X = fabl_test::random_matrix(rng, p.groups.dimension(), n);
-  p.Y = fabl_test::random_one_hot(rng, n, classes);
+  p.groups = fabl_core::testing::random_groups(rng, 4, 5, 4);
+  p.X = fabl_core::testing::random_matrix(rng, p.groups.dimension(), n);
+  p.Y = fabl_core::testing::random_one_hot(rng, n, classes);
   return p;
 }
 
@@ -168,14 +168,14 @@ TEST(FablSolver, irrelevant_body_part_gets_a_norm_near_zero)
   // Targets depend on joints 0..3 only; joint 4's features are independent noise.
   std::mt19937 rng(11);
   Problem p;
-  p.groups = fabl_test::random_groups(rng, 4, 5, 4);
+  p.groups = fabl_core::testing::random_groups(rng, 4, 5, 4);
   const int d = p.groups.dimension(), n = 120;
-  p.X = fabl_test::random_matrix(rng, d, n);
-  Eigen::MatrixXd W_true = fabl_test::random_matrix(rng, d, 2);
+  p.X = fabl_core::testing::random_matrix(rng, d, n);
+  Eigen::MatrixXd W_true = fabl_core::testing::random_matrix(rng, d, 2);
   for (int k = 0; k < d; ++k) {
     if (p.groups.joint_of[k] == 4) {W_true.row(k).setZero();}
   }
-  p.Y = p.X.transpose() * W_true + 0.01 * fabl_test::random_matrix(rng, n, 2);
+  p.Y = p.X.transpose() * W_true + 0.01 * fabl_core::testing::random_matrix(rng, n, 2);
   auto s = settings(0.0, 20.0, InterceptMode::fitted);
   s.max_iterations = 500;
   const auto f = fabl_core::fit_fabl(p.X, p.Y, p.groups, s);

@@ -8,7 +8,7 @@
 #include "fabl_core/errors.hpp"
 #include "fabl_core/streaming_recognizer.hpp"
 #include "fabl_core/training.hpp"
-#include "synthetic_data.hpp"
+#include "fabl_core/testing/synthetic_data.hpp"
 
 namespace
 {
@@ -25,7 +25,7 @@ constexpr double kScoreTolerance = 1e-9;
 std::shared_ptr<const fabl_core::FablModel> model()
 {
   static const auto m = [] {
-      const auto ds = fabl_test::synthetic_dataset(2, 4);
+      const auto ds = fabl_core::testing::synthetic_dataset(2, 4);
       std::vector<const fabl_core::LabeledSequence *> train;
       for (const auto & s : ds.sequences) {train.push_back(&s);}
       return std::make_shared<const fabl_core::FablModel>(
@@ -41,7 +41,7 @@ fabl_core::SkeletonSequence stream(int subject)
   all.joint_count = 3;
   std::vector<Eigen::RowVectorXd> rows;
   for (int c : {0, 2, 1, 0}) {
-    const auto s = fabl_test::synthetic_skeleton(c, subject, 5);
+    const auto s = fabl_core::testing::synthetic_skeleton(c, subject, 5);
     for (int t = 0; t < s.frames(); ++t) {rows.push_back(s.positions.row(t));}
   }
   all.positions.resize(static_cast<Eigen::Index>(rows.size()), 9);
@@ -143,7 +143,7 @@ TEST(StreamingRecognizer, recognises_the_motion_in_the_window)
   s.window_frames = 40;
   StreamingRecognizer r(model(), s);
   for (int c = 0; c < 3; ++c) {
-    const auto seq = fabl_test::synthetic_skeleton(c, 5, 2);
+    const auto seq = fabl_core::testing::synthetic_skeleton(c, 5, 2);
     Decision d;
     bool decided = false;
     for (int t = 0; t < seq.frames(); ++t) {
@@ -196,7 +196,7 @@ TEST(StreamingRecognizer, bad_frames_are_reported_and_change_nothing)
   s.window_frames = 5;
   StreamingRecognizer r(model(), s);
   Decision d;
-  const Eigen::VectorXd good = fabl_test::synthetic_skeleton(0, 1, 1).positions.row(0).transpose();
+  const Eigen::VectorXd good = fabl_core::testing::synthetic_skeleton(0, 1, 1).positions.row(0).transpose();
   ASSERT_EQ(r.push(1, 1.0, good, d).status, FrameStatus::accepted);
   EXPECT_EQ(r.push(1, 2.0, Eigen::VectorXd::Zero(6), d).status, FrameStatus::wrong_joint_count);
   Eigen::VectorXd nan = good;
@@ -237,7 +237,7 @@ TEST(StreamingRecognizer, persons_time_out)
   s.person_timeout = 0.5;
   StreamingRecognizer r(model(), s);
   Decision d;
-  const Eigen::VectorXd x = fabl_test::synthetic_skeleton(0, 1, 1).positions.row(0).transpose();
+  const Eigen::VectorXd x = fabl_core::testing::synthetic_skeleton(0, 1, 1).positions.row(0).transpose();
   r.push(1, 10.0, x, d);
   r.push(2, 10.4, x, d);
   EXPECT_TRUE(r.expire(10.45).empty());

@@ -1,5 +1,6 @@
 #pragma once
-// Test helpers: small synthetic problems and skeletons, deterministic from a seed.
+// Test helpers, shared by the packages of this workspace: small synthetic problems and skeletons,
+// deterministic from a seed. Not part of the recognition API.
 
 #include <cmath>
 #include <random>
@@ -11,7 +12,7 @@
 #include "fabl_core/dataset.hpp"
 #include "fabl_core/group_structure.hpp"
 
-namespace fabl_test
+namespace fabl_core::testing
 {
 
 /// A random group structure: every (modality, joint) cell gets 1..max_cell coordinates.
@@ -111,4 +112,4 @@ inline fabl_core::Dataset synthetic_dataset(int subjects, int repetitions)
   return ds;
 }
 
-}  // namespace fabl_test
+}  // namespace fabl_core::testing

@@ -1,0 +1,49 @@
+cmake_minimum_required(VERSION 3.16)
+project(fabl_dds_node VERSION 0.1.0 LANGUAGES CXX)
+
+option(BUILD_TESTING "Build the tests" ON)
+option(FABL_BUILD_BENCHMARKS "Build the benchmark programs" ON)
+
+find_package(fabl_core REQUIRED)
+find_package(fabl_idl REQUIRED)
+find_package(fastrtps REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+
+add_library(fabl_dds_node_lib
+  src/conversions.cpp
+  src/input_counters.cpp
+  src/node_config.cpp
+  src/participant_setup.cpp
+  src/recognizer_node.cpp
+)
+add_library(fabl_dds_node::fabl_dds_node_lib ALIAS fabl_dds_node_lib)
+target_compile_features(fabl_dds_node_lib PUBLIC cxx_std_17)
+target_include_directories(fabl_dds_node_lib PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+target_link_libraries(fabl_dds_node_lib PUBLIC fabl_core::fabl_core fabl_idl::fabl_idl fastrtps PRIVATE yaml-cpp)
+target_compile_options(fabl_dds_node_lib PRIVATE -Wall -Wextra -Wpedantic)
+
+add_executable(fabl_dds_node src/node_main.cpp)
+target_link_libraries(fabl_dds_node PRIVATE fabl_dds_node_lib CLI11::CLI11)
+add_executable(fabl_replay src/replay_main.cpp)
+target_link_libraries(fabl_replay PRIVATE fabl_dds_node_lib CLI11::CLI11)
+
+include(GNUInstallDirs)
+install(TARGETS fabl_dds_node fabl_replay RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS fabl_dds_node_lib EXPORT fabl_dds_nodeTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/../config/ DESTINATION share/${PROJECT_NAME}/config FILES_MATCHING PATTERN "*.yaml")
+
+if(BUILD_TESTING)
+  include(CTest)
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  foreach(t test_node_config test_conversions test_recognizer_node)
+    add_executable(${t} test/${t}.cpp)
+    target_link_libraries(${t} PRIVATE fabl_dds_node_lib GTest::gtest GTest::gtest_main)
+    target_compile_definitions(${t} PRIVATE FABL_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../config")
+    # Every participant in the tests stays on 127.0.0.1.
+    gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "ROS_LOCALHOST_ONLY=1")
+  endforeach()
+endif()

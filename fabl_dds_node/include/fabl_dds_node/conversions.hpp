@@ -1,0 +1,49 @@
+#pragma once
+/// @file conversions.hpp
+/// Messages <-> fabl_core types. Pure functions, tested without DDS.
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "fabl_core/joint_layout.hpp"
+#include "fabl_core/streaming_recognizer.hpp"
+#include "fabl_dds_node/input_counters.hpp"
+#include "fabl_idl/msg/Behavior.h"
+#include "fabl_idl/msg/RecognizerStatistics.h"
+#include "fabl_idl/msg/Skeleton.h"
+
+namespace fabl_dds_node
+{
+
+double to_seconds(const builtin_interfaces::msg::Time & t);
+/// Rounds to the nearest nanosecond; negative times are clamped to 0 (ROS 2 time is unsigned since 1970).
+builtin_interfaces::msg::Time to_time(double seconds);
+
+/// Whether a skeleton fits the model's layout: the layout name (empty means the model's) and the number
+/// of coordinates. Finiteness and timestamps are the recogniser's to judge.
+/// @return false and the reason when it does not fit.
+bool fits_layout(const fabl_idl::msg::Skeleton & s, const fabl_core::JointLayout & layout, DropReason & reason);
+
+/// The joint positions as the recogniser takes them ([3 x joints], metres); no copy.
+inline Eigen::Map<const Eigen::VectorXd> positions_of(const fabl_idl::msg::Skeleton & s)
+{
+  return {s.positions().data(), static_cast<Eigen::Index>(s.positions().size())};
+}
+
+DropReason drop_reason(fabl_core::FrameStatus status);
+
+/// Fills @p out (reusing its storage) from a decision.
+void to_behavior(
+  const fabl_core::Decision & d, const std::vector<std::string> & class_names, const std::string & frame_id,
+  fabl_idl::msg::Behavior & out);
+
+void to_statistics(
+  const InputCounters & c, const std::vector<std::string> & class_names, std::size_t persons, double stamp,
+  fabl_idl::msg::RecognizerStatistics & out);
+
+/// The label published for a rejected decision.
+constexpr const char * kNoBehavior = "none";
+
+}  // namespace fabl_dds_node

@@ -1,0 +1,50 @@
+#pragma once
+/// @file input_counters.hpp
+/// What happened to every received skeleton: accepted, or dropped and why. Nothing is lost silently.
+
+#include <array>
+#include <cstdint>
+#include <string>
+
+namespace fabl_dds_node
+{
+
+enum class DropReason : int
+{
+  wrong_joint_count = 0,
+  unknown_layout,
+  non_finite,
+  timestamp_backwards,
+  duplicate,
+  deserialization,
+};
+constexpr int kDropReasonCount = 6;
+const char * to_string(DropReason reason);
+
+struct InputCounters
+{
+  std::uint64_t received{0};     ///< person-frames received
+  std::uint64_t accepted{0};     ///< person-frames that entered a window
+  std::uint64_t published{0};    ///< behaviour messages published
+  std::uint64_t timed_out{0};    ///< persons forgotten after the timeout
+  std::array<std::uint64_t, kDropReasonCount> dropped{};
+
+  std::uint64_t dropped_total() const;
+  /// One line: "received 120, accepted 118, published 60, dropped 2 (non_finite 1, duplicate 1), timed out 0".
+  std::string summary() const;
+};
+
+/// Says whether a warning about @p reason should be printed now: at most one per reason per period, so
+/// that a faulty tracker at 30 Hz does not flood the log, while the counters keep the full count.
+class WarningLimiter
+{
+public:
+  explicit WarningLimiter(double period_seconds) : period_(period_seconds) {}
+  bool should_warn(DropReason reason, double now_seconds);
+
+private:
+  double period_;
+  std::array<double, kDropReasonCount> last_{-1e300, -1e300, -1e300, -1e300, -1e300, -1e300};
+};
+
+}  // namespace fabl_dds_node

@@ -1,0 +1,56 @@
+#pragma once
+/// @file node_config.hpp
+/// Settings of fabl_dds_node, read from a ROS 2 parameter file and command-line overrides.
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "fabl_core/streaming_recognizer.hpp"
+
+namespace fabl_dds_node
+{
+
+/// The QoS of one topic, in ROS 2's terms.
+struct TopicQos
+{
+  std::string reliability{"reliable"};   ///< reliable | best_effort
+  std::string durability{"volatile"};    ///< volatile | transient_local
+  int depth{10};                         ///< keep-last history depth
+};
+
+struct NodeConfig
+{
+  std::string model;                                   ///< model file written by `fabl train` (required)
+  std::string skeleton_topic{"/fabl/skeletons"};       ///< ROS topic name; DDS topic "rt" + name
+  std::string behavior_topic{"/fabl/behaviors"};
+  std::string statistics_topic{"/fabl/statistics"};
+  double statistics_period{1.0};                       ///< s between statistics messages
+  double warning_period{5.0};                          ///< s between repeated warnings about bad input
+  bool publish_rejected{true};                         ///< also publish decisions below the thresholds, as "none"
+  fabl_core::StreamingSettings streaming;
+  /// ROS 2's sensor-data profile for skeletons, its default profile for behaviours and statistics.
+  TopicQos skeleton_qos{"best_effort", "volatile", 5};
+  TopicQos behavior_qos{"reliable", "volatile", 10};
+
+  /// @throws fabl_core::ConfigError naming the key and the value.
+  void validate() const;
+};
+
+/// Reads `<node_name>: ros__parameters: {...}` from @p path. Nested maps are flattened into dotted
+/// keys (qos.skeletons.depth) as ROS 2 does; every key must be known.
+/// @throws fabl_core::ConfigError naming the file, line and key.
+NodeConfig load_node_config(const std::string & path, const std::string & node_name = "fabl_dds_node");
+
+/// Applies "key:=value" (ROS 2's syntax) or "key=value"; the value is parsed as YAML.
+/// @throws fabl_core::ConfigError naming the key.
+void apply_override(NodeConfig & config, const std::string & assignment);
+
+/// Every key the node understands, with a one-line description, for --help and the README.
+std::vector<std::pair<std::string, std::string>> node_config_keys();
+
+/// "/fabl/skeletons" -> "rt/fabl/skeletons", as ROS 2 names DDS topics.
+/// @throws fabl_core::ConfigError for a name that is not an absolute ROS topic name.
+std::string dds_topic_name(const std::string & ros_topic);
+
+}  // namespace fabl_dds_node

@@ -1,0 +1,40 @@
+#pragma once
+/// @file participant_setup.hpp
+/// DomainParticipant and QoS set up as ROS 2 does: domain from ROS_DOMAIN_ID, loopback-only traffic
+/// with ROS_LOCALHOST_ONLY=1, ROS 2's QoS profiles set explicitly (Fast DDS's defaults differ).
+
+#include <string>
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+
+#include "fabl_dds_node/node_config.hpp"
+
+namespace fabl_dds_node
+{
+
+struct ParticipantOptions
+{
+  int domain_id{0};
+  bool localhost_only{false};   ///< all traffic on 127.0.0.1: UDP whitelist, unicast discovery, shared memory
+  std::string name{"fabl_dds_node"};
+};
+
+/// ROS_DOMAIN_ID (default 0, 0..232) and ROS_LOCALHOST_ONLY (1 = on).
+/// @throws fabl_core::ConfigError for a value that is not a valid domain.
+ParticipantOptions participant_options_from_environment(const std::string & name);
+
+/// Creates the participant. Without localhost_only it starts from Fast DDS's default participant QoS,
+/// so that XML profiles (FASTRTPS_DEFAULT_PROFILES_FILE) keep working.
+/// @throws fabl_core::FablError when Fast DDS refuses.
+eprosima::fastdds::dds::DomainParticipant * create_participant(const ParticipantOptions & options);
+
+eprosima::fastdds::dds::DataWriterQos writer_qos(
+  const eprosima::fastdds::dds::Publisher & publisher, const TopicQos & qos);
+eprosima::fastdds::dds::DataReaderQos reader_qos(
+  const eprosima::fastdds::dds::Subscriber & subscriber, const TopicQos & qos);
+
+}  // namespace fabl_dds_node

@@ -1,0 +1,213 @@
+#include "fabl_dds_node/node_config.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <regex>
+#include <sstream>
+
+#include <yaml-cpp/yaml.h>
+
+#include "fabl_core/errors.hpp"
+
+namespace fabl_dds_node
+{
+
+using fabl_core::ConfigError;
+
+namespace
+{
+
+using Setter = std::function<void(NodeConfig &, const YAML::Node &)>;
+
+template<typename T>
+T scalar(const YAML::Node & v, const std::string & key, const char * expected)
+{
+  if (!v.IsScalar()) {throw ConfigError("key '" + key + "': expected " + expected);}
+  try {
+    return v.as<T>();
+  } catch (const YAML::Exception &) {
+    throw ConfigError("key '" + key + "': value '" + v.Scalar() + "' is not " + expected);
+  }
+}
+
+struct Key
+{
+  const char * description;
+  Setter set;
+};
+
+const std::map<std::string, Key> & keys()
+{
+  static const std::map<std::string, Key> k = {
+    {"model", {"model file written by `fabl train` (required)",
+        [](NodeConfig & c, const YAML::Node & v) {c.model = scalar<std::string>(v, "model", "a path");}}},
+    {"skeleton_topic", {"ROS topic of fabl_idl/msg/SkeletonArray input",
+        [](NodeConfig & c, const YAML::Node & v) {c.skeleton_topic = scalar<std::string>(v, "skeleton_topic", "a topic name");}}},
+    {"behavior_topic", {"ROS topic of fabl_idl/msg/Behavior output",
+        [](NodeConfig & c, const YAML::Node & v) {c.behavior_topic = scalar<std::string>(v, "behavior_topic", "a topic name");}}},
+    {"statistics_topic", {"ROS topic of fabl_idl/msg/RecognizerStatistics output",
+        [](NodeConfig & c, const YAML::Node & v) {c.statistics_topic = scalar<std::string>(v, "statistics_topic", "a topic name");}}},
+    {"statistics_period", {"seconds between statistics messages",
+        [](NodeConfig & c, const YAML::Node & v) {c.statistics_period = scalar<double>(v, "statistics_period", "a number");}}},
+    {"warning_period", {"seconds between repeated warnings about bad input",
+        [](NodeConfig & c, const YAML::Node & v) {c.warning_period = scalar<double>(v, "warning_period", "a number");}}},
+    {"publish_rejected", {"publish decisions below the thresholds with label none (true) or drop them",
+        [](NodeConfig & c, const YAML::Node & v) {c.publish_rejected = scalar<bool>(v, "publish_rejected", "true or false");}}},
+    {"window_frames", {"sliding window length in frames (when window_seconds is 0)",
+        [](NodeConfig & c, const YAML::Node & v) {c.streaming.window_frames = scalar<int>(v, "window_frames", "an integer");}}},
+    {"window_seconds", {"sliding window length in seconds; 0 uses window_frames",
+        [](NodeConfig & c, const YAML::Node & v) {c.streaming.window_seconds = scalar<double>(v, "window_seconds", "a number");}}},
+    {"min_frames", {"frames needed before the first decision; 0: a full window",
+        [](NodeConfig & c, const YAML::Node & v) {c.streaming.min_frames = scalar<int>(v, "min_frames", "an integer");}}},
+    {"stride", {"decide every stride-th frame of a person",
+        [](NodeConfig & c, const YAML::Node & v) {c.streaming.stride = scalar<int>(v, "stride", "an integer");}}},
+    {"min_score", {"reject (label none) when the best score is below this",
+        [](NodeConfig & c, const YAML::Node & v) {c.streaming.min_score = scalar<double>(v, "min_score", "a number");}}},
+    {"min_margin", {"reject when best minus second-best score is below this",
+        [](NodeConfig & c, const YAML::Node & v) {c.streaming.min_margin = scalar<double>(v, "min_margin", "a number");}}},
+    {"person_timeout", {"seconds without frames after which a person is forgotten",
+        [](NodeConfig & c, const YAML::Node & v) {c.streaming.person_timeout = scalar<double>(v, "person_timeout", "a number");}}},
+    {"qos.skeletons.reliability", {"reliable | best_effort",
+        [](NodeConfig & c, const YAML::Node & v) {c.skeleton_qos.reliability = scalar<std::string>(v, "qos.skeletons.reliability", "a string");}}},
+    {"qos.skeletons.durability", {"volatile | transient_local",
+        [](NodeConfig & c, const YAML::Node & v) {c.skeleton_qos.durability = scalar<std::string>(v, "qos.skeletons.durability", "a string");}}},
+    {"qos.skeletons.depth", {"keep-last depth",
+        [](NodeConfig & c, const YAML::Node & v) {c.skeleton_qos.depth = scalar<int>(v, "qos.skeletons.depth", "an integer");}}},
+    {"qos.behaviors.reliability", {"reliable | best_effort (also for statistics)",
+        [](NodeConfig & c, const YAML::Node & v) {c.behavior_qos.reliability = scalar<std::string>(v, "qos.behaviors.reliability", "a string");}}},
+    {"qos.behaviors.durability", {"volatile | transient_local",
+        [](NodeConfig & c, const YAML::Node & v) {c.behavior_qos.durability = scalar<std::string>(v, "qos.behaviors.durability", "a string");}}},
+    {"qos.behaviors.depth", {"keep-last depth",
+        [](NodeConfig & c, const YAML::Node & v) {c.behavior_qos.depth = scalar<int>(v, "qos.behaviors.depth", "an integer");}}},
+  };
+  return k;
+}
+
+void set_key(NodeConfig & c, const std::string & key, const YAML::Node & value)
+{
+  const auto it = keys().find(key);
+  if (it == keys().end()) {
+    std::string known;
+    for (const auto & kv : keys()) {known += (known.empty() ? "" : ", ") + kv.first;}
+    throw ConfigError("unknown key '" + key + "' (known: " + known + ")");
+  }
+  it->second.set(c, value);
+}
+
+void flatten(const YAML::Node & node, const std::string & prefix, std::vector<std::pair<std::string, YAML::Node>> & out)
+{
+  for (const auto & kv : node) {
+    const std::string key = prefix.empty() ? kv.first.Scalar() : prefix + "." + kv.first.Scalar();
+    if (kv.second.IsMap()) {flatten(kv.second, key, out);} else {out.emplace_back(key, kv.second);}
+  }
+}
+
+void check_qos(const TopicQos & q, const std::string & prefix)
+{
+  if (q.reliability != "reliable" && q.reliability != "best_effort") {
+    throw ConfigError("key '" + prefix + ".reliability': '" + q.reliability + "' is not reliable or best_effort");
+  }
+  if (q.durability != "volatile" && q.durability != "transient_local") {
+    throw ConfigError("key '" + prefix + ".durability': '" + q.durability + "' is not volatile or transient_local");
+  }
+  if (q.depth < 1 || q.depth > 100000) {
+    throw ConfigError("key '" + prefix + ".depth': " + std::to_string(q.depth) + " is not in 1..100000");
+  }
+}
+
+}  // namespace
+
+std::string dds_topic_name(const std::string & ros_topic)
+{
+  static const std::regex valid(R"(/[A-Za-z_][A-Za-z0-9_]*(/[A-Za-z_][A-Za-z0-9_]*)*)");
+  if (!std::regex_match(ros_topic, valid)) {
+    throw ConfigError("topic '" + ros_topic + "' is not an absolute ROS topic name (e.g. /fabl/skeletons)");
+  }
+  return "rt" + ros_topic;
+}
+
+void NodeConfig::validate() const
+{
+  if (model.empty()) {throw ConfigError("key 'model': no model file given");}
+  dds_topic_name(skeleton_topic);
+  dds_topic_name(behavior_topic);
+  dds_topic_name(statistics_topic);
+  if (!(statistics_period > 0.0)) {throw ConfigError("key 'statistics_period': must be > 0 seconds");}
+  if (!(warning_period >= 0.0)) {throw ConfigError("key 'warning_period': must be >= 0 seconds");}
+  check_qos(skeleton_qos, "qos.skeletons");
+  check_qos(behavior_qos, "qos.behaviors");
+  try {
+    streaming.validate();
+  } catch (const ConfigError & e) {
+    // "streaming setting 'stride' = 0: ..." -> name it as the parameter key it came from.
+    std::string what = e.what();
+    const std::string prefix = "streaming setting ";
+    if (what.rfind(prefix, 0) == 0) {what = "key " + what.substr(prefix.size());}
+    throw ConfigError(what);
+  }
+}
+
+NodeConfig load_node_config(const std::string & path, const std::string & node_name)
+{
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::BadFile &) {
+    throw ConfigError(path + ": cannot open the parameter file");
+  } catch (const YAML::ParserException & e) {
+    throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) + ": malformed YAML: " + e.msg);
+  }
+  const YAML::Node params = root[node_name] ? root[node_name]["ros__parameters"] : YAML::Node();
+  if (!params || !params.IsMap()) {
+    throw ConfigError(path + ": expected '" + node_name + ": ros__parameters: {...}'");
+  }
+  NodeConfig c;
+  std::vector<std::pair<std::string, YAML::Node>> flat;
+  flatten(params, "", flat);
+  for (const auto & [key, value] : flat) {
+    try {
+      set_key(c, key, value);
+    } catch (const ConfigError & e) {
+      throw ConfigError(path + ":" + std::to_string(value.Mark().line + 1) + ": " + e.what());
+    }
+  }
+  // A relative model path is relative to the parameter file, so that a config folder can travel.
+  if (!c.model.empty() && c.model[0] != '/') {
+    const auto slash = path.find_last_of('/');
+    if (slash != std::string::npos) {c.model = path.substr(0, slash + 1) + c.model;}
+  }
+  return c;
+}
+
+void apply_override(NodeConfig & c, const std::string & assignment)
+{
+  auto pos = assignment.find(":=");
+  std::size_t skip = 2;
+  if (pos == std::string::npos) {
+    pos = assignment.find('=');
+    skip = 1;
+  }
+  if (pos == std::string::npos || pos == 0) {
+    throw ConfigError("override '" + assignment + "': expected key:=value");
+  }
+  const std::string key = assignment.substr(0, pos);
+  YAML::Node value;
+  try {
+    value = YAML::Load(assignment.substr(pos + skip));
+  } catch (const YAML::Exception &) {
+    throw ConfigError("override '" + assignment + "': the value is not valid YAML");
+  }
+  if (!value.IsDefined() || value.IsNull()) {value = YAML::Node(std::string());}
+  set_key(c, key, value);
+}
+
+std::vector<std::pair<std::string, std::string>> node_config_keys()
+{
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const auto & kv : keys()) {out.emplace_back(kv.first, kv.second.description);}
+  return out;
+}
+
+}  // namespace fabl_dds_node

@@ -1,0 +1,67 @@
+// fabl_dds_node: recognises the behaviour of every tracked person from a DDS skeleton stream.
+
+#include <pthread.h>
+#include <signal.h>
+
+#include <ctime>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include "fabl_core/errors.hpp"
+#include "fabl_core/model_io.hpp"
+#include "fabl_dds_node/recognizer_node.hpp"
+
+int main(int argc, char ** argv)
+{
+  CLI::App app{"fabl_dds_node - real-time behaviour recognition of every person in a DDS skeleton stream.\n"
+    "Domain from ROS_DOMAIN_ID (default 0); ROS_LOCALHOST_ONLY=1 keeps all traffic on 127.0.0.1."};
+  std::string config_file, model;
+  std::vector<std::string> overrides;
+  bool list = false;
+  app.add_option("-c,--config", config_file, "ROS 2 parameter file (fabl_dds_node: ros__parameters: ...)")
+  ->check(CLI::ExistingFile);
+  app.add_option("-m,--model", model, "Model file (overrides the parameter 'model')");
+  app.add_option("-p,--param", overrides, "Override a parameter: key:=value (repeatable)");
+  app.add_flag("--list-parameters", list, "Print every parameter with its meaning and exit");
+  CLI11_PARSE(app, argc, argv);
+  if (list) {
+    for (const auto & [key, text] : fabl_dds_node::node_config_keys()) {std::cout << key << "  " << text << "\n";}
+    return 0;
+  }
+
+  // Block the signals before Fast DDS starts its threads, so that only sigtimedwait() below sees them.
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+
+  try {
+    fabl_dds_node::NodeConfig config = config_file.empty() ? fabl_dds_node::NodeConfig{} :
+      fabl_dds_node::load_node_config(config_file);
+    for (const auto & o : overrides) {fabl_dds_node::apply_override(config, o);}
+    if (!model.empty()) {config.model = model;}
+    config.validate();
+    auto m = std::make_shared<const fabl_core::FablModel>(fabl_core::load_model(config.model));
+    const auto participant = fabl_dds_node::participant_options_from_environment("fabl_dds_node");
+    fabl_dds_node::RecognizerNode node(config, m, participant);
+    std::cerr << "[fabl_dds_node] domain " << participant.domain_id << (participant.localhost_only ? " (localhost only)" : "")
+              << ": " << config.skeleton_topic << " -> " << config.behavior_topic << ", model " << config.model << " ("
+              << m->class_count() << " classes, layout " << m->layout.name << ")" << std::endl;
+    const timespec tick{0, 50 * 1000 * 1000};   // 50 ms: timeouts and statistics are checked this often
+    for (;;) {
+      const int sig = sigtimedwait(&signals, nullptr, &tick);
+      if (sig == SIGINT || sig == SIGTERM) {break;}
+      node.tick();
+    }
+    std::cerr << "[fabl_dds_node] shutting down: " << node.counters().summary() << std::endl;
+  } catch (const fabl_core::FablError & e) {
+    std::cerr << "fabl_dds_node: error: " << e.what() << std::endl;
+    return 1;
+  } catch (const std::exception & e) {
+    std::cerr << "fabl_dds_node: unexpected error: " << e.what() << std::endl;
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,120 @@
+#include "fabl_dds_node/participant_setup.hpp"
+
+#include <cstdlib>
+#include <memory>
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
+
+#include "fabl_core/errors.hpp"
+
+namespace fabl_dds_node
+{
+
+namespace dds = eprosima::fastdds::dds;
+namespace rtps = eprosima::fastdds::rtps;
+
+namespace
+{
+
+/// Participants on one host take participant ids 0, 1, 2, ...; discovery through initial peers only
+/// reaches ids below this (Fast DDS's default 4 leaves later participants unmet).
+constexpr uint32_t kMaxInitialPeersRange = 32;
+/// Reliable loopback traffic of 100 persons x 30 Hz needs more than the default socket buffers.
+constexpr uint32_t kSocketBufferBytes = 4u << 20;
+constexpr uint32_t kShmPortQueueCapacity = 4096;
+
+eprosima::fastrtps::rtps::Locator_t loopback_locator()
+{
+  eprosima::fastrtps::rtps::Locator_t loc;
+  loc.kind = LOCATOR_KIND_UDPv4;
+  eprosima::fastrtps::rtps::IPLocator::setIPv4(loc, 127, 0, 0, 1);
+  loc.port = 0;   // 0: Fast DDS fills in the well-known ports of the domain
+  return loc;
+}
+
+}  // namespace
+
+ParticipantOptions participant_options_from_environment(const std::string & name)
+{
+  ParticipantOptions o;
+  o.name = name;
+  if (const char * d = std::getenv("ROS_DOMAIN_ID"); d && *d) {
+    char * end = nullptr;
+    const long v = std::strtol(d, &end, 10);
+    if (*end != '\0' || v < 0 || v > 232) {
+      throw fabl_core::ConfigError(std::string("ROS_DOMAIN_ID='") + d + "' is not a domain id in 0..232");
+    }
+    o.domain_id = static_cast<int>(v);
+  }
+  if (const char * l = std::getenv("ROS_LOCALHOST_ONLY")) {o.localhost_only = std::string(l) == "1";}
+  return o;
+}
+
+dds::DomainParticipant * create_participant(const ParticipantOptions & o)
+{
+  auto * factory = dds::DomainParticipantFactory::get_instance();
+  dds::DomainParticipantQos qos = factory->get_default_participant_qos();
+  qos.name(o.name);
+  if (o.localhost_only) {
+    qos.transport().use_builtin_transports = false;
+    qos.transport().user_transports.clear();
+    auto udp = std::make_shared<rtps::UDPv4TransportDescriptor>();
+    udp->interfaceWhiteList.emplace_back("127.0.0.1");
+    udp->maxInitialPeersRange = kMaxInitialPeersRange;
+    udp->sendBufferSize = kSocketBufferBytes;
+    udp->receiveBufferSize = kSocketBufferBytes;
+    qos.transport().user_transports.push_back(udp);
+    auto shm = std::make_shared<rtps::SharedMemTransportDescriptor>();
+    shm->port_queue_capacity(kShmPortQueueCapacity);
+    qos.transport().user_transports.push_back(shm);
+    auto & builtin = qos.wire_protocol().builtin;
+    builtin.metatrafficUnicastLocatorList.clear();
+    builtin.metatrafficMulticastLocatorList.clear();
+    builtin.initialPeersList.clear();
+    builtin.metatrafficUnicastLocatorList.push_back(loopback_locator());
+    builtin.initialPeersList.push_back(loopback_locator());
+    qos.wire_protocol().default_unicast_locator_list.clear();
+    qos.wire_protocol().default_multicast_locator_list.clear();
+    qos.wire_protocol().default_unicast_locator_list.push_back(loopback_locator());
+  }
+  auto * p = factory->create_participant(static_cast<dds::DomainId_t>(o.domain_id), qos);
+  if (!p) {throw fabl_core::FablError("Fast DDS could not create a participant on domain " + std::to_string(o.domain_id));}
+  return p;
+}
+
+namespace
+{
+
+template<typename Qos>
+void apply(Qos & q, const TopicQos & t)
+{
+  q.reliability().kind = t.reliability == "reliable" ? dds::RELIABLE_RELIABILITY_QOS : dds::BEST_EFFORT_RELIABILITY_QOS;
+  q.durability().kind = t.durability == "transient_local" ? dds::TRANSIENT_LOCAL_DURABILITY_QOS : dds::VOLATILE_DURABILITY_QOS;
+  q.history().kind = dds::KEEP_LAST_HISTORY_QOS;
+  q.history().depth = t.depth;
+  // Sequences and strings are unbounded: let samples grow as ROS 2's Fast DDS layer does.
+  q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+}
+
+}  // namespace
+
+dds::DataWriterQos writer_qos(const dds::Publisher & publisher, const TopicQos & t)
+{
+  dds::DataWriterQos q = publisher.get_default_datawriter_qos();
+  apply(q, t);
+  q.representation().m_value.clear();
+  q.representation().m_value.push_back(dds::XCDR_DATA_REPRESENTATION);   // plain CDR, as ROS 2
+  return q;
+}
+
+dds::DataReaderQos reader_qos(const dds::Subscriber & subscriber, const TopicQos & t)
+{
+  dds::DataReaderQos q = subscriber.get_default_datareader_qos();
+  apply(q, t);
+  return q;
+}
+
+}  // namespace fabl_dds_node

@@ -1,0 +1,136 @@
+// fabl_replay: publishes recorded skeleton sequences as fabl_idl/msg/SkeletonArray, one person per file.
+
+#include <pthread.h>
+#include <signal.h>
+
+#include <chrono>
+#include <iostream>
+#include <thread>
+
+#include <CLI/CLI.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include "fabl_core/baxter_reader.hpp"
+#include "fabl_core/errors.hpp"
+#include "fabl_core/msr_reader.hpp"
+#include "fabl_dds_node/conversions.hpp"
+#include "fabl_dds_node/participant_setup.hpp"
+#include "fabl_idl/msg/SkeletonArrayPubSubTypes.h"
+
+namespace fdds = eprosima::fastdds::dds;
+
+int main(int argc, char ** argv)
+{
+  CLI::App app{"fabl_replay - publish recorded skeleton sequences on a DDS topic, one person per file, "
+    "all persons at once.\nDomain from ROS_DOMAIN_ID; ROS_LOCALHOST_ONLY=1 keeps all traffic on 127.0.0.1."};
+  std::vector<std::string> files;
+  std::string format{"baxter"}, layout, topic{"/fabl/skeletons"}, frame_id{"camera"};
+  double rate = 30.0, speed = 1.0, wait_timeout = 10.0;
+  int loops = 1, wait_for = 1, joints = 15;
+  bool fast = false;
+  app.add_option("files", files, "Recordings; file i is person i+1")->required()->check(CLI::ExistingFile);
+  app.add_option("--format", format, "baxter (frame joint x y z) or msr (x y z c, 20 joints)")
+  ->check(CLI::IsMember({"baxter", "msr"}))->capture_default_str();
+  app.add_option("--layout", layout, "Layout name put in the messages (default: openni15 for baxter, kinect_v1_20 for msr)");
+  app.add_option("--joints", joints, "Joints per frame of baxter-format files")->capture_default_str();
+  app.add_option("--rate", rate, "Recorded frame rate, Hz")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--speed", speed, "Playback speed factor (2 = twice as fast)")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_flag("--fast", fast, "As fast as possible (stamps still advance by 1/rate per frame)");
+  app.add_option("--loops", loops, "Play each file this many times; 0 = until interrupted")->capture_default_str();
+  app.add_option("--topic", topic, "ROS topic")->capture_default_str();
+  app.add_option("--frame-id", frame_id, "header.frame_id of the messages")->capture_default_str();
+  app.add_option("--wait-for-subscribers", wait_for, "Wait until this many readers match before publishing")
+  ->capture_default_str();
+  app.add_option("--wait-timeout", wait_timeout, "Give up waiting after this many seconds")->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+  if (layout.empty()) {layout = format == "msr" ? "kinect_v1_20" : "openni15";}
+
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+  auto interrupted = [&signals] {
+      timespec zero{0, 0};
+      const int s = sigtimedwait(&signals, nullptr, &zero);
+      return s == SIGINT || s == SIGTERM;
+    };
+
+  fdds::DomainParticipant * participant = nullptr;
+  try {
+    std::vector<fabl_core::SkeletonSequence> persons;
+    for (const auto & f : files) {
+      persons.push_back(format == "msr" ? fabl_core::read_msr_sequence(f) : fabl_core::read_baxter_sequence(f, joints));
+    }
+    participant = fabl_dds_node::create_participant(fabl_dds_node::participant_options_from_environment("fabl_replay"));
+    fdds::TypeSupport type(new fabl_idl::msg::SkeletonArrayPubSubType());
+    type.register_type(participant);
+    auto * t = participant->create_topic(fabl_dds_node::dds_topic_name(topic), type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+    auto * pub = participant->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+    if (!t || !pub) {throw fabl_core::FablError("could not create the topic or publisher");}
+    const fabl_dds_node::TopicQos sensor_data{"best_effort", "volatile", 5};
+    auto * writer = pub->create_datawriter(t, fabl_dds_node::writer_qos(*pub, sensor_data));
+    if (!writer) {throw fabl_core::FablError("could not create the writer");}
+
+    const auto wait_start = std::chrono::steady_clock::now();
+    fdds::PublicationMatchedStatus matched;
+    while (writer->get_publication_matched_status(matched), matched.current_count < wait_for) {
+      if (interrupted()) {throw fabl_core::FablError("interrupted while waiting for subscribers");}
+      if (std::chrono::steady_clock::now() - wait_start > std::chrono::duration<double>(wait_timeout)) {
+        throw fabl_core::FablError("no subscriber on " + topic + " after " + std::to_string(wait_timeout) + " s");
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+
+    std::size_t longest = 0;
+    for (const auto & p : persons) {longest = std::max<std::size_t>(longest, static_cast<std::size_t>(p.frames()));}
+    const double t0 = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+    const auto wall0 = std::chrono::steady_clock::now();
+    fabl_idl::msg::SkeletonArray msg;
+    msg.header().frame_id(frame_id);
+    std::size_t published = 0;
+    for (long loop = 0; loops == 0 || loop < loops; ++loop) {
+      for (std::size_t f = 0; f < longest; ++f) {
+        if (interrupted()) {loops = -1; break;}
+        const long tick = loop * static_cast<long>(longest) + static_cast<long>(f);
+        const double stamp = t0 + tick / rate;
+        if (!fast) {std::this_thread::sleep_until(wall0 + std::chrono::duration<double>(tick / rate / speed));}
+        msg.header().stamp(fabl_dds_node::to_time(stamp));
+        msg.skeletons().clear();
+        for (std::size_t i = 0; i < persons.size(); ++i) {
+          const auto & p = persons[i];
+          if (static_cast<int>(f) >= p.frames()) {continue;}
+          fabl_idl::msg::Skeleton s;
+          s.header(msg.header());
+          s.person_id(static_cast<uint32_t>(i + 1));
+          s.layout(layout);
+          s.positions().assign(p.positions.row(static_cast<Eigen::Index>(f)).data(),
+            p.positions.row(static_cast<Eigen::Index>(f)).data() + p.positions.cols());
+          msg.skeletons().push_back(std::move(s));
+        }
+        writer->write(&msg);
+        ++published;
+      }
+      if (loops < 0) {break;}
+    }
+    std::cerr << "[fabl_replay] published " << published << " frames of " << persons.size() << " person(s) on " << topic
+              << std::endl;
+  } catch (const fabl_core::FablError & e) {
+    std::cerr << "fabl_replay: error: " << e.what() << std::endl;
+    if (participant) {
+      participant->delete_contained_entities();
+      fdds::DomainParticipantFactory::get_instance()->delete_participant(participant);
+    }
+    return 1;
+  }
+  // Best-effort samples still in the send queue would be lost by an immediate teardown.
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  participant->delete_contained_entities();
+  fdds::DomainParticipantFactory::get_instance()->delete_participant(participant);
+  return 0;
+}

@@ -1,0 +1,111 @@
+// Parameter file and overrides: the shipped file loads, and every bad key or value is named.
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "fabl_core/errors.hpp"
+#include "fabl_dds_node/node_config.hpp"
+
+namespace
+{
+
+using fabl_dds_node::NodeConfig;
+
+std::string write(const std::string & text)
+{
+  const auto path = ::testing::TempDir() + "node_config_test.yaml";
+  std::ofstream(path) << text;
+  return path;
+}
+
+void expect_config_error(const std::function<void()> & f, const std::string & fragment)
+{
+  try {
+    f();
+    FAIL() << "expected ConfigError mentioning " << fragment;
+  } catch (const fabl_core::ConfigError & e) {
+    EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+  }
+}
+
+TEST(NodeConfig, shipped_parameter_file_loads_with_ros2_qos_profiles)
+{
+  auto c = fabl_dds_node::load_node_config(std::string(FABL_CONFIG_DIR) + "/fabl_dds_node.yaml");
+  EXPECT_EQ(c.skeleton_topic, "/fabl/skeletons");
+  EXPECT_EQ(c.streaming.window_frames, 45);
+  EXPECT_EQ(c.skeleton_qos.reliability, "best_effort");
+  EXPECT_EQ(c.skeleton_qos.depth, 5);
+  EXPECT_EQ(c.behavior_qos.reliability, "reliable");
+  EXPECT_EQ(c.behavior_qos.depth, 10);
+  // The model is left to the command line.
+  expect_config_error([&] {c.validate();}, "key 'model'");
+  fabl_dds_node::apply_override(c, "model:=/tmp/m.yaml");
+  EXPECT_NO_THROW(c.validate());
+}
+
+TEST(NodeConfig, overrides_take_ros2_and_plain_syntax)
+{
+  NodeConfig c;
+  fabl_dds_node::apply_override(c, "window_frames:=30");
+  fabl_dds_node::apply_override(c, "qos.skeletons.depth=7");
+  fabl_dds_node::apply_override(c, "min_score:=-0.5");
+  fabl_dds_node::apply_override(c, "publish_rejected:=false");
+  EXPECT_EQ(c.streaming.window_frames, 30);
+  EXPECT_EQ(c.skeleton_qos.depth, 7);
+  EXPECT_DOUBLE_EQ(c.streaming.min_score, -0.5);
+  EXPECT_FALSE(c.publish_rejected);
+}
+
+TEST(NodeConfig, unknown_keys_are_errors_naming_the_key)
+{
+  expect_config_error([] {NodeConfig c; fabl_dds_node::apply_override(c, "windw_frames:=3");}, "unknown key 'windw_frames'");
+  const auto path = write("fabl_dds_node:\n  ros__parameters:\n    model: m.yaml\n    qos:\n      skeletons: {depht: 3}\n");
+  expect_config_error([&] {fabl_dds_node::load_node_config(path);}, "qos.skeletons.depht");
+  expect_config_error([&] {fabl_dds_node::load_node_config(path);}, ":5:");
+}
+
+TEST(NodeConfig, out_of_range_values_name_the_key)
+{
+  NodeConfig c;
+  c.model = "m.yaml";
+  fabl_dds_node::apply_override(c, "stride:=0");
+  expect_config_error([&] {c.validate();}, "'stride'");
+  c = NodeConfig{};
+  c.model = "m.yaml";
+  fabl_dds_node::apply_override(c, "qos.behaviors.reliability:=sometimes");
+  expect_config_error([&] {c.validate();}, "qos.behaviors.reliability");
+  c = NodeConfig{};
+  c.model = "m.yaml";
+  fabl_dds_node::apply_override(c, "person_timeout:=-1");
+  expect_config_error([&] {c.validate();}, "person_timeout");
+  expect_config_error([] {NodeConfig d; fabl_dds_node::apply_override(d, "window_frames:=many");}, "window_frames");
+  c = NodeConfig{};
+  c.model = "m.yaml";
+  c.skeleton_topic = "fabl skeletons";
+  expect_config_error([&] {c.validate();}, "not an absolute ROS topic name");
+}
+
+TEST(NodeConfig, missing_node_section_and_malformed_yaml_are_errors)
+{
+  expect_config_error([] {fabl_dds_node::load_node_config(write("other_node:\n  ros__parameters: {}\n"));},
+    "fabl_dds_node: ros__parameters");
+  expect_config_error([] {fabl_dds_node::load_node_config(write("fabl_dds_node: [\n"));}, "malformed YAML");
+  expect_config_error([] {fabl_dds_node::load_node_config("/nonexistent.yaml");}, "cannot open");
+}
+
+TEST(NodeConfig, relative_model_path_is_relative_to_the_file)
+{
+  const auto path = write("fabl_dds_node:\n  ros__parameters:\n    model: models/m.yaml\n");
+  const auto c = fabl_dds_node::load_node_config(path);
+  EXPECT_EQ(c.model, path.substr(0, path.find_last_of('/') + 1) + "models/m.yaml");
+}
+
+TEST(NodeConfig, ros_topics_map_to_dds_topics_with_rt_prefix)
+{
+  EXPECT_EQ(fabl_dds_node::dds_topic_name("/fabl/skeletons"), "rt/fabl/skeletons");
+  EXPECT_THROW(fabl_dds_node::dds_topic_name("fabl/skeletons"), fabl_core::ConfigError);
+  EXPECT_THROW(fabl_dds_node::dds_topic_name("/fabl//x"), fabl_core::ConfigError);
+}
+
+}  // namespace

@@ -1,0 +1,108 @@
+cmake_minimum_required(VERSION 3.16)
+project(fabl_idl VERSION 0.1.0 LANGUAGES CXX)
+# The FABL messages, written as ROS 2 interface files (msg/*.msg). In a ROS 2 workspace they build with
+# rosidl like any interface package; here, without ROS 2, ROS 2's own translator (rosidl-tools) turns
+# them into IDL and fastddsgen -typeros2 into Fast DDS types named as ROS 2 names them
+# (fabl_idl::msg::dds_::Skeleton_), all inside the build tree.
+
+set(FABL_MESSAGES Skeleton SkeletonArray Behavior RecognizerStatistics)
+
+find_package(rosidl_default_generators QUIET)
+if(rosidl_default_generators_FOUND)
+  find_package(ament_cmake REQUIRED)
+  find_package(builtin_interfaces REQUIRED)
+  find_package(std_msgs REQUIRED)
+  set(msg_files "")
+  foreach(m ${FABL_MESSAGES})
+    list(APPEND msg_files "msg/${m}.msg")
+  endforeach()
+  rosidl_generate_interfaces(${PROJECT_NAME} ${msg_files} DEPENDENCIES builtin_interfaces std_msgs)
+  ament_export_dependencies(rosidl_default_runtime)
+  ament_package()
+  return()
+endif()
+
+find_package(fastcdr REQUIRED)
+find_package(fastrtps REQUIRED)
+find_program(ROSIDL_EXECUTABLE rosidl REQUIRED)
+find_program(FASTDDSGEN_EXECUTABLE fastddsgen REQUIRED)
+
+set(IDL_RAW_DIR ${CMAKE_CURRENT_BINARY_DIR}/idl_raw)      # the translator's output, as it wrote it
+set(IDL_DIR ${CMAKE_CURRENT_BINARY_DIR}/idl)              # the same with include guards
+set(GEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated)        # C++ from fastddsgen: include root
+set(WORK_DIR ${CMAKE_CURRENT_BINARY_DIR}/fastddsgen_work)
+
+set(generated_sources "")
+set(generated_headers "")
+set(all_idl "")
+
+# fabl_generate(<package> <message> <package source dir> <include dirs...>)
+function(fabl_generate pkg msg src_dir)
+  set(include_args "")
+  foreach(inc ${ARGN})
+    list(APPEND include_args -I ${inc})
+  endforeach()
+  set(raw ${IDL_RAW_DIR}/${pkg}/msg/${msg}.idl)
+  set(idl ${IDL_DIR}/${pkg}/msg/${msg}.idl)
+  string(TOUPPER "${pkg}__msg__${msg}__IDL" guard)
+  add_custom_command(OUTPUT ${raw}
+    COMMAND ${ROSIDL_EXECUTABLE} translate --to idl -o ${IDL_RAW_DIR}/${pkg} ${include_args} ${pkg} ${src_dir}:msg/${msg}.msg
+    DEPENDS ${src_dir}/msg/${msg}.msg
+    COMMENT "rosidl translate ${pkg}/msg/${msg}.msg"
+    VERBATIM)
+  add_custom_command(OUTPUT ${idl}
+    COMMAND ${CMAKE_COMMAND} -DIN=${raw} -DOUT=${idl} -DGUARD=${guard} -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/guard_idl.cmake
+    DEPENDS ${raw} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/guard_idl.cmake
+    VERBATIM)
+  # fastddsgen also writes the types of every included IDL; each message gets its own work folder so that
+  # parallel runs never write the same file, and only the message's own four files are kept.
+  set(work ${WORK_DIR}/${pkg}_${msg})
+  set(out ${GEN_DIR}/${pkg}/msg)
+  set(own ${out}/${msg}.h ${out}/${msg}.cxx ${out}/${msg}PubSubTypes.h ${out}/${msg}PubSubTypes.cxx)
+  add_custom_command(OUTPUT ${own}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${work}/tmp ${out}
+    COMMAND ${FASTDDSGEN_EXECUTABLE} -typeros2 -cs -replace -t ${work}/tmp -I ${IDL_DIR} -d ${work} ${idl}
+    COMMAND ${CMAKE_COMMAND} -E copy ${work}/${msg}.h ${work}/${msg}.cxx ${work}/${msg}PubSubTypes.h ${work}/${msg}PubSubTypes.cxx ${out}
+    DEPENDS ${idl} ${all_idl}
+    COMMENT "fastddsgen ${pkg}/msg/${msg}.idl"
+    VERBATIM)
+  set(generated_sources ${generated_sources} ${out}/${msg}.cxx ${out}/${msg}PubSubTypes.cxx PARENT_SCOPE)
+  set(generated_headers ${generated_headers} ${out}/${msg}.h ${out}/${msg}PubSubTypes.h PARENT_SCOPE)
+  set(all_idl ${all_idl} ${idl} PARENT_SCOPE)
+endfunction()
+
+set(deps ${CMAKE_CURRENT_SOURCE_DIR}/ros2_deps)
+fabl_generate(builtin_interfaces Time ${deps}/builtin_interfaces)
+fabl_generate(std_msgs Header ${deps}/std_msgs ${deps}/builtin_interfaces)
+foreach(m ${FABL_MESSAGES})
+  fabl_generate(fabl_idl ${m} ${CMAKE_CURRENT_SOURCE_DIR} ${deps}/std_msgs ${deps}/builtin_interfaces)
+endforeach()
+
+add_library(fabl_idl ${generated_sources})
+add_library(fabl_idl::fabl_idl ALIAS fabl_idl)
+target_compile_features(fabl_idl PUBLIC cxx_std_17)
+target_include_directories(fabl_idl PUBLIC $<BUILD_INTERFACE:${GEN_DIR}> $<INSTALL_INTERFACE:include>)
+target_link_libraries(fabl_idl PUBLIC fastrtps fastcdr)
+set_target_properties(fabl_idl PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+include(GNUInstallDirs)
+install(TARGETS fabl_idl EXPORT fabl_idlTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY ${GEN_DIR}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h")
+install(DIRECTORY msg DESTINATION share/${PROJECT_NAME})
+install(DIRECTORY ${IDL_RAW_DIR}/ DESTINATION share/${PROJECT_NAME}/idl)
+install(EXPORT fabl_idlTargets NAMESPACE fabl_idl:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fabl_idl)
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/fabl_idlConfig.cmake
+  "include(CMakeFindDependencyMacro)\nfind_dependency(fastcdr)\nfind_dependency(fastrtps)\ninclude(\"\${CMAKE_CURRENT_LIST_DIR}/fabl_idlTargets.cmake\")\n")
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/fabl_idlConfig.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fabl_idl)
+
+option(BUILD_TESTING "Build the tests" ON)
+if(BUILD_TESTING)
+  include(CTest)
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  add_executable(test_fabl_idl test/test_fabl_idl.cpp)
+  target_link_libraries(test_fabl_idl PRIVATE fabl_idl GTest::gtest GTest::gtest_main)
+  target_compile_definitions(test_fabl_idl PRIVATE FABL_IDL_RAW_DIR="${IDL_RAW_DIR}")
+  gtest_discover_tests(test_fabl_idl DISCOVERY_TIMEOUT 60)
+endif()

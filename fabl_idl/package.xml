@@ -1,0 +1,25 @@
+<?xml version="1.0"?>
+<?xml-model href="http://download.ros.org/schema/package_format3.xsd" schematypens="http://www.w3.org/2001/XMLSchema"?>
+<package format="3">
+  <name>fabl_idl</name>
+  <version>0.1.0</version>
+  <description>Messages of the FABL behaviour recogniser (skeletons in, behaviours and statistics out) as ROS 2 interface files; built here into Fast DDS types with ROS 2's type names.</description>
+  <maintainer email="fabl@example.org">FABL maintainers</maintainer>
+  <license>Apache-2.0</license>
+
+  <buildtool_depend>cmake</buildtool_depend>
+  <!-- In a ROS 2 workspace the same package builds with rosidl (see CMakeLists.txt). -->
+  <buildtool_depend condition="$ROS_VERSION == 2">rosidl_default_generators</buildtool_depend>
+  <depend condition="$ROS_VERSION == 2">builtin_interfaces</depend>
+  <depend condition="$ROS_VERSION == 2">std_msgs</depend>
+  <exec_depend condition="$ROS_VERSION == 2">rosidl_default_runtime</exec_depend>
+  <member_of_group condition="$ROS_VERSION == 2">rosidl_interface_packages</member_of_group>
+
+  <build_depend>fastddsgen</build_depend>
+  <build_depend>rosidl-tools</build_depend>
+  <depend>fastrtps</depend>
+
+  <export>
+    <build_type>cmake</build_type>
+  </export>
+</package>
