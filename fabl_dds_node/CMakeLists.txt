@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.16)
-project(fabl_dds_node VERSION 0.1.0 LANGUAGES CXX)
+project(fabl_dds_node VERSION 0.1.0 LANGUAGES C CXX)   # C: the Cyclone types of the interop test
 
 option(BUILD_TESTING "Build the tests" ON)
 option(FABL_BUILD_BENCHMARKS "Build the benchmark programs" ON)
@@ -46,4 +46,27 @@ if(BUILD_TESTING)
     # Every participant in the tests stays on 127.0.0.1.
     gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "ROS_LOCALHOST_ONLY=1")
   endforeach()
+
+  # Cyclone DDS side of the interoperability test: C types by idlc from the same IDL (no type
+  # information, so that matching is by ROS 2 type name as with Fast DDS).
+  find_package(CycloneDDS REQUIRED)
+  find_program(CYCLONE_IDLC idlc REQUIRED)   # Debian: cyclonedds-tools
+  set(cyclone_gen ${CMAKE_CURRENT_BINARY_DIR}/cyclone_types)
+  set(cyclone_sources "")
+  foreach(idl builtin_interfaces/msg/Time std_msgs/msg/Header fabl_idl/msg/Skeleton fabl_idl/msg/SkeletonArray fabl_idl/msg/Behavior)
+    get_filename_component(dir ${idl} DIRECTORY)
+    add_custom_command(OUTPUT ${cyclone_gen}/${idl}.c ${cyclone_gen}/${idl}.h
+      COMMAND ${CMAKE_COMMAND} -E make_directory ${cyclone_gen}/${dir}
+      COMMAND ${CYCLONE_IDLC} -t -W no-implicit-extensibility -I ${fabl_idl_IDL_DIR} -o ${cyclone_gen}/${dir} ${fabl_idl_IDL_DIR}/${idl}.idl
+      DEPENDS ${fabl_idl_IDL_DIR}/${idl}.idl
+      COMMENT "idlc ${idl}.idl"
+      VERBATIM)
+    list(APPEND cyclone_sources ${cyclone_gen}/${idl}.c)
+  endforeach()
+  add_executable(test_cyclone_interop test/test_cyclone_interop.cpp ${cyclone_sources})
+  target_include_directories(test_cyclone_interop PRIVATE ${cyclone_gen})
+  target_link_libraries(test_cyclone_interop PRIVATE fabl_core::fabl_core CycloneDDS::ddsc GTest::gtest GTest::gtest_main)
+  target_compile_definitions(test_cyclone_interop PRIVATE FABL_DDS_NODE_EXECUTABLE="$<TARGET_FILE:fabl_dds_node>")
+  add_dependencies(test_cyclone_interop fabl_dds_node)
+  gtest_discover_tests(test_cyclone_interop DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "ROS_LOCALHOST_ONLY=1")
 endif()

@@ -90,10 +90,14 @@ install(TARGETS fabl_idl EXPORT fabl_idlTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY ${GEN_DIR}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h")
 install(DIRECTORY msg DESTINATION share/${PROJECT_NAME})
-install(DIRECTORY ${IDL_RAW_DIR}/ DESTINATION share/${PROJECT_NAME}/idl)
+# The IDL as any IDL compiler can take it (with include guards), and as ROS 2's translator wrote it.
+install(DIRECTORY ${IDL_DIR}/ DESTINATION share/${PROJECT_NAME}/idl)
+install(DIRECTORY ${IDL_RAW_DIR}/ DESTINATION share/${PROJECT_NAME}/idl_rosidl)
 install(EXPORT fabl_idlTargets NAMESPACE fabl_idl:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fabl_idl)
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/fabl_idlConfig.cmake
-  "include(CMakeFindDependencyMacro)\nfind_dependency(fastcdr)\nfind_dependency(fastrtps)\ninclude(\"\${CMAKE_CURRENT_LIST_DIR}/fabl_idlTargets.cmake\")\n")
+  "include(CMakeFindDependencyMacro)\nfind_dependency(fastcdr)\nfind_dependency(fastrtps)\ninclude(\"\${CMAKE_CURRENT_LIST_DIR}/fabl_idlTargets.cmake\")\n"
+  "# The messages' IDL (with include guards), for other IDL compilers such as Cyclone DDS's idlc.\n"
+  "get_filename_component(fabl_idl_IDL_DIR \"\${CMAKE_CURRENT_LIST_DIR}/../../../share/fabl_idl/idl\" ABSOLUTE)\n")
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/fabl_idlConfig.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fabl_idl)
 
 option(BUILD_TESTING "Build the tests" ON)
