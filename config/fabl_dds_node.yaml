@@ -9,6 +9,7 @@ fabl_dds_node:
     statistics_period: 1.0          # s
     warning_period: 5.0             # s between repeated warnings about bad input
     publish_rejected: true          # publish decisions below the thresholds as label none
+    log_behaviors: changes          # print decisions: changes (of a person's label), all, none
     window_frames: 45               # 1.5 s at 30 Hz
     window_seconds: 0.0             # > 0: a window in seconds instead of frames
     min_frames: 0                   # 0: decide once the window is full

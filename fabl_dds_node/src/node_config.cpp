@@ -55,6 +55,8 @@ const std::map<std::string, Key> & keys()
         [](NodeConfig & c, const YAML::Node & v) {c.warning_period = scalar<double>(v, "warning_period", "a number");}}},
     {"publish_rejected", {"publish decisions below the thresholds with label none (true) or drop them",
         [](NodeConfig & c, const YAML::Node & v) {c.publish_rejected = scalar<bool>(v, "publish_rejected", "true or false");}}},
+    {"log_behaviors", {"print decisions: changes (a person's label changed), all, or none",
+        [](NodeConfig & c, const YAML::Node & v) {c.log_behaviors = scalar<std::string>(v, "log_behaviors", "a string");}}},
     {"window_frames", {"sliding window length in frames (when window_seconds is 0)",
         [](NodeConfig & c, const YAML::Node & v) {c.streaming.window_frames = scalar<int>(v, "window_frames", "an integer");}}},
     {"window_seconds", {"sliding window length in seconds; 0 uses window_frames",
@@ -136,6 +138,9 @@ void NodeConfig::validate() const
   dds_topic_name(statistics_topic);
   if (!(statistics_period > 0.0)) {throw ConfigError("key 'statistics_period': must be > 0 seconds");}
   if (!(warning_period >= 0.0)) {throw ConfigError("key 'warning_period': must be >= 0 seconds");}
+  if (log_behaviors != "changes" && log_behaviors != "all" && log_behaviors != "none") {
+    throw ConfigError("key 'log_behaviors': '" + log_behaviors + "' is not changes, all or none");
+  }
   check_qos(skeleton_qos, "qos.skeletons");
   check_qos(behavior_qos, "qos.behaviors");
   try {

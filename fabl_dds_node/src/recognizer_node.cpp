@@ -1,5 +1,6 @@
 #include "fabl_dds_node/recognizer_node.hpp"
 
+#include <cstdio>
 #include <iostream>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -126,8 +127,22 @@ void RecognizerNode::handle(const fabl_idl::msg::SkeletonArray & frame)
     if (outcome.decided && (config_.publish_rejected || !decision_.rejected())) {
       to_behavior(decision_, model_->class_names, s.header().frame_id(), behavior_msg_);
       if (behavior_writer_->write(&behavior_msg_)) {++counters_.published;}
+      log_decision(decision_);
     }
   }
+}
+
+void RecognizerNode::log_decision(const fabl_core::Decision & d)
+{
+  if (config_.log_behaviors == "none") {return;}
+  auto [it, fresh] = last_logged_.try_emplace(d.person, d.class_index);
+  if (config_.log_behaviors == "changes" && !fresh && it->second == d.class_index) {return;}
+  it->second = d.class_index;
+  char line[256];
+  std::snprintf(line, sizeof(line), "[fabl_dds_node] person %u: %s (score %.2f, margin %.2f, %d frames)", d.person,
+    d.rejected() ? kNoBehavior : model_->class_names[static_cast<std::size_t>(d.class_index)].c_str(), d.score,
+    d.margin, d.frames);
+  log_(line);
 }
 
 void RecognizerNode::drop(DropReason reason, std::uint32_t person, double now)
@@ -145,7 +160,11 @@ void RecognizerNode::tick()
   std::lock_guard<std::mutex> lock(mutex_);
   const double now = steady_now();
   if (seen_stamp_) {
-    counters_.timed_out += recognizer_.expire(now + stamp_minus_steady_).size();
+    for (auto person : recognizer_.expire(now + stamp_minus_steady_)) {
+      ++counters_.timed_out;
+      last_logged_.erase(person);
+      if (config_.log_behaviors != "none") {log_("[fabl_dds_node] person " + std::to_string(person) + ": gone (timed out)");}
+    }
   }
   if (now >= next_statistics_) {
     publish_statistics(seen_stamp_ ? now + stamp_minus_steady_ : 0.0);

@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <iostream>
+#include <sstream>
 #include <thread>
 
 #include <CLI/CLI.hpp>
@@ -33,7 +34,9 @@ int main(int argc, char ** argv)
   double rate = 30.0, speed = 1.0, wait_timeout = 10.0;
   int loops = 1, wait_for = 1, joints = 15;
   bool fast = false;
-  app.add_option("files", files, "Recordings; file i is person i+1")->required()->check(CLI::ExistingFile);
+  app.add_option("persons", files,
+    "One argument per person (person i+1): a recording, or several joined by commas, played one after another")
+  ->required();
   app.add_option("--format", format, "baxter (frame joint x y z) or msr (x y z c, 20 joints)")
   ->check(CLI::IsMember({"baxter", "msr"}))->capture_default_str();
   app.add_option("--layout", layout, "Layout name put in the messages (default: openni15 for baxter, kinect_v1_20 for msr)");
@@ -64,8 +67,19 @@ int main(int argc, char ** argv)
   fdds::DomainParticipant * participant = nullptr;
   try {
     std::vector<fabl_core::SkeletonSequence> persons;
-    for (const auto & f : files) {
-      persons.push_back(format == "msr" ? fabl_core::read_msr_sequence(f) : fabl_core::read_baxter_sequence(f, joints));
+    for (const auto & arg : files) {
+      std::vector<Eigen::RowVectorXd> rows;
+      std::stringstream list(arg);
+      for (std::string f; std::getline(list, f, ','); ) {
+        const auto s = format == "msr" ? fabl_core::read_msr_sequence(f) : fabl_core::read_baxter_sequence(f, joints);
+        for (int t = 0; t < s.frames(); ++t) {rows.push_back(s.positions.row(t));}
+      }
+      if (rows.empty()) {throw fabl_core::FablError("no frames in '" + arg + "'");}
+      fabl_core::SkeletonSequence joined;
+      joined.joint_count = static_cast<int>(rows.front().size() / 3);
+      joined.positions.resize(static_cast<Eigen::Index>(rows.size()), rows.front().size());
+      for (std::size_t t = 0; t < rows.size(); ++t) {joined.positions.row(static_cast<Eigen::Index>(t)) = rows[t];}
+      persons.push_back(std::move(joined));
     }
     participant = fabl_dds_node::create_participant(fabl_dds_node::participant_options_from_environment("fabl_replay"));
     fdds::TypeSupport type(new fabl_idl::msg::SkeletonArrayPubSubType());

@@ -262,9 +262,16 @@ TEST_F(RecognizerNodeTest, bad_input_is_counted_dropped_and_reported)
   EXPECT_EQ(s.dropped_unknown_layout(), 1u);
   EXPECT_EQ(s.class_names().size(), 3u);
   // ... and warned about once per reason (rate-limited), naming topic and person.
-  std::lock_guard<std::mutex> l(log_mutex_);
-  EXPECT_EQ(log_.size(), 5u);
-  EXPECT_NE(log_.front().find("/fabl/skeletons"), std::string::npos) << log_.front();
+  {
+    std::lock_guard<std::mutex> l(log_mutex_);
+    std::vector<std::string> warnings;
+    for (const auto & line : log_) {
+      if (line.find("warning") != std::string::npos) {warnings.push_back(line);}
+    }
+    ASSERT_EQ(warnings.size(), 5u);   // five reasons, each warned once within warning_period
+    EXPECT_NE(warnings.front().find("/fabl/skeletons"), std::string::npos) << warnings.front();
+    EXPECT_NE(warnings.front().find("person 1"), std::string::npos) << warnings.front();
+  }
   // The node still works: a good frame of person 1 later is accepted.
   fabl_idl::msg::SkeletonArray later;
   later.skeletons().push_back(skeleton(1, 10.1, good, "three_joints"));

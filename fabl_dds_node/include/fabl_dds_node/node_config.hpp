@@ -28,6 +28,8 @@ struct NodeConfig
   double statistics_period{1.0};                       ///< s between statistics messages
   double warning_period{5.0};                          ///< s between repeated warnings about bad input
   bool publish_rejected{true};                         ///< also publish decisions below the thresholds, as "none"
+  /// Which decisions to print: "changes" (when a person's label changes), "all", or "none".
+  std::string log_behaviors{"changes"};
   fabl_core::StreamingSettings streaming;
   /// ROS 2's sensor-data profile for skeletons, its default profile for behaviours and statistics.
   TopicQos skeleton_qos{"best_effort", "volatile", 5};

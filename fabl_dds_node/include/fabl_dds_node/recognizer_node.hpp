@@ -7,6 +7,7 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <unordered_map>
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -52,6 +53,7 @@ private:
   void handle(const fabl_idl::msg::SkeletonArray & frame);
   void drop(DropReason reason, std::uint32_t person, double now);
   void publish_statistics(double stamp);
+  void log_decision(const fabl_core::Decision & d);
   double steady_now() const;
 
   NodeConfig config_;
@@ -63,6 +65,7 @@ private:
   fabl_core::Decision decision_;              // reused: the hot path does not allocate
   fabl_idl::msg::Behavior behavior_msg_;
   fabl_idl::msg::SkeletonArray frame_msg_;
+  std::unordered_map<std::uint32_t, int> last_logged_;   // person -> class index last printed
   double stamp_minus_steady_{0.0};            // maps the steady clock onto the skeletons' stamps
   bool seen_stamp_{false};
   double next_statistics_{0.0};
