@@ -35,6 +35,15 @@ install(TARGETS fabl_dds_node_lib EXPORT fabl_dds_nodeTargets ARCHIVE DESTINATIO
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/../config/ DESTINATION share/${PROJECT_NAME}/config FILES_MATCHING PATTERN "*.yaml")
 
+if(FABL_BUILD_BENCHMARKS)
+  set(FABL_DATASETS_DIR ${CMAKE_CURRENT_SOURCE_DIR}/../../shared/datasets CACHE PATH "Folder with the real data sets")
+  add_executable(bench_dds bench/bench_dds.cpp)
+  target_link_libraries(bench_dds PRIVATE fabl_dds_node_lib)
+  target_compile_definitions(bench_dds PRIVATE FABL_DDS_NODE_EXECUTABLE="$<TARGET_FILE:fabl_dds_node>"
+    FABL_DATASETS_DIR="${FABL_DATASETS_DIR}" FABL_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../config")
+  install(TARGETS bench_dds RUNTIME DESTINATION ${CMAKE_INSTALL_LIBDIR}/${PROJECT_NAME})
+endif()
+
 if(BUILD_TESTING)
   include(CTest)
   find_package(GTest REQUIRED)

@@ -1,0 +1,440 @@
+// DDS benchmarks of fabl_dds_node across processes on loopback (ROS_LOCALHOST_ONLY=1 is forced).
+//
+//   bench_dds latency [--frames N] [--rate HZ]   skeleton written -> behaviour received through a
+//       fabl_dds_node process, beside the raw Fast DDS round trip of the same message through an echo
+//       process and its one-way latency, all in the same run.
+//   bench_dds soak [--persons P] [--seconds S]   P persons x 30 Hz through fabl_dds_node: behaviours
+//       lost, the node's memory over time and its CPU use.
+//   bench_dds echo                               (internal) the echo process of `latency`.
+//
+// Needs the Baxter data (../shared/datasets/baxter_fabl or $FABL_DATASETS/baxter_fabl); skips without it.
+
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <mutex>
+#include <thread>
+#include <unordered_map>
+#include <vector>
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+
+#include "fabl_core/baxter_reader.hpp"
+#include "fabl_core/joint_layout.hpp"
+#include "fabl_core/model_io.hpp"
+#include "fabl_core/training.hpp"
+#include "fabl_dds_node/conversions.hpp"
+#include "fabl_dds_node/participant_setup.hpp"
+#include "fabl_idl/msg/BehaviorPubSubTypes.h"
+#include "fabl_idl/msg/SkeletonArrayPubSubTypes.h"
+
+extern char ** environ;
+
+namespace
+{
+
+namespace fdds = eprosima::fastdds::dds;
+using Clock = std::chrono::steady_clock;
+using namespace std::chrono_literals;
+
+double mono_now()
+{
+  timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);   // shared by all processes on the machine: one-way latency
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+double percentile(std::vector<double> v, double p)
+{
+  if (v.empty()) {return 0.0;}
+  std::sort(v.begin(), v.end());
+  return v[static_cast<std::size_t>(p * (v.size() - 1))];
+}
+
+/// A participant with the writers and readers a benchmark role needs.
+struct Endpoints
+{
+  fdds::DomainParticipant * participant{nullptr};
+  fdds::Publisher * pub{nullptr};
+  fdds::Subscriber * sub{nullptr};
+  fdds::TypeSupport skeletons{new fabl_idl::msg::SkeletonArrayPubSubType()};
+  fdds::TypeSupport behaviors{new fabl_idl::msg::BehaviorPubSubType()};
+  std::map<std::string, fdds::Topic *> topics;
+
+  explicit Endpoints(const char * name)
+  {
+    auto o = fabl_dds_node::participant_options_from_environment(name);
+    o.localhost_only = true;
+    participant = fabl_dds_node::create_participant(o);
+    skeletons.register_type(participant);
+    behaviors.register_type(participant);
+    pub = participant->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+    sub = participant->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  }
+  ~Endpoints()
+  {
+    participant->delete_contained_entities();
+    fdds::DomainParticipantFactory::get_instance()->delete_participant(participant);
+  }
+  fdds::Topic * topic(const std::string & name, const fdds::TypeSupport & t)
+  {
+    auto & topic = topics[name];
+    if (!topic) {topic = participant->create_topic(name, t.get_type_name(), fdds::TOPIC_QOS_DEFAULT);}
+    return topic;
+  }
+  fdds::DataWriter * writer(const std::string & name, const fdds::TypeSupport & t, const fabl_dds_node::TopicQos & q)
+  {
+    return pub->create_datawriter(topic(name, t), fabl_dds_node::writer_qos(*pub, q));
+  }
+  fdds::DataReader * reader(const std::string & name, const fdds::TypeSupport & t, const fabl_dds_node::TopicQos & q,
+    fdds::DataReaderListener * l)
+  {
+    return sub->create_datareader(topic(name, t), fabl_dds_node::reader_qos(*sub, q), l);
+  }
+};
+
+const fabl_dds_node::TopicQos kSensorData{"best_effort", "volatile", 5};
+const fabl_dds_node::TopicQos kDefault{"reliable", "volatile", 10};
+
+bool wait_matched(fdds::DataWriter * w, int n, std::chrono::seconds timeout)
+{
+  const auto end = Clock::now() + timeout;
+  fdds::PublicationMatchedStatus s;
+  while (Clock::now() < end) {
+    w->get_publication_matched_status(s);
+    if (s.current_count >= n) {return true;}
+    std::this_thread::sleep_for(10ms);
+  }
+  return false;
+}
+
+bool wait_matched(fdds::DataReader * r, int n, std::chrono::seconds timeout)
+{
+  const auto end = Clock::now() + timeout;
+  fdds::SubscriptionMatchedStatus s;
+  while (Clock::now() < end) {
+    r->get_subscription_matched_status(s);
+    if (s.current_count >= n) {return true;}
+    std::this_thread::sleep_for(10ms);
+  }
+  return false;
+}
+
+pid_t spawn(const std::vector<std::string> & args)
+{
+  std::vector<char *> argv;
+  std::vector<std::string> a = args;
+  for (auto & s : a) {argv.push_back(s.data());}
+  argv.push_back(nullptr);
+  pid_t pid = -1;
+  if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0) {
+    std::fprintf(stderr, "bench_dds: cannot start %s\n", argv[0]);
+    std::exit(1);
+  }
+  return pid;
+}
+
+void stop(pid_t pid)
+{
+  ::kill(pid, SIGTERM);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+}
+
+/// Baxter recordings of subject 2 and a model trained on subject 1, written to a temporary file.
+struct Data
+{
+  std::vector<fabl_core::SkeletonSequence> sequences;
+  std::string model_path;
+};
+
+bool load_data(Data & d)
+{
+  const char * env = std::getenv("FABL_DATASETS");
+  const std::string dir = std::string(env ? env : FABL_DATASETS_DIR) + "/baxter_fabl";
+  if (!std::filesystem::is_directory(dir)) {
+    std::printf("bench_dds: skipped: no Baxter data in %s\n", dir.c_str());
+    return false;
+  }
+  const auto layout = fabl_core::load_joint_layout(std::string(FABL_CONFIG_DIR) + "/layouts/openni15.yaml");
+  const auto ds = fabl_core::read_baxter_dataset(dir, layout);
+  std::vector<const fabl_core::LabeledSequence *> train;
+  for (const auto & s : ds.sequences) {
+    if (s.subject == 1) {train.push_back(&s);} else {d.sequences.push_back(s.skeleton);}
+  }
+  d.model_path = "/tmp/bench_dds_model_" + std::to_string(::getpid()) + ".yaml";
+  fabl_core::save_model(fabl_core::train_model(train, layout, ds.class_names, fabl_core::TrainingOptions{}), d.model_path);
+  return true;
+}
+
+fabl_idl::msg::Skeleton skeleton(std::uint32_t person, double stamp, const Eigen::RowVectorXd & x)
+{
+  fabl_idl::msg::Skeleton s;
+  s.person_id(person);
+  s.header().stamp(fabl_dds_node::to_time(stamp));
+  s.layout("openni15");
+  s.positions().assign(x.data(), x.data() + x.size());
+  return s;
+}
+
+// ---------------------------------------------------------------------------------------------- echo
+class Echo : public fdds::DataReaderListener
+{
+public:
+  explicit Echo(fdds::DataWriter * w) : w_(w) {}
+  void on_data_available(fdds::DataReader * r) override
+  {
+    fdds::SampleInfo info;
+    while (r->take_next_sample(&m_, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) {continue;}
+      one_way.push_back(mono_now() - fabl_dds_node::to_seconds(m_.header().stamp()));
+      w_->write(&m_);
+    }
+  }
+  std::vector<double> one_way;
+
+private:
+  fdds::DataWriter * w_;
+  fabl_idl::msg::SkeletonArray m_;
+};
+
+int run_echo()
+{
+  sigset_t s;
+  sigemptyset(&s);
+  sigaddset(&s, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &s, nullptr);   // before Fast DDS's threads exist: only sigwait() sees it
+  Endpoints e("bench_dds_echo");
+  auto * w = e.writer("rt/bench/pong", e.skeletons, kDefault);
+  Echo echo(w);
+  e.reader("rt/bench/ping", e.skeletons, kDefault, &echo);
+  int sig = 0;
+  sigwait(&s, &sig);
+  std::printf("p50 %7.1f us  p99 %7.1f us  (%zu samples)\n", 1e6 * percentile(echo.one_way, 0.5),
+    1e6 * percentile(echo.one_way, 0.99), echo.one_way.size());
+  std::fflush(stdout);
+  return 0;
+}
+
+// ------------------------------------------------------------------------------------------- latency
+template<typename Msg>
+class Stamps : public fdds::DataReaderListener
+{
+public:
+  void on_data_available(fdds::DataReader * r) override
+  {
+    Msg m;
+    fdds::SampleInfo info;
+    while (r->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) {continue;}
+      const double now = mono_now();
+      std::lock_guard<std::mutex> l(mutex_);
+      received_[key(m)] = now;
+      ++count_;
+    }
+  }
+  std::unordered_map<long, double> received()
+  {
+    std::lock_guard<std::mutex> l(mutex_);
+    return received_;
+  }
+  long count() const {return count_;}
+
+private:
+  static long key(const Msg & m) {return m.header().stamp().sec() * 1000000L + m.header().stamp().nanosec() / 1000;}
+  std::mutex mutex_;
+  std::unordered_map<long, double> received_;
+  std::atomic<long> count_{0};
+};
+
+long stamp_key(double stamp)
+{
+  const auto t = fabl_dds_node::to_time(stamp);
+  return t.sec() * 1000000L + t.nanosec() / 1000;
+}
+
+int run_latency(const Data & d, int frames, double rate, const char * self)
+{
+  const std::string domain = std::to_string(150 + ::getpid() % 40);
+  setenv("ROS_DOMAIN_ID", domain.c_str(), 1);
+  setenv("ROS_LOCALHOST_ONLY", "1", 1);
+  const pid_t node = spawn({FABL_DDS_NODE_EXECUTABLE, "--model", d.model_path, "-p", "window_frames:=20",
+      "-p", "log_behaviors:=none", "-p", "min_score:=-1e9"});
+  const pid_t echo = spawn({self, "echo"});
+  {
+    Endpoints e("bench_dds_latency");
+    auto * sk = e.writer("rt/fabl/skeletons", e.skeletons, kSensorData);
+    auto * ping = e.writer("rt/bench/ping", e.skeletons, kDefault);
+    Stamps<fabl_idl::msg::Behavior> behaviors;
+    Stamps<fabl_idl::msg::SkeletonArray> pongs;
+    auto * br = e.reader("rt/fabl/behaviors", e.behaviors, kDefault, &behaviors);
+    auto * pr = e.reader("rt/bench/pong", e.skeletons, kDefault, &pongs);
+    if (!wait_matched(sk, 1, 20s) || !wait_matched(ping, 1, 20s) || !wait_matched(br, 1, 20s) ||
+      !wait_matched(pr, 1, 20s))
+    {
+      std::fprintf(stderr, "bench_dds: endpoints did not match\n");
+      stop(node);
+      stop(echo);
+      return 1;
+    }
+    std::this_thread::sleep_for(500ms);   // let discovery settle on both sides
+    std::unordered_map<long, double> sent_fabl, sent_raw;
+    const auto & seq = d.sequences.front();
+    const auto start = Clock::now();
+    for (int f = 0; f < frames; ++f) {
+      std::this_thread::sleep_until(start + std::chrono::duration<double>(f / rate));
+      // The same message on both paths; the raw one carries its send time for the one-way figure.
+      fabl_idl::msg::SkeletonArray m;
+      const double stamp = 1000.0 + f / 30.0;
+      m.header().stamp(fabl_dds_node::to_time(stamp));
+      m.skeletons().push_back(skeleton(1, stamp, seq.positions.row(f % seq.frames())));
+      const double t_fabl = mono_now();
+      sk->write(&m);
+      sent_fabl[stamp_key(stamp)] = t_fabl;
+      const double t_raw = mono_now();
+      m.header().stamp(fabl_dds_node::to_time(t_raw));
+      m.skeletons()[0].header().stamp(fabl_dds_node::to_time(t_raw));
+      ping->write(&m);
+      sent_raw[stamp_key(t_raw)] = t_raw;
+      std::this_thread::sleep_for(std::chrono::duration<double>(0.5 / rate));   // keep the two paths apart
+    }
+    std::this_thread::sleep_for(1s);
+    std::vector<double> fabl, raw;
+    for (const auto & [k, t] : behaviors.received()) {
+      if (auto it = sent_fabl.find(k); it != sent_fabl.end()) {fabl.push_back(t - it->second);}
+    }
+    for (const auto & [k, t] : pongs.received()) {
+      if (auto it = sent_raw.find(k); it != sent_raw.end()) {raw.push_back(t - it->second);}
+    }
+    std::printf("frames %d at %.0f Hz, 15 joints, one person\n", frames, rate);
+    std::printf("fabl   skeleton written -> behaviour received (2 hops + recognition): p50 %7.1f us  p99 %7.1f us  (%zu samples)\n",
+      1e6 * percentile(fabl, 0.5), 1e6 * percentile(fabl, 0.99), fabl.size());
+    std::printf("raw    same message, echo round trip (2 hops):                         p50 %7.1f us  p99 %7.1f us  (%zu samples)\n",
+      1e6 * percentile(raw, 0.5), 1e6 * percentile(raw, 0.99), raw.size());
+    std::printf("ratio  fabl / raw round trip: p50 %.2f  p99 %.2f\n", percentile(fabl, 0.5) / percentile(raw, 0.5),
+      percentile(fabl, 0.99) / percentile(raw, 0.99));
+    std::fflush(stdout);
+  }
+  stop(node);
+  std::printf("raw    one-way (echo process, shared monotonic clock): ");
+  std::fflush(stdout);
+  stop(echo);
+  return 0;
+}
+
+// ---------------------------------------------------------------------------------------------- soak
+long rss_kib(pid_t pid)
+{
+  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
+  for (std::string line; std::getline(in, line); ) {
+    if (line.rfind("VmRSS:", 0) == 0) {return std::stol(line.substr(6));}
+  }
+  return -1;
+}
+
+double cpu_seconds(pid_t pid)
+{
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  std::string s;
+  std::getline(in, s);
+  std::istringstream ss(s.substr(s.rfind(')') + 2));
+  std::vector<std::string> f;
+  for (std::string t; ss >> t; ) {f.push_back(t);}
+  return (std::stod(f[11]) + std::stod(f[12])) / static_cast<double>(sysconf(_SC_CLK_TCK));   // utime + stime
+}
+
+int run_soak(const Data & d, int persons, int seconds)
+{
+  const std::string domain = std::to_string(190 + ::getpid() % 40);
+  setenv("ROS_DOMAIN_ID", domain.c_str(), 1);
+  setenv("ROS_LOCALHOST_ONLY", "1", 1);
+  const int window = 45;
+  const pid_t node = spawn({FABL_DDS_NODE_EXECUTABLE, "--model", d.model_path, "-p", "log_behaviors:=none",
+      "-p", "min_score:=-1e9", "-p", "window_frames:=" + std::to_string(window), "-p", "person_timeout:=5"});
+  Endpoints e("bench_dds_soak");
+  auto * sk = e.writer("rt/fabl/skeletons", e.skeletons, {"reliable", "volatile", 100});
+  Stamps<fabl_idl::msg::Behavior> behaviors;
+  auto * br = e.reader("rt/fabl/behaviors", e.behaviors, {"reliable", "volatile", 10000}, &behaviors);
+  if (!wait_matched(sk, 1, 20s) || !wait_matched(br, 1, 20s)) {
+    std::fprintf(stderr, "bench_dds: endpoints did not match\n");
+    stop(node);
+    return 1;
+  }
+  std::this_thread::sleep_for(500ms);
+  const int frames = 30 * seconds;
+  const auto start = Clock::now();
+  const double cpu0 = cpu_seconds(node);
+  std::vector<std::pair<int, long>> memory;
+  for (int f = 0; f < frames; ++f) {
+    std::this_thread::sleep_until(start + std::chrono::duration<double>(f / 30.0));
+    fabl_idl::msg::SkeletonArray m;
+    const double stamp = 1000.0 + f / 30.0;
+    m.header().stamp(fabl_dds_node::to_time(stamp));
+    for (int p = 0; p < persons; ++p) {
+      // Each person walks through the recordings from its own starting point.
+      const auto & seq = d.sequences[static_cast<std::size_t>(p) % d.sequences.size()];
+      m.skeletons().push_back(skeleton(static_cast<std::uint32_t>(p + 1), stamp, seq.positions.row((f + 7 * p) % seq.frames())));
+    }
+    sk->write(&m);
+    if (f % (30 * 5) == 0) {memory.emplace_back(f / 30, rss_kib(node));}
+  }
+  const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
+  const double cpu = cpu_seconds(node) - cpu0;
+  const long expected = static_cast<long>(persons) * (frames - window + 1);
+  const auto wait_end = Clock::now() + 10s;
+  while (behaviors.count() < expected && Clock::now() < wait_end) {std::this_thread::sleep_for(50ms);}
+  memory.emplace_back(seconds, rss_kib(node));
+  std::printf("%d persons x 30 Hz for %d s (%d skeletons/s, %.1f s wall)\n", persons, seconds, 30 * persons, elapsed);
+  std::printf("behaviours expected %ld, received %ld, lost %ld\n", expected, behaviors.count(), expected - behaviors.count());
+  std::printf("node CPU %.1f %% of one core\n", 100.0 * cpu / elapsed);
+  std::printf("node RSS (KiB) by second:");
+  for (const auto & [s, kib] : memory) {std::printf(" %d:%ld", s, kib);}
+  std::printf("\n");
+  std::fflush(stdout);
+  stop(node);
+  return expected == behaviors.count() ? 0 : 2;
+}
+
+}  // namespace
+
+int main(int argc, char ** argv)
+{
+  const std::string role = argc > 1 ? argv[1] : "";
+  auto arg = [&](const char * name, double fallback) {
+      for (int i = 2; i + 1 < argc; ++i) {
+        if (std::string(argv[i]) == name) {return std::stod(argv[i + 1]);}
+      }
+      return fallback;
+    };
+  if (role == "echo") {return run_echo();}
+  if (role != "latency" && role != "soak") {
+    std::fprintf(stderr, "usage: bench_dds latency [--frames N] [--rate HZ] | soak [--persons P] [--seconds S]\n");
+    return 1;
+  }
+  Data d;
+  if (!load_data(d)) {return 0;}
+  char self[4096];
+  const ssize_t n = readlink("/proc/self/exe", self, sizeof(self) - 1);
+  self[n > 0 ? n : 0] = '\0';
+  const int rc = role == "latency" ? run_latency(d, static_cast<int>(arg("--frames", 2000)), arg("--rate", 100), self) :
+    run_soak(d, static_cast<int>(arg("--persons", 100)), static_cast<int>(arg("--seconds", 60)));
+  std::remove(d.model_path.c_str());
+  return rc;
+}
