@@ -27,6 +27,7 @@ add_library(fabl_core
   src/joint_layout.cpp
   src/model_io.cpp
   src/msr_reader.cpp
+  src/pyramid_features.cpp
   src/skeleton_sequence.cpp
   src/streaming_recognizer.cpp
   src/training.cpp
@@ -110,6 +111,8 @@ if(BUILD_TESTING)
     test_model_io
     test_solver
     test_streaming_recognizer
+    test_pyramid_features
+    test_msr_reader
   )
   foreach(t ${FABL_TESTS})
     add_executable(${t} test/${t}.cpp)

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "fabl_core/baxter_reader.hpp"
+#include "fabl_core/msr_reader.hpp"
 #include "fabl_core/errors.hpp"
 
 namespace fabl_cli
@@ -22,17 +23,25 @@ void progress(const std::string & line)
 
 void add_data_options(CLI::App & app, DataOptions & o)
 {
-  app.add_option("--dataset", o.dataset, "Data set format")->check(CLI::IsMember({"baxter"}))->capture_default_str();
-  app.add_option("--data", o.data, "Folder with the recordings (Baxter: s{S}_a{A}_e{E}.txt)")->required();
+  app.add_option("--dataset", o.dataset, "Data set format: baxter (FABL robot data) or msr (MSR Action3D)")
+  ->check(CLI::IsMember({"baxter", "msr"}))->capture_default_str();
+  app.add_option("--data", o.data,
+    "Folder with the recordings (baxter: s{S}_a{A}_e{E}.txt; msr: the msr_action3d folder or its "
+    "MSRAction3DSkeletonReal3D folder)")->required();
   app.add_option("--layout", o.layout,
-    "Joint layout: a YAML file or a name in config/layouts (default: the data set's own, openni15 for baxter)");
+    "Joint layout: a YAML file or a name in config/layouts (default: openni15 for baxter, kinect_v1_20 for msr)");
+  app.add_option("--sequences", o.sequences, "msr: 'all' usable files, or '557' (files_557.txt, the list most papers use)")
+  ->check(CLI::IsMember({"all", "557"}))->capture_default_str();
 }
 
 void add_model_options(CLI::App & app, ModelOptions & o)
 {
   app.add_option("--recipe", o.recipe,
-    "Feature recipe: 'paper' (the authors' histograms) or 'default' (currently the same histograms)")
-  ->check(CLI::IsMember({"paper", "default"}))->capture_default_str();
+    "Feature recipe: 'paper' (the authors' histograms), 'pyramid' (body-size-normalised temporal-pyramid "
+    "statistics of the same four modalities, standardised) or 'default' (= pyramid)")
+  ->check(CLI::IsMember({"paper", "pyramid", "default"}))->capture_default_str();
+  app.add_option("--levels", o.levels, "Temporal pyramid levels of the pyramid recipe (3: 1 + 2 + 4 segments)")
+  ->check(CLI::Range(1, 6))->capture_default_str();
   app.add_option("--ranges", o.ranges_csv,
     "Histogram ranges from a CSV in the authors' format; default: fitted on the training subjects only")
   ->check(CLI::ExistingFile);
@@ -75,9 +84,24 @@ fabl_core::JointLayout resolve_layout(const std::string & name_or_path)
 
 fabl_core::Dataset load_dataset(const DataOptions & o)
 {
-  const auto layout = resolve_layout(o.layout.empty() ? std::string("openni15") : o.layout);
+  const bool msr = o.dataset == "msr";
+  const auto layout = resolve_layout(!o.layout.empty() ? o.layout : msr ? std::string("kinect_v1_20") : std::string("openni15"));
   progress("reading " + o.dataset + " recordings from " + o.data);
-  auto ds = fabl_core::read_baxter_dataset(o.data, layout);
+  fabl_core::Dataset ds;
+  if (msr) {
+    namespace fs = std::filesystem;
+    const fs::path root(o.data);
+    const fs::path skeletons = fs::is_directory(root / "MSRAction3DSkeletonReal3D") ? root / "MSRAction3DSkeletonReal3D" : root;
+    std::string list;
+    if (o.sequences == "557") {
+      list = (fs::is_regular_file(root / "files_557.txt") ? root : skeletons.parent_path()) / "files_557.txt";
+    }
+    std::vector<std::string> skipped;
+    ds = fabl_core::read_msr_dataset(skeletons.string(), layout, list, &skipped);
+    for (const auto & id : skipped) {progress("skipped " + id + ": no frame with data (all zeros)");}
+  } else {
+    ds = fabl_core::read_baxter_dataset(o.data, layout);
+  }
   progress("read " + std::to_string(ds.sequences.size()) + " sequences of " +
     std::to_string(ds.subjects().size()) + " subjects");
   return ds;
@@ -87,7 +111,12 @@ fabl_core::TrainingOptions make_training_options(const ModelOptions & o, const f
 {
   fabl_core::TrainingOptions t;
   t.recipe = fabl_core::HistogramRecipe{};
-  t.recipe.name = o.recipe;
+  t.recipe.name = o.recipe == "default" ? "pyramid" : o.recipe;
+  if (t.recipe.name == "pyramid") {
+    t.kind = fabl_core::FeatureKind::pyramid;
+    t.pyramid.levels = o.levels;
+    t.standardize = true;
+  }
   t.solver.gamma_modality = o.gamma_modality;
   t.solver.gamma_joint = o.gamma_joint;
   t.solver.intercept = o.intercept == "paper" ? fabl_core::InterceptMode::paper : fabl_core::InterceptMode::fitted;

@@ -18,12 +18,14 @@ struct DataOptions
   std::string dataset{"baxter"};
   std::string data;
   std::string layout;     // empty: the dataset's own layout
+  std::string sequences{"all"};   // msr: all, or 557 (the list most papers use)
 };
 
 /// How a model is trained; defaults are the project's (fitted ranges and intercept, the paper's gammas).
 struct ModelOptions
 {
   std::string recipe{"default"};
+  int levels{3};
   std::string ranges_csv;
   double gamma_modality{1.0};
   double gamma_joint{0.1};

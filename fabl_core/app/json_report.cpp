@@ -36,7 +36,14 @@ nlohmann::json evaluation_to_json(const fabl_core::EvaluationResult & r, const f
   };
   nlohmann::json folds = nlohmann::json::array();
   for (const auto & f : r.folds) {
+    nlohmann::json sel = nullptr;
+    if (f.selection) {
+      sel = {{"gamma_modality", f.selection->gamma_modality}, {"gamma_joint", f.selection->gamma_joint},
+        {"levels", f.selection->levels}, {"inner_mean_class_accuracy", f.selection->inner_accuracy},
+        {"candidates", f.selection->candidates}};
+    }
     folds.push_back({
+        {"selected", sel},
         {"test_subjects", f.test_subjects},
         {"training_samples", f.training_samples},
         {"test_samples", f.test_samples},
@@ -61,6 +68,11 @@ std::string evaluation_to_text(const fabl_core::EvaluationResult & r)
     out += fmt::format("fold {}: test subjects {:<6} train {:4}  test {:4}  iterations {:2}{}  mean class {:6.2f} %  overall {:6.2f} %\n",
         f + 1, subjects, fold.training_samples, fold.test_samples, fold.iterations, fold.converged ? "" : " (limit)",
         fold.confusion.mean_class_accuracy(), fold.confusion.overall_accuracy());
+    if (fold.selection) {
+      out += fmt::format("        selected by inner cross-validation ({} candidates): gamma_modality {}, gamma_joint {}, "
+          "levels {} (inner mean class accuracy {:.2f} %)\n", fold.selection->candidates, fold.selection->gamma_modality,
+          fold.selection->gamma_joint, fold.selection->levels, fold.selection->inner_accuracy);
+    }
   }
   out += fmt::format("pooled: mean class accuracy {:.2f} %, overall accuracy {:.2f} %\n",
       r.confusion.mean_class_accuracy(), r.confusion.overall_accuracy());

@@ -1,6 +1,7 @@
 #include "fabl_core/evaluation.hpp"
 
 #include <algorithm>
+#include <set>
 #include <string>
 
 #include "fabl_core/errors.hpp"
@@ -45,9 +46,64 @@ std::vector<std::vector<int>> leave_one_subject_out(const Dataset & dataset)
   return folds;
 }
 
+Selection select_hyperparameters(
+  const std::vector<const LabeledSequence *> & training, const JointLayout & layout,
+  const std::vector<std::string> & class_names, const TrainingOptions & options, const HyperparameterGrid & grid)
+{
+  if (training.size() < 2) {throw InvalidInput("hyperparameter selection needs at least two training sequences");}
+  // Inner folds: leave one training subject out, or for a single subject a round-robin split of its
+  // sequences (sorted by id, so that repetitions of every action spread over the folds).
+  std::set<int> subjects;
+  for (const auto * s : training) {subjects.insert(s->subject);}
+  std::vector<std::vector<const LabeledSequence *>> fold_test;
+  if (subjects.size() >= 2) {
+    for (int subj : subjects) {
+      fold_test.emplace_back();
+      for (const auto * s : training) {if (s->subject == subj) {fold_test.back().push_back(s);}}
+    }
+  } else {
+    auto sorted = training;
+    std::sort(sorted.begin(), sorted.end(), [](const auto * a, const auto * b) {return a->id < b->id;});
+    fold_test.resize(static_cast<std::size_t>(std::max(2, grid.single_subject_folds)));
+    for (std::size_t i = 0; i < sorted.size(); ++i) {fold_test[i % fold_test.size()].push_back(sorted[i]);}
+  }
+  const std::vector<int> levels = options.kind == FeatureKind::pyramid ? grid.levels : std::vector<int>{options.pyramid.levels};
+  Selection best;
+  best.inner_accuracy = -1.0;
+  for (int lv : levels) {
+    for (double gm : grid.gamma_modality) {
+      for (double gj : grid.gamma_joint) {
+        TrainingOptions o = options;
+        o.pyramid.levels = lv;
+        o.solver.gamma_modality = gm;
+        o.solver.gamma_joint = gj;
+        ConfusionMatrix c(static_cast<int>(class_names.size()));
+        for (const auto & test : fold_test) {
+          std::vector<const LabeledSequence *> train;
+          for (const auto * s : training) {
+            if (std::find(test.begin(), test.end(), s) == test.end()) {train.push_back(s);}
+          }
+          if (train.empty() || test.empty()) {continue;}
+          const FablModel m = train_model(train, layout, class_names, o);
+          for (const auto * s : test) {c.add(s->label, m.classify(s->skeleton).label);}
+        }
+        ++best.candidates;
+        // Ties go to the larger gammas (the sparser, simpler model): candidates are tried in ascending order.
+        if (c.mean_class_accuracy() >= best.inner_accuracy) {
+          best.inner_accuracy = c.mean_class_accuracy();
+          best.gamma_modality = gm;
+          best.gamma_joint = gj;
+          best.levels = lv;
+        }
+      }
+    }
+  }
+  return best;
+}
+
 EvaluationResult cross_validate(
   const Dataset & dataset, const std::vector<std::vector<int>> & test_subject_folds,
-  const TrainingOptions & options, const ProgressCallback & progress)
+  const TrainingOptions & options, const ProgressCallback & progress, const HyperparameterGrid * grid)
 {
   EvaluationResult result;
   result.class_names = dataset.class_names;
@@ -64,13 +120,23 @@ EvaluationResult cross_validate(
       throw InvalidInput("fold " + std::to_string(f + 1) + " has " + std::to_string(train.size()) + " training and " +
               std::to_string(test.size()) + " test sequences; both must be non-empty");
     }
+    TrainingOptions chosen = options;
+    std::optional<Selection> selection;
+    if (grid) {
+      if (progress) {progress(f, folds, "selecting hyperparameters on the " + std::to_string(train.size()) + " training sequences");}
+      selection = select_hyperparameters(train, dataset.layout, dataset.class_names, options, *grid);
+      chosen.solver.gamma_modality = selection->gamma_modality;
+      chosen.solver.gamma_joint = selection->gamma_joint;
+      chosen.pyramid.levels = selection->levels;
+    }
     if (progress) {progress(f, folds, "training on " + std::to_string(train.size()) + " sequences");}
     FablFit fit;
-    const FablModel model = train_model(train, dataset.layout, dataset.class_names, options, &fit);
+    const FablModel model = train_model(train, dataset.layout, dataset.class_names, chosen, &fit);
     if (progress) {progress(f, folds, "testing on " + std::to_string(test.size()) + " sequences");}
 
     FoldResult fold;
     fold.test_subjects = test_subjects;
+    fold.selection = selection;
     fold.training_samples = static_cast<int>(train.size());
     fold.test_samples = static_cast<int>(test.size());
     fold.iterations = fit.iterations;

@@ -7,18 +7,42 @@
 namespace fabl_core
 {
 
+const char * to_string(FeatureKind kind) {return kind == FeatureKind::pyramid ? "pyramid" : "histogram";}
+
+int FablModel::expected_dimension() const
+{
+  return kind == FeatureKind::pyramid ? pyramid.dimension(layout.size()) : recipe.dimension(layout.size());
+}
+
+GroupStructure FablModel::feature_groups() const
+{
+  return kind == FeatureKind::pyramid ? pyramid_feature_groups(pyramid, layout.size()) :
+         histogram_feature_groups(recipe, layout.size());
+}
+
 void FablModel::validate() const
 {
   layout.validate();
-  recipe.validate();
   solver.validate();
-  if (ranges.joint_count != layout.size()) {
-    throw InvalidInput("model: ranges are for " + std::to_string(ranges.joint_count) + " joints, the layout has " +
-            std::to_string(layout.size()));
+  if (kind == FeatureKind::histogram) {
+    recipe.validate();
+    if (ranges.joint_count != layout.size()) {
+      throw InvalidInput("model: ranges are for " + std::to_string(ranges.joint_count) + " joints, the layout has " +
+              std::to_string(layout.size()));
+    }
+    ranges.validate();
+  } else {
+    pyramid.validate();
   }
-  ranges.validate();
   if (class_names.size() < 2) {throw InvalidInput("model: needs at least 2 classes");}
-  const int d = recipe.dimension(layout.size());
+  const int d = expected_dimension();
+  if (feature_mean.size() != feature_scale.size() || (feature_mean.size() != 0 && feature_mean.size() != d)) {
+    throw InvalidInput("model: standardisation has " + std::to_string(feature_mean.size()) + " means and " +
+            std::to_string(feature_scale.size()) + " scales for " + std::to_string(d) + " features");
+  }
+  if (!feature_mean.allFinite() || !feature_scale.allFinite() || (feature_scale.size() > 0 && feature_scale.minCoeff() <= 0)) {
+    throw InvalidInput("model: standardisation is not finite or has a scale <= 0");
+  }
   if (weights.rows() != d || weights.cols() != class_count()) {
     throw InvalidInput("model: weights are " + std::to_string(weights.rows()) + " x " + std::to_string(weights.cols()) +
             ", expected " + std::to_string(d) + " features x " + std::to_string(class_count()) + " classes");
@@ -36,7 +60,10 @@ Eigen::VectorXd FablModel::features(const SkeletonSequence & sequence) const
     throw InvalidInput("sequence has " + std::to_string(sequence.joint_count) + " joints, layout '" + layout.name +
             "' has " + std::to_string(layout.size()));
   }
-  return histogram_features(sequence, layout.torso, recipe, ranges);
+  Eigen::VectorXd x = kind == FeatureKind::pyramid ? pyramid_features(sequence, layout.torso, pyramid) :
+    histogram_features(sequence, layout.torso, recipe, ranges);
+  if (feature_mean.size() > 0) {x = ((x - feature_mean).array() / feature_scale.array()).matrix();}
+  return x;
 }
 
 }  // namespace fabl_core

@@ -56,12 +56,28 @@ std::string model_to_yaml(const FablModel & m)
 
   out << YAML::Key << "recipe" << YAML::Value << YAML::BeginMap;
   out << YAML::Key << "name" << YAML::Value << m.recipe.name;
-  out << YAML::Key << "bins" << YAML::Value << YAML::Flow << YAML::BeginSeq;
-  for (int b : m.recipe.bins) {out << b;}
-  out << YAML::EndSeq;
-  out << YAML::Key << "shrink_bins" << YAML::Value << m.recipe.shrink_bins;
+  out << YAML::Key << "kind" << YAML::Value << to_string(m.kind);
+  if (m.kind == FeatureKind::histogram) {
+    out << YAML::Key << "bins" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+    for (int b : m.recipe.bins) {out << b;}
+    out << YAML::EndSeq;
+    out << YAML::Key << "shrink_bins" << YAML::Value << m.recipe.shrink_bins;
+  } else {
+    out << YAML::Key << "levels" << YAML::Value << m.pyramid.levels;
+  }
   out << YAML::EndMap;
 
+  if (m.feature_mean.size() > 0) {
+    out << YAML::Key << "standardization" << YAML::Value << YAML::BeginMap;
+    out << YAML::Comment("x <- (x - mean) / scale, per feature, fitted on the training data");
+    out << YAML::Key << "mean" << YAML::Value;
+    emit_row(out, m.feature_mean.transpose());
+    out << YAML::Key << "scale" << YAML::Value;
+    emit_row(out, m.feature_scale.transpose());
+    out << YAML::EndMap;
+  }
+
+  if (m.kind == FeatureKind::histogram) {
   out << YAML::Key << "ranges" << YAML::Value << YAML::BeginMap;
   out << YAML::Comment("raw [lo, hi] per joint (rows, layout order) and axis, before the shrink");
   for (int mod = 0; mod < kModalityCount; ++mod) {
@@ -76,6 +92,7 @@ std::string model_to_yaml(const FablModel & m)
     out << YAML::EndMap;
   }
   out << YAML::EndMap;
+  }
 
   out << YAML::Key << "solver" << YAML::Value << YAML::BeginMap;
   out << YAML::Key << "gamma_modality" << YAML::Value << m.solver.gamma_modality;
@@ -109,20 +126,35 @@ FablModel parse_model(const std::string & text, const std::string & src)
     fail(src, root["format"], std::string("key 'format': expected '") + kFormatName + "'");
   }
   const int version = get<int>(src, root, "format_version", "an integer");
-  if (version != kModelFormatVersion) {
+  if (version != kModelFormatVersion && version != 1) {
     fail(src, root["format_version"], "key 'format_version': version " + std::to_string(version) +
-      " is not supported (this build reads version " + std::to_string(kModelFormatVersion) + ")");
+      " is not supported (this build reads versions 1 and " + std::to_string(kModelFormatVersion) + ")");
   }
   reject_unknown_keys(src, root,
-    {"format", "format_version", "layout", "recipe", "ranges", "solver", "classes", "bias", "weights"}, "model");
+    {"format", "format_version", "layout", "recipe", "ranges", "standardization", "solver", "classes", "bias",
+      "weights"}, "model");
 
   FablModel m;
   m.layout = joint_layout_from_yaml(require(src, root, "layout"), src);
   const int J = m.layout.size();
 
   const YAML::Node recipe = require(src, root, "recipe");
-  reject_unknown_keys(src, recipe, {"name", "bins", "shrink_bins"}, "recipe");
+  reject_unknown_keys(src, recipe, {"name", "kind", "bins", "shrink_bins", "levels"}, "recipe");
   m.recipe.name = get<std::string>(src, recipe, "name", "a string");
+  if (recipe["kind"]) {
+    const auto kind = get<std::string>(src, recipe, "kind", "histogram or pyramid");
+    if (kind == "pyramid") {m.kind = FeatureKind::pyramid;} else if (kind != "histogram") {
+      fail(src, recipe["kind"], "key 'recipe.kind': '" + kind + "' is not histogram or pyramid");
+    }
+  }
+  const int J0 = m.layout.size();
+  if (m.kind == FeatureKind::pyramid) {
+    m.pyramid.levels = get<int>(src, recipe, "levels", "an integer");
+    try {
+      m.pyramid.validate();
+    } catch (const ConfigError & e) {fail(src, recipe, e.what());}
+    m.ranges.joint_count = J0;
+  } else {
   const YAML::Node bins = require(src, recipe, "bins");
   if (!bins.IsSequence() || bins.size() != kModalityCount) {fail(src, bins, "key 'recipe.bins': expected 4 bin counts");}
   for (std::size_t i = 0; i < kModalityCount; ++i) {
@@ -150,6 +182,13 @@ FablModel parse_model(const std::string & text, const std::string & src)
       (std::string(which) == "lo" ? m.ranges.lo : m.ranges.hi)[static_cast<std::size_t>(mod)] = M;
     }
   }
+  }
+  if (const YAML::Node st = root["standardization"]) {
+    reject_unknown_keys(src, st, {"mean", "scale"}, "standardization");
+    const Eigen::Index d0 = m.expected_dimension();
+    m.feature_mean = read_row(src, require(src, st, "mean"), "standardization.mean", d0).transpose();
+    m.feature_scale = read_row(src, require(src, st, "scale"), "standardization.scale", d0).transpose();
+  }
 
   const YAML::Node solver = require(src, root, "solver");
   reject_unknown_keys(src, solver,
@@ -171,7 +210,7 @@ FablModel parse_model(const std::string & text, const std::string & src)
     m.class_names.push_back(as<std::string>(src, classes[i], "classes[" + std::to_string(i) + "]", "a string"));
   }
   const auto C = static_cast<Eigen::Index>(m.class_names.size());
-  const Eigen::Index d = m.recipe.dimension(J);
+  const Eigen::Index d = m.expected_dimension();
   m.bias = read_row(src, require(src, root, "bias"), "bias", C).transpose();
   const YAML::Node weights = require(src, root, "weights");
   if (!weights.IsSequence() || static_cast<Eigen::Index>(weights.size()) != C) {

@@ -3,7 +3,11 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <algorithm>
+#include <filesystem>
 #include <fstream>
+#include <regex>
+#include <set>
 #include <sstream>
 #include <vector>
 
@@ -53,6 +57,64 @@ SkeletonSequence read_msr_sequence(const std::string & path, double frame_rate)
   s.positions = Eigen::Map<const FrameMatrix>(coords.data(), frames, 3 * kMsrJoints);
   for (Eigen::Index t = 0; t < frames; ++t) {s.timestamps.push_back(static_cast<double>(t) / frame_rate);}
   return s;
+}
+
+std::vector<std::string> msr_action_names()
+{
+  return {"high arm wave", "horizontal arm wave", "hammer", "hand catch", "forward punch", "high throw", "draw x",
+    "draw tick", "draw circle", "hand clap", "two hand wave", "side boxing", "bend", "forward kick", "side kick",
+    "jogging", "tennis swing", "tennis serve", "golf swing", "pick up & throw"};
+}
+
+Dataset read_msr_dataset(const std::string & directory, const JointLayout & layout, const std::string & list_file,
+  std::vector<std::string> * skipped)
+{
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::is_directory(directory, ec)) {throw ParseError(directory, 0, "not a directory (MSR Action3D skeletons expected)");}
+  if (layout.size() != kMsrJoints) {
+    throw ParseError(directory, 0, "MSR Action3D has 20 joints, layout '" + layout.name + "' has " +
+      std::to_string(layout.size()));
+  }
+  std::set<std::string> wanted;
+  if (!list_file.empty()) {
+    std::ifstream in(list_file);
+    if (!in) {throw ParseError(list_file, 0, "cannot open the sequence list");}
+    for (std::string id; in >> id; ) {wanted.insert(id);}
+  }
+  Dataset ds;
+  ds.name = "msr";
+  ds.layout = layout;
+  ds.class_names = msr_action_names();
+  const std::regex name_re(R"(a(\d+)_s(\d+)_e(\d+)_skeleton3D\.txt)");
+  std::vector<fs::path> files;
+  for (const auto & e : fs::directory_iterator(directory)) {
+    if (e.is_regular_file() && std::regex_match(e.path().filename().string(), name_re)) {files.push_back(e.path());}
+  }
+  if (files.empty()) {throw ParseError(directory, 0, "no files named aAA_sSS_eEE_skeleton3D.txt");}
+  std::sort(files.begin(), files.end());
+  for (const auto & f : files) {
+    std::smatch m;
+    const std::string name = f.filename().string();
+    std::regex_match(name, m, name_re);
+    const std::string id = name.substr(0, name.find("_skeleton3D"));
+    if (!wanted.empty() && wanted.count(id) == 0) {continue;}
+    const int action = std::stoi(m[1].str());
+    if (action < 1 || action > 20) {throw ParseError(f.string(), 0, "action number outside 1..20");}
+    LabeledSequence seq;
+    try {
+      seq.skeleton = read_msr_sequence(f.string());
+    } catch (const ParseError & e) {
+      if (std::string(e.what()).find("no frame with data") == std::string::npos) {throw;}
+      if (skipped) {skipped->push_back(id);}
+      continue;
+    }
+    seq.label = action - 1;
+    seq.subject = std::stoi(m[2].str());
+    seq.id = id;
+    ds.sequences.push_back(std::move(seq));
+  }
+  return ds;
 }
 
 }  // namespace fabl_core

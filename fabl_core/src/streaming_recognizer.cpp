@@ -44,6 +44,9 @@ void StreamingSettings::validate() const
 /// Histogram h (feature order: modality, joint, axis) covers features [offset, offset + bins).
 struct StreamingRecognizer::Layout
 {
+  /// Features other than the authors' histograms have no incremental form here: the window is kept and
+  /// its features computed at each decision (33 us for 45 frames of 20 joints, fine at 30 Hz per person).
+  bool recompute{false};
   int joints{0}, classes{0}, torso{0}, histograms{0};
   int base[kModalityCount]{};           // first histogram of each modality
   std::vector<int> offset, bins;        // [H]
@@ -253,6 +256,22 @@ void refresh(const Layout & L, Person & p)
   }
 }
 
+/// Recompute mode: only the positions and stamps of the window are kept.
+void store_frame(const Layout & L, Person & p, double stamp, const double * x)
+{
+  if (p.size == p.capacity) {grow(L, p);}
+  const int s = p.slot(p.size);
+  p.stamp[s] = stamp;
+  std::copy_n(x, 3 * L.joints, &p.pos[static_cast<std::size_t>(s) * 3 * L.joints]);
+  ++p.size;
+}
+
+void drop_oldest(Person & p)
+{
+  p.head = (p.head + 1) % p.capacity;
+  --p.size;
+}
+
 }  // namespace
 
 StreamingRecognizer::StreamingRecognizer(std::shared_ptr<const FablModel> model, const StreamingSettings & settings)
@@ -267,6 +286,11 @@ StreamingRecognizer::StreamingRecognizer(std::shared_ptr<const FablModel> model,
   L.joints = m.layout.size();
   L.classes = m.class_count();
   L.torso = m.layout.torso;
+  L.bias = m.bias;
+  if (m.kind != FeatureKind::histogram || m.feature_mean.size() > 0) {
+    L.recompute = true;
+    return;
+  }
   int h = 0, offset = 0;
   for (int mod = 0; mod < kModalityCount; ++mod) {
     L.base[mod] = h;
@@ -348,6 +372,22 @@ PushOutcome StreamingRecognizer::push(
     contiguous = frame;
     x = contiguous.data();
   }
+  if (L.recompute) {
+    store_frame(L, p, stamp, x);
+    if (settings_.window_seconds > 0.0) {
+      while (p.size > 1 && stamp - p.stamp[p.head] > settings_.window_seconds) {drop_oldest(p);}
+    } else {
+      while (p.size > settings_.window_frames) {drop_oldest(p);}
+    }
+    ++p.accepted;
+    if (p.size >= settings_.min_frames && ++p.since_decision >= settings_.stride) {
+      p.since_decision = 0;
+      scores_from_window(p, decision);
+      finish(p, id, decision);
+      out.decided = true;
+    }
+    return out;
+  }
   add_frame(L, p, stamp, x);
   if (settings_.window_seconds > 0.0) {
     while (p.size > 1 && stamp - p.stamp[p.head] > settings_.window_seconds) {remove_oldest(L, p);}
@@ -384,6 +424,13 @@ void StreamingRecognizer::decide(Person & p, std::uint32_t id, Decision & d) con
     const double * ws = &L.wsum[static_cast<std::size_t>(h) * L.classes];
     for (int i = 0; i < L.classes; ++i) {s[i] += (dot[i] - mean * ws[i]) * inv;}
   }
+  finish(p, id, d);
+}
+
+void StreamingRecognizer::finish(const Person & p, std::uint32_t id, Decision & d) const
+{
+  const auto & L = *layout_;
+  const double * s = d.scores.data();
   int best = 0;
   for (int i = 1; i < L.classes; ++i) {
     if (s[i] > s[best]) {best = i;}
@@ -425,12 +472,33 @@ int StreamingRecognizer::window_size(std::uint32_t person) const
   return it == persons_.end() ? 0 : it->second->size;
 }
 
+SkeletonSequence StreamingRecognizer::window_sequence(const Person & p) const
+{
+  const int J3 = 3 * layout_->joints;
+  SkeletonSequence w;
+  w.joint_count = layout_->joints;
+  w.positions.resize(p.size, J3);
+  w.timestamps.resize(static_cast<std::size_t>(p.size));
+  for (int i = 0; i < p.size; ++i) {
+    const int s = p.slot(i);
+    w.positions.row(i) = Eigen::Map<const Eigen::RowVectorXd>(&p.pos[static_cast<std::size_t>(s) * J3], J3);
+    w.timestamps[static_cast<std::size_t>(i)] = p.stamp[s];
+  }
+  return w;
+}
+
+void StreamingRecognizer::scores_from_window(const Person & p, Decision & d) const
+{
+  d.scores = model_->classify(window_sequence(p)).scores;
+}
+
 Eigen::VectorXd StreamingRecognizer::window_features(std::uint32_t person) const
 {
   const auto it = persons_.find(person);
   if (it == persons_.end()) {throw InvalidInput("streaming recogniser: unknown person " + std::to_string(person));}
   const auto & L = *layout_;
   const auto & p = *it->second;
+  if (L.recompute) {return model_->features(window_sequence(p));}
   Eigen::VectorXd f(model_->feature_dimension());
   for (int h = 0; h < L.histograms; ++h) {
     auto seg = f.segment(L.offset[h], L.bins[h]);

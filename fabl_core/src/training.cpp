@@ -7,9 +7,12 @@
 namespace fabl_core
 {
 
+/// A training feature whose spread is below this is constant: it is not scaled.
+constexpr double kMinFeatureScale = 1e-9;
+
 Eigen::MatrixXd feature_matrix(const FablModel & model, const std::vector<const LabeledSequence *> & sequences)
 {
-  Eigen::MatrixXd X(model.recipe.dimension(model.layout.size()), static_cast<Eigen::Index>(sequences.size()));
+  Eigen::MatrixXd X(model.expected_dimension(), static_cast<Eigen::Index>(sequences.size()));
   for (std::size_t s = 0; s < sequences.size(); ++s) {
     try {
       X.col(static_cast<Eigen::Index>(s)) = model.features(sequences[s]->skeleton);
@@ -26,15 +29,20 @@ FablModel train_model(
 {
   if (training.empty()) {throw InvalidInput("no training sequences");}
   options.recipe.validate();
+  options.pyramid.validate();
   options.solver.validate();
   layout.validate();
 
   FablModel model;
   model.layout = layout;
+  model.kind = options.kind;
   model.recipe = options.recipe;
+  model.pyramid = options.pyramid;
   model.solver = options.solver;
   model.class_names = class_names;
-  if (options.fixed_ranges) {
+  if (options.kind == FeatureKind::pyramid) {
+    model.ranges.joint_count = layout.size();   // unused by this kind
+  } else if (options.fixed_ranges) {
     model.ranges = *options.fixed_ranges;
   } else {
     std::vector<const SkeletonSequence *> skeletons;
@@ -48,9 +56,19 @@ FablModel train_model(
 
   std::vector<int> labels;
   for (const auto * s : training) {labels.push_back(s->label);}
-  const Eigen::MatrixXd X = feature_matrix(model, training);
+  Eigen::MatrixXd X = feature_matrix(model, training);
+  if (options.standardize) {
+    // Fitted on the training sequences only; a constant feature keeps scale 1 (it is centred to 0).
+    model.feature_mean = X.rowwise().mean();
+    X.colwise() -= model.feature_mean;
+    model.feature_scale = (X.array().square().rowwise().mean().sqrt()).matrix();
+    for (Eigen::Index k = 0; k < model.feature_scale.size(); ++k) {
+      if (!(model.feature_scale(k) > kMinFeatureScale)) {model.feature_scale(k) = 1.0;}
+    }
+    X.array().colwise() /= model.feature_scale.array();
+  }
   const Eigen::MatrixXd Y = one_hot(labels, static_cast<int>(class_names.size()));
-  FablFit fit = fit_fabl(X, Y, histogram_feature_groups(model.recipe, layout.size()), options.solver);
+  FablFit fit = fit_fabl(X, Y, model.feature_groups(), options.solver);
   model.weights = std::move(fit.weights);
   model.bias = std::move(fit.bias);
   if (fit_out) {*fit_out = std::move(fit);}

@@ -3,6 +3,7 @@
 /// Subject-wise cross-validation and the accuracy figures the paper reports.
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -30,9 +31,30 @@ struct ConfusionMatrix
   double overall_accuracy() const;
 };
 
+/// Candidate hyperparameters, tried by cross-validation inside the training data of each fold.
+struct HyperparameterGrid
+{
+  std::vector<double> gamma_modality{0.01, 0.1, 1.0, 10.0};
+  std::vector<double> gamma_joint{0.01, 0.1, 1.0, 10.0};
+  std::vector<int> levels{2, 3, 4};   ///< pyramid recipe only
+  /// Inner folds when the training data hold a single subject (then split by sequence).
+  int single_subject_folds{4};
+};
+
+/// What the inner cross-validation chose for one outer fold.
+struct Selection
+{
+  double gamma_modality{0.0};
+  double gamma_joint{0.0};
+  int levels{0};
+  double inner_accuracy{0.0};   ///< mean class accuracy of the choice in the inner folds, percent
+  int candidates{0};
+};
+
 struct FoldResult
 {
   std::vector<int> test_subjects;
+  std::optional<Selection> selection;   ///< set when hyperparameters were selected
   int training_samples{0};
   int test_samples{0};
   int iterations{0};
@@ -52,9 +74,19 @@ using ProgressCallback = std::function<void(int fold, int folds, const std::stri
 
 /// For each entry of @p test_subject_folds: trains on every other subject, tests on these.
 /// @throws InvalidInput when a fold has no training or no test sequences.
+/// With @p grid, each fold first selects gamma_modality, gamma_joint (and levels) by cross-validation on
+/// its training sequences only (leave one training subject out; by sequence when there is one subject);
+/// the test subjects are never used for any choice.
 EvaluationResult cross_validate(
   const Dataset & dataset, const std::vector<std::vector<int>> & test_subject_folds,
-  const TrainingOptions & options, const ProgressCallback & progress = nullptr);
+  const TrainingOptions & options, const ProgressCallback & progress = nullptr,
+  const HyperparameterGrid * grid = nullptr);
+
+/// The inner cross-validation on its own: picks the best candidate of @p grid for @p training.
+/// @throws InvalidInput for fewer than two sequences.
+Selection select_hyperparameters(
+  const std::vector<const LabeledSequence *> & training, const JointLayout & layout,
+  const std::vector<std::string> & class_names, const TrainingOptions & options, const HyperparameterGrid & grid);
 
 /// One fold per subject (leave one subject out); for two subjects the paper's 2-fold protocol.
 std::vector<std::vector<int>> leave_one_subject_out(const Dataset & dataset);

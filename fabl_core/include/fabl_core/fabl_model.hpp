@@ -10,6 +10,7 @@
 #include "fabl_core/fabl_solver.hpp"
 #include "fabl_core/histogram_features.hpp"
 #include "fabl_core/joint_layout.hpp"
+#include "fabl_core/pyramid_features.hpp"
 
 namespace fabl_core
 {
@@ -21,11 +22,23 @@ struct Classification
   Eigen::VectorXd scores;     ///< [classes], x^T w_i + b_i
 };
 
+/// Which features a model computes.
+enum class FeatureKind
+{
+  histogram,   ///< the authors' per-joint histograms (HistogramRecipe, HistogramRanges)
+  pyramid,     ///< body-size-normalised temporal-pyramid statistics (PyramidRecipe), standardised
+};
+const char * to_string(FeatureKind kind);
+
 struct FablModel
 {
   JointLayout layout;
-  HistogramRecipe recipe;
-  HistogramRanges ranges;             ///< raw [lo, hi] the features were computed with
+  FeatureKind kind{FeatureKind::histogram};
+  HistogramRecipe recipe;             ///< histogram kind; recipe.name also names the recipe of either kind
+  HistogramRanges ranges;             ///< histogram kind: raw [lo, hi] the features were computed with
+  PyramidRecipe pyramid;              ///< pyramid kind
+  /// Standardisation fitted on the training features, x <- (x - mean) / scale; empty: none.
+  Eigen::VectorXd feature_mean, feature_scale;
   SolverSettings solver;              ///< the settings it was trained with (gammas, intercept, ...)
   std::vector<std::string> class_names;
   Eigen::MatrixXd weights;            ///< [d x classes]
@@ -37,6 +50,11 @@ struct FablModel
   /// Checks that all parts agree in shape and are finite.
   /// @throws InvalidInput naming the part at fault.
   void validate() const;
+
+  /// Length of the feature vector that layout and recipe give.
+  int expected_dimension() const;
+  /// The modality and joint of every feature.
+  GroupStructure feature_groups() const;
 
   /// The feature vector of @p sequence, [feature_dimension()].
   /// @throws InvalidInput when the sequence does not fit the layout or is empty.

@@ -9,8 +9,9 @@
 namespace fabl_core
 {
 
-/// Model file format written by this version. Loading accepts exactly this version.
-constexpr int kModelFormatVersion = 1;
+/// Model file format written by this version. Loading accepts this version and version 1 (histogram
+/// models without `kind`, `levels` and `standardization`).
+constexpr int kModelFormatVersion = 2;
 
 std::string model_to_yaml(const FablModel & model);
 /// @throws ParseError naming @p source, the line and the key at fault.

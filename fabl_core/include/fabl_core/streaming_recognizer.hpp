@@ -105,6 +105,9 @@ public:
 
 private:
   void decide(Person & p, std::uint32_t id, Decision & d) const;
+  void finish(const Person & p, std::uint32_t id, Decision & d) const;
+  void scores_from_window(const Person & p, Decision & d) const;
+  SkeletonSequence window_sequence(const Person & p) const;
 
   std::shared_ptr<const FablModel> model_;
   StreamingSettings settings_;

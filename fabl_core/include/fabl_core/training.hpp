@@ -16,7 +16,12 @@ namespace fabl_core
 
 struct TrainingOptions
 {
-  HistogramRecipe recipe;
+  FeatureKind kind{FeatureKind::histogram};
+  HistogramRecipe recipe;             ///< histogram kind; recipe.name names the recipe of either kind
+  PyramidRecipe pyramid;              ///< pyramid kind
+  /// Standardise every feature with the training mean and standard deviation (pyramid features mix
+  /// scales; the authors' histograms are already normalised and are left as they are by default).
+  bool standardize{false};
   SolverSettings solver;
   /// Ranges to use as they are (the authors published theirs); when empty they are fitted on the
   /// training sequences only, so that nothing is learned from test subjects.

@@ -1,0 +1,160 @@
+// The pyramid recipe: layout, invariances, short sequences; a model of this kind round-trips and streams.
+
+#include <gtest/gtest.h>
+
+#include "fabl_core/errors.hpp"
+#include "fabl_core/evaluation.hpp"
+#include "fabl_core/model_io.hpp"
+#include "fabl_core/pyramid_features.hpp"
+#include "fabl_core/streaming_recognizer.hpp"
+#include "fabl_core/testing/synthetic_data.hpp"
+#include "fabl_core/training.hpp"
+
+namespace
+{
+
+constexpr double kTight = 1e-9;
+
+fabl_core::FablModel pyramid_model()
+{
+  const auto ds = fabl_core::testing::synthetic_dataset(2, 4);
+  std::vector<const fabl_core::LabeledSequence *> train;
+  for (const auto & s : ds.sequences) {train.push_back(&s);}
+  fabl_core::TrainingOptions o;
+  o.kind = fabl_core::FeatureKind::pyramid;
+  o.recipe.name = "pyramid";
+  o.standardize = true;
+  return fabl_core::train_model(train, ds.layout, ds.class_names, o);
+}
+
+TEST(PyramidFeatures, layout_is_modality_joint_axis_segment_statistic)
+{
+  const fabl_core::PyramidRecipe r;   // 3 levels: 7 segments, mean and spread
+  EXPECT_EQ(r.segments(), 7);
+  EXPECT_EQ(r.dimension(15), 15 * 10 * 7 * 2);
+  const auto g = fabl_core::pyramid_feature_groups(r, 15);
+  ASSERT_EQ(g.dimension(), r.dimension(15));
+  // Modality 0 (pose) holds 15 joints x 3 axes x 14 values; joint 1 starts after joint 0's 42.
+  EXPECT_EQ(g.modality_of[15 * 42 - 1], 0);
+  EXPECT_EQ(g.modality_of[15 * 42], 1);
+  EXPECT_EQ(g.joint_of[42], 1);
+  EXPECT_EQ(g.modality_of.back(), 3);
+}
+
+TEST(PyramidFeatures, whole_sequence_mean_of_a_static_pose_by_hand)
+{
+  // Torso at the origin, one joint at (0.3, 0, 0.4): distance 0.5, body size = mean distance of both
+  // joints to the torso = 0.25. Pose x = 0.3 / 0.25 = 1.2 in every segment, spread 0; velocity 0; reach 2.
+  fabl_core::SkeletonSequence s;
+  s.joint_count = 2;
+  s.positions = fabl_core::FrameMatrix::Zero(8, 6);
+  for (int t = 0; t < 8; ++t) {
+    s.positions(t, 3) = 0.3;
+    s.positions(t, 5) = 0.4;
+    s.timestamps.push_back(t);
+  }
+  const fabl_core::PyramidRecipe r;
+  const auto f = fabl_core::pyramid_features(s, 0, r);
+  const int per_axis = 14;
+  const int joint1_x = 1 * 3 * per_axis;
+  EXPECT_NEAR(f(joint1_x + 0), 1.2, kTight);       // mean over the whole sequence
+  EXPECT_NEAR(f(joint1_x + 1), 0.0, kTight);       // spread
+  EXPECT_NEAR(f(joint1_x + 13), 0.0, kTight);      // spread of the last quarter
+  const int reach_joint1 = 3 * (2 * 3 * per_axis) + 1 * per_axis;   // after 3 modalities of 2 joints x 3 axes
+  ASSERT_EQ(f.size(), 3 * (2 * 3 * per_axis) + 2 * per_axis);
+  EXPECT_NEAR(f(reach_joint1), 2.0, kTight);
+  const int velocity_block = 2 * 3 * per_axis;
+  EXPECT_NEAR(f.segment(velocity_block, 2 * 3 * per_axis).cwiseAbs().maxCoeff(), 0.0, kTight);
+}
+
+TEST(PyramidFeatures, invariant_to_translation_and_body_size)
+{
+  const auto s = fabl_core::testing::synthetic_skeleton(1, 2, 3);
+  const fabl_core::PyramidRecipe r;
+  const auto f = fabl_core::pyramid_features(s, 0, r);
+  auto moved = s;
+  auto bigger = s;
+  for (int t = 0; t < s.frames(); ++t) {
+    for (int j = 0; j < 3; ++j) {moved.positions.row(t).segment<3>(3 * j) += Eigen::RowVector3d(1.0, -2.0, 0.3);}
+  }
+  bigger.positions *= 1.7;   // a taller person, same motion
+  EXPECT_LT((fabl_core::pyramid_features(moved, 0, r) - f).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT((fabl_core::pyramid_features(bigger, 0, r) - f).cwiseAbs().maxCoeff(), 1e-9);
+}
+
+TEST(PyramidFeatures, sequences_shorter_than_the_pyramid_still_give_finite_features)
+{
+  auto s = fabl_core::testing::synthetic_skeleton(0, 1, 1);
+  s.positions.conservativeResize(1, Eigen::NoChange);
+  s.timestamps.resize(1);
+  const auto f = fabl_core::pyramid_features(s, 0, fabl_core::PyramidRecipe{});
+  EXPECT_TRUE(f.allFinite());
+  fabl_core::PyramidRecipe bad;
+  bad.levels = 0;
+  EXPECT_THROW(bad.validate(), fabl_core::ConfigError);
+}
+
+TEST(PyramidFeatures, model_round_trips_with_its_standardisation)
+{
+  const auto m = pyramid_model();
+  ASSERT_EQ(m.feature_mean.size(), m.feature_dimension());
+  const auto back = fabl_core::parse_model(fabl_core::model_to_yaml(m), "pyramid.yaml");
+  EXPECT_EQ(back.kind, fabl_core::FeatureKind::pyramid);
+  EXPECT_EQ(back.pyramid.levels, m.pyramid.levels);
+  EXPECT_TRUE((back.feature_mean.array() == m.feature_mean.array()).all());
+  EXPECT_TRUE((back.feature_scale.array() == m.feature_scale.array()).all());
+  for (int c = 0; c < 3; ++c) {EXPECT_EQ(back.classify(fabl_core::testing::synthetic_skeleton(c, 4, 6)).label, c);}
+}
+
+TEST(PyramidFeatures, streaming_recomputes_the_window_and_matches_batch)
+{
+  const auto m = std::make_shared<const fabl_core::FablModel>(pyramid_model());
+  fabl_core::StreamingSettings st;
+  st.window_frames = 15;
+  fabl_core::StreamingRecognizer r(m, st);
+  const auto s = fabl_core::testing::synthetic_skeleton(2, 3, 2);
+  fabl_core::Decision d;
+  for (int t = 0; t < s.frames(); ++t) {
+    const bool decided = r.push(1, s.timestamps[t], s.positions.row(t).transpose(), d).decided;
+    if (t < 14) {
+      EXPECT_FALSE(decided);
+      continue;
+    }
+    ASSERT_TRUE(decided);
+    fabl_core::SkeletonSequence w;
+    w.joint_count = 3;
+    w.positions = s.positions.middleRows(t - 14, 15);
+    w.timestamps.assign(s.timestamps.begin() + t - 14, s.timestamps.begin() + t + 1);
+    EXPECT_LT((r.window_features(1) - m->features(w)).cwiseAbs().maxCoeff(), kTight);
+    EXPECT_LT((d.scores - m->classify(w).scores).cwiseAbs().maxCoeff(), kTight);
+  }
+}
+
+TEST(HyperparameterSelection, picks_a_grid_point_from_the_training_data_only)
+{
+  const auto ds = fabl_core::testing::synthetic_dataset(3, 3);
+  fabl_core::TrainingOptions o;
+  o.kind = fabl_core::FeatureKind::pyramid;
+  o.standardize = true;
+  fabl_core::HyperparameterGrid grid;
+  grid.gamma_modality = {0.1, 1.0};
+  grid.gamma_joint = {0.1, 1.0};
+  grid.levels = {1, 2};
+  const auto r = fabl_core::cross_validate(ds, fabl_core::leave_one_subject_out(ds), o, nullptr, &grid);
+  ASSERT_EQ(r.folds.size(), 3u);
+  for (const auto & f : r.folds) {
+    ASSERT_TRUE(f.selection.has_value());
+    EXPECT_EQ(f.selection->candidates, 8);
+    EXPECT_TRUE(f.selection->gamma_modality == 0.1 || f.selection->gamma_modality == 1.0);
+    EXPECT_TRUE(f.selection->levels == 1 || f.selection->levels == 2);
+    EXPECT_GE(f.selection->inner_accuracy, 0.0);
+    EXPECT_LE(f.selection->inner_accuracy, 100.0);
+  }
+  // One training subject: the inner folds split its sequences instead.
+  std::vector<const fabl_core::LabeledSequence *> one;
+  for (const auto & s : ds.sequences) {if (s.subject == 1) {one.push_back(&s);}}
+  const auto sel = fabl_core::select_hyperparameters(one, ds.layout, ds.class_names, o, grid);
+  EXPECT_EQ(sel.candidates, 8);
+}
+
+}  // namespace
