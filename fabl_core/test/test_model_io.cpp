@@ -81,7 +81,7 @@ TEST_F(ModelIo, trained_model_classifies_its_own_kind_of_data)
 
 TEST_F(ModelIo, rejects_another_format_version)
 {
-  expect_error(replaced("format_version: 1", "format_version: 99"), "version 99 is not supported");
+  expect_error(replaced("format_version: 2", "format_version: 99"), "version 99 is not supported");
 }
 
 TEST_F(ModelIo, rejects_missing_keys)
