@@ -18,10 +18,12 @@ find_package(nlohmann_json 3 REQUIRED)
 
 add_library(fabl_core
   src/baxter_reader.cpp
+  src/cad60_reader.cpp
   src/dataset.cpp
   src/evaluation.cpp
   src/fabl_model.cpp
   src/fabl_solver.cpp
+  src/generic_reader.cpp
   src/group_structure.cpp
   src/histogram_features.cpp
   src/joint_layout.cpp
@@ -113,6 +115,7 @@ if(BUILD_TESTING)
     test_streaming_recognizer
     test_pyramid_features
     test_msr_reader
+    test_dataset_readers
   )
   foreach(t ${FABL_TESTS})
     add_executable(${t} test/${t}.cpp)

@@ -25,3 +25,22 @@ joints:
   - {name: left_foot, parent: left_ankle, side: left, mirror: right_foot}
   - {name: right_foot, parent: right_ankle, side: right, mirror: left_foot}
   - {name: head, parent: shoulder_center}
+# Down-sampling onto the 15 OpenNI body parts (the paper's claim: a model trained on one device runs on
+# another): each OpenNI joint is the mean of the listed joints.
+maps_to:
+  openni15:
+    head: [head]
+    neck: [shoulder_center]
+    torso: [spine]
+    right_shoulder: [right_shoulder]
+    right_elbow: [right_elbow]
+    right_hand: [right_hand]
+    left_shoulder: [left_shoulder]
+    left_elbow: [left_elbow]
+    left_hand: [left_hand]
+    right_hip: [right_hip]
+    right_knee: [right_knee]
+    right_foot: [right_ankle]
+    left_hip: [left_hip]
+    left_knee: [left_knee]
+    left_foot: [left_ankle]

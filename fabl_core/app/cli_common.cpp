@@ -8,6 +8,8 @@
 #include <sstream>
 
 #include "fabl_core/baxter_reader.hpp"
+#include "fabl_core/cad60_reader.hpp"
+#include "fabl_core/generic_reader.hpp"
 #include "fabl_core/msr_reader.hpp"
 #include "fabl_core/errors.hpp"
 
@@ -23,13 +25,17 @@ void progress(const std::string & line)
 
 void add_data_options(CLI::App & app, DataOptions & o)
 {
-  app.add_option("--dataset", o.dataset, "Data set format: baxter (FABL robot data) or msr (MSR Action3D)")
-  ->check(CLI::IsMember({"baxter", "msr"}))->capture_default_str();
+  app.add_option("--dataset", o.dataset,
+    "Data set format: baxter (FABL robot data), msr (MSR Action3D), cad60 (Cornell CAD-60), generic (manifest CSV)")
+  ->check(CLI::IsMember({"baxter", "msr", "cad60", "generic"}))->capture_default_str();
+  app.add_option("--map-to", o.map_to,
+    "Down-sample every sequence onto this layout (e.g. openni15) by the recorded layout's maps_to entry");
   app.add_option("--data", o.data,
-    "Folder with the recordings (baxter: s{S}_a{A}_e{E}.txt; msr: the msr_action3d folder or its "
-    "MSRAction3DSkeletonReal3D folder)")->required();
+    "Recordings (baxter: folder of s{S}_a{A}_e{E}.txt; msr: the msr_action3d folder or its "
+    "MSRAction3DSkeletonReal3D folder; cad60: the folder holding data1..data4; generic: the manifest CSV)")->required();
   app.add_option("--layout", o.layout,
-    "Joint layout: a YAML file or a name in config/layouts (default: openni15 for baxter, kinect_v1_20 for msr)");
+    "Joint layout: a YAML file or a name in config/layouts (default: openni15 for baxter and generic, "
+    "kinect_v1_20 for msr, cad60_15 for cad60)");
   app.add_option("--sequences", o.sequences, "msr: 'all' usable files, or '557' (files_557.txt, the list most papers use)")
   ->check(CLI::IsMember({"all", "557"}))->capture_default_str();
 }
@@ -85,7 +91,8 @@ fabl_core::JointLayout resolve_layout(const std::string & name_or_path)
 fabl_core::Dataset load_dataset(const DataOptions & o)
 {
   const bool msr = o.dataset == "msr";
-  const auto layout = resolve_layout(!o.layout.empty() ? o.layout : msr ? std::string("kinect_v1_20") : std::string("openni15"));
+  const std::string default_layout = msr ? "kinect_v1_20" : o.dataset == "cad60" ? "cad60_15" : "openni15";
+  const auto layout = resolve_layout(!o.layout.empty() ? o.layout : default_layout);
   progress("reading " + o.dataset + " recordings from " + o.data);
   fabl_core::Dataset ds;
   if (msr) {
@@ -99,8 +106,20 @@ fabl_core::Dataset load_dataset(const DataOptions & o)
     std::vector<std::string> skipped;
     ds = fabl_core::read_msr_dataset(skeletons.string(), layout, list, &skipped);
     for (const auto & id : skipped) {progress("skipped " + id + ": no frame with data (all zeros)");}
+  } else if (o.dataset == "cad60") {
+    std::vector<std::string> skipped;
+    ds = fabl_core::read_cad60_dataset(o.data, layout, {}, &skipped);
+    for (const auto & s : skipped) {progress("skipped " + s);}
+  } else if (o.dataset == "generic") {
+    ds = fabl_core::read_generic_dataset(o.data, layout, [](const std::string & name) {return resolve_layout(name);});
   } else {
     ds = fabl_core::read_baxter_dataset(o.data, layout);
+  }
+  if (!o.map_to.empty()) {
+    const auto target = resolve_layout(o.map_to);
+    for (auto & s : ds.sequences) {s.skeleton = fabl_core::map_to_layout(s.skeleton, ds.layout, target);}
+    progress("mapped " + std::to_string(ds.sequences.size()) + " sequences from " + ds.layout.name + " onto " + target.name);
+    ds.layout = target;
   }
   progress("read " + std::to_string(ds.sequences.size()) + " sequences of " +
     std::to_string(ds.subjects().size()) + " subjects");

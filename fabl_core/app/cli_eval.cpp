@@ -27,6 +27,7 @@ struct EvalArgs
   bool json{false};
   bool ablations{false};
   bool select{false};
+  std::string test_subjects;
 };
 
 /// One evaluation of a protocol: a name, the sequences it uses, the test subjects of each fold.
@@ -63,9 +64,28 @@ fabl_core::Dataset subset(const fabl_core::Dataset & ds, const std::vector<int> 
   return out;
 }
 
-std::vector<Run> runs_of(const fabl_core::Dataset & ds, const std::string & protocol)
+/// @p ds without the classes named in @p names, relabelled.
+fabl_core::Dataset without(const fabl_core::Dataset & ds, const std::vector<std::string> & names)
+{
+  std::vector<int> keep;
+  for (std::size_t c = 0; c < ds.class_names.size(); ++c) {
+    if (std::find(names.begin(), names.end(), ds.class_names[c]) == names.end()) {keep.push_back(static_cast<int>(c) + 1);}
+  }
+  return subset(ds, keep);
+}
+
+std::vector<Run> runs_of(const fabl_core::Dataset & ds, const std::string & protocol, const std::string & test_subjects)
 {
   if (protocol == "loso") {return {{"loso", ds, fabl_core::leave_one_subject_out(ds)}};}
+  if (protocol == "split") {
+    if (test_subjects.empty()) {throw fabl_core::ConfigError("--protocol split needs --test-subjects, e.g. 2,4");}
+    return {{"split", ds, {parse_subject_list(test_subjects, "--test-subjects")}}};
+  }
+  if (protocol == "loso12") {
+    if (ds.name != "cad60") {throw fabl_core::ConfigError("--protocol loso12 is for --dataset cad60");}
+    const auto twelve = without(ds, {"still", "random"});
+    return {{"loso12", twelve, fabl_core::leave_one_subject_out(twelve)}};
+  }
   if (ds.name != "msr") {
     throw fabl_core::ConfigError("--protocol " + protocol + " is for --dataset msr (use loso for " + ds.name + ")");
   }
@@ -83,6 +103,8 @@ std::string describe(const std::string & protocol, const fabl_core::Dataset & ds
   if (protocol == "loso") {
     return fmt::format("{}-fold cross-subject (leave one subject out)", ds.subjects().size());
   }
+  if (protocol == "loso12") {return "leave one person out, 12 activities (still and random left out)";}
+  if (protocol == "split") {return "subject-wise split (test subjects given)";}
   const std::string split = "train subjects 1,3,5,7,9, test 2,4,6,8,10";
   if (protocol == "cs20") {return "cross-subject, all 20 actions (" + split + ")";}
   if (protocol == "as") {return "cross-subject within AS1, AS2, AS3 and their mean (" + split + ")";}
@@ -102,8 +124,9 @@ void run_eval(const EvalArgs & a)
 {
   const auto ds = load_dataset(a.data);
   const auto options = make_training_options(a.model, ds.layout);
-  const std::string protocol = a.protocol.empty() ? (ds.name == "msr" ? "cs20" : "loso") : a.protocol;
-  const auto runs = runs_of(ds, protocol);
+  const std::string protocol = a.protocol.empty() ?
+    (ds.name == "msr" ? "cs20" : ds.name == "generic" && !a.test_subjects.empty() ? "split" : "loso") : a.protocol;
+  const auto runs = runs_of(ds, protocol, a.test_subjects);
 
   // The paper's ablations: the full model, feature learning only (gamma_joint = 0) and body-part
   // learning only (gamma_modality = 0), with everything else as given.
@@ -175,8 +198,10 @@ void add_eval_command(CLI::App & app)
   add_data_options(*cmd, args->data);
   add_model_options(*cmd, args->model);
   cmd->add_option("--protocol", args->protocol,
-    "loso (leave one subject out; default for baxter), or for msr: cs20 (default), as1, as2, as3, as (all three and their mean)")
-  ->check(CLI::IsMember({"loso", "cs20", "as1", "as2", "as3", "as"}));
+    "loso (leave one subject out; default for baxter and cad60), split (generic: --test-subjects), loso12 "
+    "(cad60 without still and random), or for msr: cs20 (default), as1, as2, as3, as (all three and their mean)")
+  ->check(CLI::IsMember({"loso", "loso12", "split", "cs20", "as1", "as2", "as3", "as"}));
+  cmd->add_option("--test-subjects", args->test_subjects, "Test subjects of --protocol split, e.g. 2,4");
   cmd->add_flag("--json", args->json, "Print one JSON object (accuracies in percent, confusion, per-fold figures)");
   cmd->add_flag("--select", args->select,
     "Choose gamma_modality, gamma_joint (0.01, 0.1, 1, 10) and the pyramid levels (2, 3, 4) per fold by "

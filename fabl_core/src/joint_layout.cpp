@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "fabl_core/errors.hpp"
+#include "fabl_core/skeleton_sequence.hpp"
 #include "joint_layout_yaml.hpp"
 #include "yaml_helpers.hpp"
 
@@ -69,7 +70,7 @@ void JointLayout::validate() const
 JointLayout detail::joint_layout_from_yaml(const YAML::Node & root, const std::string & source)
 {
   if (!root.IsMap()) {throw ParseError(source, 0, "a layout file must be a YAML mapping");}
-  reject_unknown_keys(source, root, {"name", "torso", "joints", "description"}, "layout");
+  reject_unknown_keys(source, root, {"name", "torso", "joints", "description", "maps_to"}, "layout");
 
   JointLayout layout;
   layout.name = get<std::string>(source, root, "name", "a string");
@@ -104,6 +105,18 @@ JointLayout detail::joint_layout_from_yaml(const YAML::Node & root, const std::s
     if (jn["mirror"]) {j.mirror = resolve(jn["mirror"], "mirror");}
   }
   layout.torso = resolve(require(source, root, "torso"), "torso");
+  if (const YAML::Node maps = root["maps_to"]) {
+    if (!maps.IsMap()) {fail(source, maps, "key 'maps_to': expected target layouts, each mapping joint names to lists");}
+    for (const auto & target : maps) {
+      auto & m = layout.maps_to[target.first.Scalar()];
+      if (!target.second.IsMap()) {fail(source, target.second, "key 'maps_to." + target.first.Scalar() + "': expected a mapping");}
+      for (const auto & tj : target.second) {
+        const std::string key = "maps_to." + target.first.Scalar() + "." + tj.first.Scalar();
+        if (!tj.second.IsSequence() || tj.second.size() == 0) {fail(source, tj.second, "key '" + key + "': expected a list of joints");}
+        for (const auto & src : tj.second) {m[tj.first.Scalar()].push_back(resolve(src, key));}
+      }
+    }
+  }
   try {
     layout.validate();
   } catch (const ConfigError & e) {
@@ -149,6 +162,35 @@ std::string joint_layout_to_yaml(const JointLayout & layout)
   YAML::Emitter out;
   detail::emit_joint_layout(out, layout);
   return out.c_str();
+}
+
+SkeletonSequence map_to_layout(const SkeletonSequence & s, const JointLayout & from, const JointLayout & to)
+{
+  if (from.name == to.name && from.size() == to.size()) {return s;}
+  const auto it = from.maps_to.find(to.name);
+  if (it == from.maps_to.end()) {
+    throw InvalidInput("layout '" + from.name + "' has no mapping onto '" + to.name + "' (add maps_to." + to.name +
+            " to its layout file)");
+  }
+  if (s.joint_count != from.size()) {
+    throw InvalidInput("sequence has " + std::to_string(s.joint_count) + " joints, layout '" + from.name + "' " +
+            std::to_string(from.size()));
+  }
+  SkeletonSequence out;
+  out.joint_count = to.size();
+  out.timestamps = s.timestamps;
+  out.positions.resize(s.frames(), 3 * to.size());
+  for (int tj = 0; tj < to.size(); ++tj) {
+    const auto src = it->second.find(to.joints[static_cast<std::size_t>(tj)].name);
+    if (src == it->second.end()) {
+      throw InvalidInput("mapping '" + from.name + "' -> '" + to.name + "' leaves joint '" +
+              to.joints[static_cast<std::size_t>(tj)].name + "' out");
+    }
+    out.positions.middleCols(3 * tj, 3).setZero();
+    for (int j : src->second) {out.positions.middleCols(3 * tj, 3) += s.positions.middleCols(3 * j, 3);}
+    out.positions.middleCols(3 * tj, 3) /= static_cast<double>(src->second.size());
+  }
+  return out;
 }
 
 JointLayout find_joint_layout(const std::string & name_or_path, const std::vector<std::string> & search_dirs)

@@ -2,6 +2,7 @@
 /// @file joint_layout.hpp
 /// The kinematic layout of a skeleton tracker: joint names, the torso, parents and sides.
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,9 @@ struct JointLayout
   std::string name;               ///< e.g. "openni15"
   std::vector<Joint> joints;      ///< in the tracker's order
   int torso{-1};                  ///< index of the joint that features are taken relative to
+  /// Down-sampling onto other layouts: target layout name -> target joint name -> the joints of this
+  /// layout whose mean it is.
+  std::map<std::string, std::map<std::string, std::vector<int>>> maps_to;
 
   int size() const {return static_cast<int>(joints.size());}
   /// Index of the joint called @p joint_name, or -1.
@@ -52,5 +56,11 @@ std::string joint_layout_to_yaml(const JointLayout & layout);
 JointLayout find_joint_layout(const std::string & name_or_path, const std::vector<std::string> & search_dirs);
 
 const char * to_string(BodySide side);
+
+/// @p sequence recorded with @p from, expressed in layout @p to by @p from's `maps_to` entry for it (each
+/// target joint the mean of its source joints). The same layout maps onto itself unchanged.
+/// @throws InvalidInput when @p from has no mapping onto @p to or it leaves a target joint out.
+struct SkeletonSequence;
+SkeletonSequence map_to_layout(const SkeletonSequence & sequence, const JointLayout & from, const JointLayout & to);
 
 }  // namespace fabl_core
