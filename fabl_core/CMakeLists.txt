@@ -30,6 +30,7 @@ add_library(fabl_core
   src/model_io.cpp
   src/msr_reader.cpp
   src/pyramid_features.cpp
+  src/report_svg.cpp
   src/skeleton_sequence.cpp
   src/streaming_recognizer.cpp
   src/training.cpp
@@ -70,6 +71,7 @@ add_executable(fabl
   app/cli_predict.cpp
   app/cli_train.cpp
   app/json_report.cpp
+  app/report.cpp
 )
 target_link_libraries(fabl PRIVATE fabl_core CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
 target_compile_options(fabl PRIVATE -Wall -Wextra -Wpedantic)

@@ -12,6 +12,7 @@
 #include "fabl_core/errors.hpp"
 #include "fabl_core/evaluation.hpp"
 #include "json_report.hpp"
+#include "report.hpp"
 
 namespace fabl_cli
 {
@@ -28,6 +29,7 @@ struct EvalArgs
   bool ablations{false};
   bool select{false};
   std::string test_subjects;
+  std::string report;
 };
 
 /// One evaluation of a protocol: a name, the sequences it uses, the test subjects of each fold.
@@ -138,6 +140,7 @@ void run_eval(const EvalArgs & a)
   }
 
   nlohmann::json out_variants;
+  std::vector<ReportRun> report_runs;
   std::string table = fmt::format("{:<46} {:>8} {:>16} {:>12}\n", "variant", "run", "mean class (%)", "overall (%)");
   for (const auto & v : variants) {
     auto o = options;
@@ -148,6 +151,19 @@ void run_eval(const EvalArgs & a)
     for (const auto & run : runs) {
       progress(std::string("variant: ") + v.title + ", run " + run.name);
       const auto r = evaluate(run, o, a.select);
+      if (!a.report.empty() && std::string(v.key) == "fabl") {
+        auto ro = o;
+        if (!r.folds.empty() && r.folds.front().selection) {
+          ro.solver.gamma_modality = r.folds.front().selection->gamma_modality;
+          ro.solver.gamma_joint = r.folds.front().selection->gamma_joint;
+          ro.pyramid.levels = r.folds.front().selection->levels;
+        }
+        std::vector<const fabl_core::LabeledSequence *> all;
+        for (const auto & sq : run.dataset.sequences) {all.push_back(&sq);}
+        progress("report: training on all " + std::to_string(all.size()) + " sequences of " + run.name + " for the pictures");
+        report_runs.push_back({run.name, run.dataset, r,
+            fabl_core::train_model(all, run.dataset.layout, run.dataset.class_names, ro)});
+      }
       auto j = evaluation_to_json(r, o);
       j["protocol"] = run.name;
       per_run[run.name] = j;
@@ -155,7 +171,7 @@ void run_eval(const EvalArgs & a)
       overall_sum += r.confusion.overall_accuracy();
       table += fmt::format("{:<46} {:>8} {:>16.2f} {:>12.2f}\n", v.title, run.name, r.confusion.mean_class_accuracy(),
           r.confusion.overall_accuracy());
-      if (!a.ablations && runs.size() == 1 && !a.json) {
+      if (!a.ablations && runs.size() == 1 && !a.json && a.report.empty()) {
         fmt::print("{} on {} ({} sequences), recipe {}, {}, intercept {}, ranges {}\n",
           describe(protocol, ds), ds.name, run.dataset.sequences.size(), o.recipe.name,
           a.select ? std::string("gammas selected per fold") :
@@ -176,6 +192,10 @@ void run_eval(const EvalArgs & a)
           overall_sum / runs.size());
     }
     out_variants[v.key] = vj;
+  }
+  if (!a.report.empty()) {
+    write_report(a.report, describe(protocol, ds) + " on " + ds.name + ", recipe " + options.recipe.name, report_runs);
+    progress("report written to " + a.report + "/summary.md");
   }
   if (a.json) {
     nlohmann::json j = a.ablations ? nlohmann::json{{"variants", out_variants}} : out_variants["fabl"];
@@ -202,6 +222,9 @@ void add_eval_command(CLI::App & app)
     "(cad60 without still and random), or for msr: cs20 (default), as1, as2, as3, as (all three and their mean)")
   ->check(CLI::IsMember({"loso", "loso12", "split", "cs20", "as1", "as2", "as3", "as"}));
   cmd->add_option("--test-subjects", args->test_subjects, "Test subjects of --protocol split, e.g. 2,4");
+  cmd->add_option("--report", args->report,
+    "Write DIR/summary.md with the accuracy table and SVG pictures: confusion matrices, joint importance on the "
+    "skeleton, modality importance");
   cmd->add_flag("--json", args->json, "Print one JSON object (accuracies in percent, confusion, per-fold figures)");
   cmd->add_flag("--select", args->select,
     "Choose gamma_modality, gamma_joint (0.01, 0.1, 1, 10) and the pyramid levels (2, 3, 4) per fold by "
