@@ -153,6 +153,30 @@ TEST_F(FablCli, train_then_predict_recognises_a_new_recording)
   EXPECT_EQ(j[0]["scores"].size(), 8u);
 }
 
+TEST_F(FablCli, report_svgs_are_well_formed_with_a_row_and_column_per_class)
+{
+  const auto dir = scratch_ / "report";
+  const auto r = run("-q eval --data " + data_.string() + " --report " + dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir / "summary.md"));
+  EXPECT_NE(slurp(dir / "summary.md").find("![confusion matrix](confusion_loso.svg)"), std::string::npos);
+  // Debian's python3 parses them as XML (a malformed file raises) and counts the class labels.
+  const auto counts = scratch_ / "counts.txt";
+  for (const char * svg : {"confusion_loso.svg", "joints_loso.svg", "modalities_loso.svg"}) {
+    const std::string cmd = "/usr/bin/python3 -c \"import sys, xml.dom.minidom as m; d = m.parse(sys.argv[1]); "
+      "t = d.getElementsByTagName('text'); print(d.documentElement.tagName, "
+      "sum(e.getAttribute('class') == 'row-label' for e in t), sum(e.getAttribute('class') == 'col-label' for e in t))\" " +
+      (dir / svg).string() + " > " + counts.string();
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << svg << " is not well-formed XML";
+    const auto out = slurp(counts);
+    if (std::string(svg) == "confusion_loso.svg") {
+      EXPECT_EQ(out, "svg 8 8\n");   // the 8 Baxter actions, one row and one column each
+    } else {
+      EXPECT_EQ(out.rfind("svg ", 0), 0u) << out;
+    }
+  }
+}
+
 TEST_F(FablCli, missing_data_directory_fails_naming_it)
 {
   const auto r = run("eval --data " + (scratch_ / "nowhere").string());
