@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "fabl_core/errors.hpp"
+#include "reader_helpers.hpp"
 
 namespace fabl_core
 {
@@ -91,13 +92,7 @@ SkeletonSequence read_baxter_sequence(const std::string & path, int joint_count,
             std::to_string(expected_joint - 1) + " of " + std::to_string(joint_count));
   }
 
-  SkeletonSequence s;
-  s.joint_count = joint_count;
-  const Eigen::Index frames = static_cast<Eigen::Index>(coords.size()) / (3 * joint_count);
-  s.positions = Eigen::Map<const FrameMatrix>(coords.data(), frames, 3 * joint_count);
-  s.timestamps.resize(static_cast<std::size_t>(frames));
-  for (Eigen::Index t = 0; t < frames; ++t) {s.timestamps[static_cast<std::size_t>(t)] = static_cast<double>(t) / frame_rate;}
-  return s;
+  return detail::sequence_from_coordinates(coords, joint_count, frame_rate);
 }
 
 Dataset read_baxter_dataset(const std::string & directory, const JointLayout & layout)
@@ -111,15 +106,8 @@ Dataset read_baxter_dataset(const std::string & directory, const JointLayout & l
   ds.layout = layout;
   ds.class_names = baxter_action_names();
   const std::regex name_re(R"(s(\d+)_a(\d+)_e(\d+)\.txt)");
-  std::vector<fs::path> files;
-  for (const auto & entry : fs::directory_iterator(directory)) {
-    if (entry.is_regular_file() && std::regex_match(entry.path().filename().string(), name_re)) {
-      files.push_back(entry.path());
-    }
-  }
+  const auto files = detail::files_matching(directory, name_re);
   if (files.empty()) {throw ParseError(directory, 0, "no recordings named s{S}_a{A}_e{E}.txt");}
-  // Directory order is arbitrary; sort so that results do not depend on the file system.
-  std::sort(files.begin(), files.end());
   for (const auto & f : files) {
     std::smatch m;
     const std::string name = f.filename().string();

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "fabl_core/errors.hpp"
+#include "reader_helpers.hpp"
 
 namespace fabl_core
 {
@@ -87,12 +88,7 @@ SkeletonSequence read_cad60_sequence(const std::string & path, double frame_rate
   }
   if (!ended) {throw ParseError(path, line_no, "missing END line (file truncated?)");}
   if (coords.empty()) {throw ParseError(path, 0, "sequence has no frames");}
-  SkeletonSequence s;
-  s.joint_count = kCad60Joints;
-  const auto frames = static_cast<Eigen::Index>(coords.size() / (3 * kCad60Joints));
-  s.positions = Eigen::Map<const FrameMatrix>(coords.data(), frames, 3 * kCad60Joints);
-  for (Eigen::Index t = 0; t < frames; ++t) {s.timestamps.push_back(static_cast<double>(t) / frame_rate);}
-  return s;
+  return detail::sequence_from_coordinates(coords, kCad60Joints, frame_rate);
 }
 
 Dataset read_cad60_dataset(const std::string & directory, const JointLayout & layout,

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "fabl_core/errors.hpp"
+#include "reader_helpers.hpp"
 
 namespace fabl_core
 {
@@ -51,12 +52,7 @@ SkeletonSequence read_msr_sequence(const std::string & path, double frame_rate)
   }
   if (joint != 0) {throw ParseError(path, line_no, "last frame is truncated: " + std::to_string(joint) + " of 20 joints");}
   if (coords.empty()) {throw ParseError(path, 0, "recording has no frame with data (all frames are zero)");}
-  SkeletonSequence s;
-  s.joint_count = kMsrJoints;
-  const auto frames = static_cast<Eigen::Index>(coords.size() / (3 * kMsrJoints));
-  s.positions = Eigen::Map<const FrameMatrix>(coords.data(), frames, 3 * kMsrJoints);
-  for (Eigen::Index t = 0; t < frames; ++t) {s.timestamps.push_back(static_cast<double>(t) / frame_rate);}
-  return s;
+  return detail::sequence_from_coordinates(coords, kMsrJoints, frame_rate);
 }
 
 std::vector<std::string> msr_action_names()
@@ -87,12 +83,8 @@ Dataset read_msr_dataset(const std::string & directory, const JointLayout & layo
   ds.layout = layout;
   ds.class_names = msr_action_names();
   const std::regex name_re(R"(a(\d+)_s(\d+)_e(\d+)_skeleton3D\.txt)");
-  std::vector<fs::path> files;
-  for (const auto & e : fs::directory_iterator(directory)) {
-    if (e.is_regular_file() && std::regex_match(e.path().filename().string(), name_re)) {files.push_back(e.path());}
-  }
+  const auto files = detail::files_matching(directory, name_re);
   if (files.empty()) {throw ParseError(directory, 0, "no files named aAA_sSS_eEE_skeleton3D.txt");}
-  std::sort(files.begin(), files.end());
   for (const auto & f : files) {
     std::smatch m;
     const std::string name = f.filename().string();

@@ -14,13 +14,7 @@
 namespace
 {
 
-fabl_core::FablModel trained_model()
-{
-  const auto ds = fabl_core::testing::synthetic_dataset(1, 4);
-  std::vector<const fabl_core::LabeledSequence *> train;
-  for (const auto & s : ds.sequences) {train.push_back(&s);}
-  return fabl_core::train_model(train, ds.layout, ds.class_names, fabl_core::TrainingOptions{});
-}
+fabl_core::FablModel trained_model() {return fabl_core::testing::synthetic_model({}, 1, 4);}
 
 class ModelIo : public ::testing::Test
 {

@@ -17,14 +17,11 @@ constexpr double kTight = 1e-9;
 
 fabl_core::FablModel pyramid_model()
 {
-  const auto ds = fabl_core::testing::synthetic_dataset(2, 4);
-  std::vector<const fabl_core::LabeledSequence *> train;
-  for (const auto & s : ds.sequences) {train.push_back(&s);}
   fabl_core::TrainingOptions o;
   o.kind = fabl_core::FeatureKind::pyramid;
   o.recipe.name = "pyramid";
   o.standardize = true;
-  return fabl_core::train_model(train, ds.layout, ds.class_names, o);
+  return fabl_core::testing::synthetic_model(o);
 }
 
 TEST(PyramidFeatures, layout_is_modality_joint_axis_segment_statistic)

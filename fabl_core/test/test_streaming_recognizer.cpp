@@ -24,13 +24,7 @@ constexpr double kScoreTolerance = 1e-9;
 
 std::shared_ptr<const fabl_core::FablModel> model()
 {
-  static const auto m = [] {
-      const auto ds = fabl_core::testing::synthetic_dataset(2, 4);
-      std::vector<const fabl_core::LabeledSequence *> train;
-      for (const auto & s : ds.sequences) {train.push_back(&s);}
-      return std::make_shared<const fabl_core::FablModel>(
-        fabl_core::train_model(train, ds.layout, ds.class_names, fabl_core::TrainingOptions{}));
-    }();
+  static const auto m = std::make_shared<const fabl_core::FablModel>(fabl_core::testing::synthetic_model());
   return m;
 }
 

@@ -53,10 +53,7 @@ protected:
       "<MaxAutoParticipantIndex>30</MaxAutoParticipantIndex><Peers><Peer address=\"127.0.0.1\"/></Peers>"
       "</Discovery></Domain></CycloneDDS>", 1);
     model_path_ = ::testing::TempDir() + "cyclone_interop_model_" + std::to_string(::getpid()) + ".yaml";
-    const auto ds = fabl_core::testing::synthetic_dataset(2, 4);
-    std::vector<const fabl_core::LabeledSequence *> train;
-    for (const auto & s : ds.sequences) {train.push_back(&s);}
-    fabl_core::save_model(fabl_core::train_model(train, ds.layout, ds.class_names, fabl_core::TrainingOptions{}), model_path_);
+    fabl_core::save_model(fabl_core::testing::synthetic_model(), model_path_);
   }
 
   void TearDown() override

@@ -11,6 +11,7 @@
 
 #include "fabl_core/dataset.hpp"
 #include "fabl_core/group_structure.hpp"
+#include "fabl_core/training.hpp"
 
 namespace fabl_core::testing
 {
@@ -110,6 +111,16 @@ inline fabl_core::Dataset synthetic_dataset(int subjects, int repetitions)
     }
   }
   return ds;
+}
+
+/// A model trained on synthetic_dataset(subjects, repetitions) with @p options.
+inline fabl_core::FablModel synthetic_model(const fabl_core::TrainingOptions & options = {}, int subjects = 2,
+  int repetitions = 4)
+{
+  const auto ds = synthetic_dataset(subjects, repetitions);
+  std::vector<const fabl_core::LabeledSequence *> train;
+  for (const auto & s : ds.sequences) {train.push_back(&s);}
+  return fabl_core::train_model(train, ds.layout, ds.class_names, options);
 }
 
 }  // namespace fabl_core::testing
