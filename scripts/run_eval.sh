@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The main job: builds the workspace, then evaluates FABL on the paper's Baxter data (2-fold
-# cross-subject): the paper's reproduction with its confusion matrix, then the ablations under the
-# paper's settings and under the project's defaults. Skips with a message when the data are absent.
+# cross-subject): the paper's reproduction with its confusion matrix, the ablations, the paper's recipe
+# without test-subject ranges, the default recipe with inner cross-validation; then MSR Action3D cs20.
+# Skips with a message when the data are absent.
 # Usage: scripts/run_eval.sh [DATASETS_DIR]   (default: $FABL_DATASETS or ../shared/datasets)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -19,5 +20,14 @@ echo "== Reproduction of the paper (authors' ranges and intercept; paper: 77.19 
 run eval --dataset baxter --data "$data" "${paper[@]}"
 echo; echo "== Ablations with the paper's settings (paper: feature only 76.56 %, body part only 76.25 %) =="
 run eval --dataset baxter --data "$data" "${paper[@]}" --ablations
-echo; echo "== The project's defaults: ranges fitted on the training subject only, fitted intercept =="
-run eval --dataset baxter --data "$data" --ablations
+echo; echo "== The paper's recipe with ranges fitted on the training subject only and the fitted intercept =="
+run eval --dataset baxter --data "$data" --recipe paper --ablations
+echo; echo "== The default recipe, gammas and pyramid depth chosen inside the training subject (--select) =="
+run eval --dataset baxter --data "$data" --recipe default --select
+msr="$datasets/msr_action3d"
+if [ -d "$msr" ]; then
+  echo; echo "== MSR Action3D, cross-subject over all 20 actions (cs20): paper recipe, then default recipe =="
+  run eval --dataset msr --data "$msr" --recipe paper --intercept paper
+  run eval --dataset msr --data "$msr" --recipe default --gamma-joint 10
+  echo "(--select chooses gamma_joint 10 here too; it takes ~95 s: fabl eval --dataset msr --data $msr --select)"
+fi

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -28,6 +29,8 @@ void add_data_options(CLI::App & app, DataOptions & o)
   app.add_option("--dataset", o.dataset,
     "Data set format: baxter (FABL robot data), msr (MSR Action3D), cad60 (Cornell CAD-60), generic (manifest CSV)")
   ->check(CLI::IsMember({"baxter", "msr", "cad60", "generic"}))->capture_default_str();
+  app.add_option("--subjects", o.subjects,
+    "Use only these subjects' recordings, e.g. 1,3,5 (eval: a development protocol on training subjects only)");
   app.add_option("--map-to", o.map_to,
     "Down-sample every sequence onto this layout (e.g. openni15) by the recorded layout's maps_to entry");
   app.add_option("--data", o.data,
@@ -114,6 +117,12 @@ fabl_core::Dataset load_dataset(const DataOptions & o)
     ds = fabl_core::read_generic_dataset(o.data, layout, [](const std::string & name) {return resolve_layout(name);});
   } else {
     ds = fabl_core::read_baxter_dataset(o.data, layout);
+  }
+  if (!o.subjects.empty()) {
+    const auto keep = parse_subject_list(o.subjects, "--subjects");
+    ds.sequences.erase(std::remove_if(ds.sequences.begin(), ds.sequences.end(), [&](const auto & s) {
+        return std::find(keep.begin(), keep.end(), s.subject) == keep.end();}), ds.sequences.end());
+    if (ds.sequences.empty()) {throw fabl_core::ConfigError("--subjects " + o.subjects + ": no recordings of these subjects");}
   }
   if (!o.map_to.empty()) {
     const auto target = resolve_layout(o.map_to);

@@ -20,6 +20,7 @@ struct DataOptions
   std::string layout;     // empty: the dataset's own layout
   std::string sequences{"all"};   // msr: all, or 557 (the list most papers use)
   std::string map_to;             // empty: keep the recorded layout
+  std::string subjects;           // empty: all; else keep only these subjects
 };
 
 /// How a model is trained; defaults are the project's (fitted ranges and intercept, the paper's gammas).

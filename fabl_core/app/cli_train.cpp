@@ -18,7 +18,6 @@ struct TrainArgs
 {
   DataOptions data;
   ModelOptions model;
-  std::string subjects;
   std::string output;
 };
 
@@ -26,12 +25,8 @@ void run_train(const TrainArgs & a)
 {
   const auto ds = load_dataset(a.data);
   const auto options = make_training_options(a.model, ds.layout);
-  std::vector<int> subjects = a.subjects.empty() ? ds.subjects() : parse_subject_list(a.subjects, "--subjects");
   std::vector<const fabl_core::LabeledSequence *> train;
-  for (const auto & s : ds.sequences) {
-    if (std::find(subjects.begin(), subjects.end(), s.subject) != subjects.end()) {train.push_back(&s);}
-  }
-  if (train.empty()) {throw fabl_core::ConfigError("--subjects " + a.subjects + ": no recordings of these subjects");}
+  for (const auto & s : ds.sequences) {train.push_back(&s);}
   progress("training on " + std::to_string(train.size()) + " sequences");
   fabl_core::FablFit fit;
   const auto model = fabl_core::train_model(train, ds.layout, ds.class_names, options, &fit);
@@ -49,7 +44,6 @@ void add_train_command(CLI::App & app)
   auto * cmd = app.add_subcommand("train", "Train a FABL model on recorded sequences and write it as a YAML model file");
   add_data_options(*cmd, args->data);
   add_model_options(*cmd, args->model);
-  cmd->add_option("--subjects", args->subjects, "Train on these subjects only, e.g. 1,3 (default: all)");
   cmd->add_option("-o,--output", args->output, "Model file to write")->required();
   cmd->callback([args]() {run_train(*args);});
 }
