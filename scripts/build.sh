@@ -10,7 +10,7 @@ export MAKEFLAGS="-j2"
 /usr/bin/python3 -m colcon build --base-paths . --parallel-workers 1 \
   --event-handlers console_cohesion+ "$@"
 # colcon exits 0 when it finds no packages: make that an error.
-for pkg in fabl_core fabl_idl fabl_dds_node fabl_workspace_tests; do
+for pkg in fabl_core fabl_idl fabl_dds_node fabl_baxter_bridge fabl_workspace_tests; do
   if [ ! -d "install/$pkg" ]; then
     echo "build.sh: package $pkg was not built (is python3-colcon-recursive-crawl installed?)" >&2
     exit 1

@@ -1,0 +1,38 @@
+cmake_minimum_required(VERSION 3.16)
+project(fabl_baxter_bridge VERSION 0.1.0 LANGUAGES CXX)
+# The bridge's pure core: task files, the trigger state machine and arm trajectories. The DDS node that
+# publishes Baxter's JointCommand / EndEffectorCommand builds on it (not yet here).
+
+option(BUILD_TESTING "Build the tests" ON)
+find_package(fabl_core REQUIRED)
+find_package(yaml-cpp REQUIRED)
+
+add_library(fabl_baxter_bridge_core
+  src/arm_trajectory.cpp
+  src/baxter_limits.cpp
+  src/task.cpp
+  src/task_state_machine.cpp
+)
+add_library(fabl_baxter_bridge::core ALIAS fabl_baxter_bridge_core)
+target_compile_features(fabl_baxter_bridge_core PUBLIC cxx_std_17)
+target_include_directories(fabl_baxter_bridge_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+target_link_libraries(fabl_baxter_bridge_core PUBLIC fabl_core::fabl_core PRIVATE yaml-cpp)
+target_compile_options(fabl_baxter_bridge_core PRIVATE -Wall -Wextra -Wpedantic)
+
+include(GNUInstallDirs)
+install(TARGETS fabl_baxter_bridge_core EXPORT fabl_baxter_bridgeTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/../config/serving_drinks.yaml DESTINATION share/${PROJECT_NAME}/config)
+
+if(BUILD_TESTING)
+  include(CTest)
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  foreach(t test_task test_task_state_machine test_arm_trajectory)
+    add_executable(${t} test/${t}.cpp)
+    target_link_libraries(${t} PRIVATE fabl_baxter_bridge_core GTest::gtest GTest::gtest_main)
+    target_compile_definitions(${t} PRIVATE FABL_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../config")
+    gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60)
+  endforeach()
+endif()
