@@ -1,11 +1,14 @@
 cmake_minimum_required(VERSION 3.16)
 project(fabl_baxter_bridge VERSION 0.1.0 LANGUAGES CXX)
-# The bridge's pure core: task files, the trigger state machine and arm trajectories. The DDS node that
-# publishes Baxter's JointCommand / EndEffectorCommand builds on it (not yet here).
+# The bridge's pure core (task files, the trigger state machine, arm trajectories) and the DDS node that
+# publishes Baxter's JointCommand / EndEffectorCommand.
 
 option(BUILD_TESTING "Build the tests" ON)
 find_package(fabl_core REQUIRED)
 find_package(yaml-cpp REQUIRED)
+find_package(fabl_idl REQUIRED)
+find_package(fabl_dds_node REQUIRED)
+find_package(CLI11 REQUIRED)
 
 add_library(fabl_baxter_bridge_core
   src/arm_trajectory.cpp
@@ -20,7 +23,14 @@ target_include_directories(fabl_baxter_bridge_core PUBLIC
 target_link_libraries(fabl_baxter_bridge_core PUBLIC fabl_core::fabl_core PRIVATE yaml-cpp)
 target_compile_options(fabl_baxter_bridge_core PRIVATE -Wall -Wextra -Wpedantic)
 
+add_library(fabl_baxter_bridge_node_lib src/bridge_node.cpp)
+target_link_libraries(fabl_baxter_bridge_node_lib PUBLIC fabl_baxter_bridge_core fabl_dds_node::fabl_dds_node_lib fabl_idl::fabl_idl)
+target_compile_options(fabl_baxter_bridge_node_lib PRIVATE -Wall -Wextra -Wpedantic)
+add_executable(fabl_baxter_bridge src/bridge_main.cpp)
+target_link_libraries(fabl_baxter_bridge PRIVATE fabl_baxter_bridge_node_lib CLI11::CLI11)
+
 include(GNUInstallDirs)
+install(TARGETS fabl_baxter_bridge RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS fabl_baxter_bridge_core EXPORT fabl_baxter_bridgeTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/../config/serving_drinks.yaml DESTINATION share/${PROJECT_NAME}/config)
@@ -35,4 +45,8 @@ if(BUILD_TESTING)
     target_compile_definitions(${t} PRIVATE FABL_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../config")
     gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60)
   endforeach()
+  add_executable(test_bridge_node test/test_bridge_node.cpp)
+  target_link_libraries(test_bridge_node PRIVATE fabl_baxter_bridge_node_lib GTest::gtest GTest::gtest_main)
+  target_compile_definitions(test_bridge_node PRIVATE FABL_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../config")
+  gtest_discover_tests(test_bridge_node DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "ROS_LOCALHOST_ONLY=1")
 endif()

@@ -9,6 +9,8 @@
 
   <buildtool_depend>cmake</buildtool_depend>
   <depend>fabl_core</depend>
+  <depend>fabl_idl</depend>
+  <depend>fabl_dds_node</depend>
   <depend>yaml-cpp</depend>
   <test_depend>gtest</test_depend>
 

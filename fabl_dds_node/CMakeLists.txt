@@ -32,6 +32,12 @@ target_link_libraries(fabl_replay PRIVATE fabl_dds_node_lib CLI11::CLI11)
 include(GNUInstallDirs)
 install(TARGETS fabl_dds_node fabl_replay RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS fabl_dds_node_lib EXPORT fabl_dds_nodeTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+# So that sibling packages (fabl_baxter_bridge) reuse the participant setup and conversions.
+install(EXPORT fabl_dds_nodeTargets NAMESPACE fabl_dds_node:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fabl_dds_node)
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/fabl_dds_nodeConfig.cmake
+  "include(CMakeFindDependencyMacro)\nfind_dependency(fabl_core)\nfind_dependency(fabl_idl)\nfind_dependency(fastrtps)\nfind_dependency(yaml-cpp)\n"
+  "include(\"\${CMAKE_CURRENT_LIST_DIR}/fabl_dds_nodeTargets.cmake\")\n")
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/fabl_dds_nodeConfig.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fabl_dds_node)
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/../config/ DESTINATION share/${PROJECT_NAME}/config FILES_MATCHING PATTERN "*.yaml")
 

@@ -5,7 +5,9 @@ project(fabl_idl VERSION 0.1.0 LANGUAGES CXX)
 # them into IDL and fastddsgen -typeros2 into Fast DDS types named as ROS 2 names them
 # (fabl_idl::msg::dds_::Skeleton_), all inside the build tree.
 
-set(FABL_MESSAGES Skeleton SkeletonArray Behavior RecognizerStatistics)
+set(FABL_MESSAGES Skeleton SkeletonArray Behavior RecognizerStatistics BridgeStatus BridgeCommand)
+# Baxter's own messages (baxter_core_msgs), restated from its SDK for builds without it.
+set(BAXTER_MESSAGES JointCommand EndEffectorCommand)
 
 find_package(rosidl_default_generators QUIET)
 if(rosidl_default_generators_FOUND)
@@ -76,6 +78,9 @@ fabl_generate(builtin_interfaces Time ${deps}/builtin_interfaces)
 fabl_generate(std_msgs Header ${deps}/std_msgs ${deps}/builtin_interfaces)
 foreach(m ${FABL_MESSAGES})
   fabl_generate(fabl_idl ${m} ${CMAKE_CURRENT_SOURCE_DIR} ${deps}/std_msgs ${deps}/builtin_interfaces)
+endforeach()
+foreach(m ${BAXTER_MESSAGES})
+  fabl_generate(baxter_core_msgs ${m} ${deps}/baxter_core_msgs)
 endforeach()
 
 add_library(fabl_idl ${generated_sources})

@@ -1,0 +1,88 @@
+#pragma once
+/// @file bridge_node.hpp
+/// The DDS side of the bridge: behaviours in, Baxter commands out. Callbacks convert and hand over to the
+/// TaskStateMachine; a command loop streams the running motion at the task's rate.
+
+#include <chrono>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+
+#include "fabl_baxter_bridge/arm_trajectory.hpp"
+#include "fabl_baxter_bridge/task_state_machine.hpp"
+#include "fabl_dds_node/participant_setup.hpp"
+
+namespace fabl_baxter_bridge
+{
+
+struct BridgeOptions
+{
+  std::string behavior_topic{"/fabl/behaviors"};
+  std::string command_topic{"/fabl/bridge/command"};   ///< fabl_idl/msg/BridgeCommand: stop | reset
+  std::string status_topic{"/fabl/bridge/status"};
+  std::uint32_t person_id{0};                          ///< follow this person; 0: any
+  std::uint32_t gripper_id{65538};                     ///< Baxter's electric gripper hardware id
+};
+
+class BridgeNode
+{
+public:
+  using Log = std::function<void(const std::string &)>;
+  /// @throws fabl_core::FablError when an entity cannot be created.
+  BridgeNode(Task task, const BridgeOptions & options, const fabl_dds_node::ParticipantOptions & participant,
+    Log log = nullptr);
+  ~BridgeNode();
+  BridgeNode(const BridgeNode &) = delete;
+  BridgeNode & operator=(const BridgeNode &) = delete;
+
+  /// One step of the command loop: streams the running motion, finishes actions, detects a stale stream,
+  /// publishes the status. Call at the task's command_rate_hz.
+  void tick();
+  BridgeStatus status() const;
+
+private:
+  struct Listener;
+  void on_behavior(const std::string & label, double score, std::uint32_t person, double stamp);
+  void on_command(const std::string & command);
+  void publish_status();
+  double now() const;
+
+  Task task_;
+  BridgeOptions options_;
+  Log log_;
+  TaskStateMachine machine_;
+  struct Motion
+  {
+    Arm arm;
+    ArmTrajectory trajectory;
+    std::string gripper;
+    double start;
+    double trigger_stamp;
+  };
+  std::optional<Motion> motion_;
+  ArmPose left_pose_{}, right_pose_{};
+  std::uint32_t sequence_{0};
+  double next_status_{0.0};
+  std::string last_status_key_;
+  std::chrono::steady_clock::time_point start_{std::chrono::steady_clock::now()};
+  mutable std::mutex mutex_;
+
+  eprosima::fastdds::dds::DomainParticipant * participant_{nullptr};
+  std::unique_ptr<Listener> listener_;
+  eprosima::fastdds::dds::DataReader * behavior_reader_{nullptr};
+  eprosima::fastdds::dds::DataReader * command_reader_{nullptr};
+  eprosima::fastdds::dds::DataWriter * left_joints_{nullptr};
+  eprosima::fastdds::dds::DataWriter * right_joints_{nullptr};
+  eprosima::fastdds::dds::DataWriter * left_gripper_{nullptr};
+  eprosima::fastdds::dds::DataWriter * right_gripper_{nullptr};
+  eprosima::fastdds::dds::DataWriter * status_writer_{nullptr};
+};
+
+}  // namespace fabl_baxter_bridge

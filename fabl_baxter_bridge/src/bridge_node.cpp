@@ -1,0 +1,211 @@
+#include "fabl_baxter_bridge/bridge_node.hpp"
+
+#include <cstdio>
+#include <iostream>
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+
+#include "baxter_core_msgs/msg/EndEffectorCommandPubSubTypes.h"
+#include "baxter_core_msgs/msg/JointCommandPubSubTypes.h"
+#include "fabl_core/errors.hpp"
+#include "fabl_dds_node/conversions.hpp"
+#include "fabl_idl/msg/BehaviorPubSubTypes.h"
+#include "fabl_idl/msg/BridgeCommandPubSubTypes.h"
+#include "fabl_idl/msg/BridgeStatusPubSubTypes.h"
+
+namespace fabl_baxter_bridge
+{
+
+namespace dds = eprosima::fastdds::dds;
+
+struct BridgeNode::Listener : public dds::DataReaderListener
+{
+  explicit Listener(BridgeNode & n) : node(n) {}
+  void on_data_available(dds::DataReader * r) override
+  {
+    dds::SampleInfo info;
+    if (r == node.behavior_reader_) {
+      while (r->take_next_sample(&behavior, &info) == ReturnCode_t::RETCODE_OK) {
+        if (info.valid_data) {
+          node.on_behavior(behavior.label(), behavior.score(), behavior.person_id(),
+            fabl_dds_node::to_seconds(behavior.header().stamp()));
+        }
+      }
+    } else {
+      while (r->take_next_sample(&command, &info) == ReturnCode_t::RETCODE_OK) {
+        if (info.valid_data) {node.on_command(command.command());}
+      }
+    }
+  }
+  BridgeNode & node;
+  fabl_idl::msg::Behavior behavior;
+  fabl_idl::msg::BridgeCommand command;
+};
+
+namespace
+{
+
+dds::Topic * topic(dds::DomainParticipant * p, const std::string & ros_name, dds::TypeSupport type)
+{
+  type.register_type(p);
+  auto * t = p->create_topic(fabl_dds_node::dds_topic_name(ros_name), type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
+  if (!t) {throw fabl_core::FablError("fabl_baxter_bridge: could not create topic " + ros_name);}
+  return t;
+}
+
+template<typename T>
+T * check(T * e, const std::string & what)
+{
+  if (!e) {throw fabl_core::FablError("fabl_baxter_bridge: could not create the " + what);}
+  return e;
+}
+
+}  // namespace
+
+BridgeNode::BridgeNode(Task task, const BridgeOptions & options, const fabl_dds_node::ParticipantOptions & participant, Log log)
+: task_(std::move(task)), options_(options), log_(std::move(log)), machine_(task_),
+  left_pose_(task_.left_home), right_pose_(task_.right_home)
+{
+  if (!log_) {log_ = [](const std::string & l) {std::cerr << l << std::endl;};}
+  participant_ = fabl_dds_node::create_participant(participant);
+  try {
+    auto * pub = check(participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT), "publisher");
+    auto * sub = check(participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT), "subscriber");
+    const fabl_dds_node::TopicQos ros_default{"reliable", "volatile", 10};
+    dds::TypeSupport joint_type(new baxter_core_msgs::msg::JointCommandPubSubType());
+    dds::TypeSupport gripper_type(new baxter_core_msgs::msg::EndEffectorCommandPubSubType());
+    auto mk = [&](const std::string & name, dds::TypeSupport t) {
+        return check(pub->create_datawriter(topic(participant_, name, t), fabl_dds_node::writer_qos(*pub, ros_default)), "writer " + name);
+      };
+    left_joints_ = mk("/robot/limb/left/joint_command", joint_type);
+    right_joints_ = mk("/robot/limb/right/joint_command", joint_type);
+    left_gripper_ = mk("/robot/end_effector/left_gripper/command", gripper_type);
+    right_gripper_ = mk("/robot/end_effector/right_gripper/command", gripper_type);
+    status_writer_ = mk(options_.status_topic, dds::TypeSupport(new fabl_idl::msg::BridgeStatusPubSubType()));
+    listener_ = std::make_unique<Listener>(*this);
+    command_reader_ = check(sub->create_datareader(topic(participant_, options_.command_topic,
+      dds::TypeSupport(new fabl_idl::msg::BridgeCommandPubSubType())), fabl_dds_node::reader_qos(*sub, ros_default),
+      listener_.get()), "command reader");
+    behavior_reader_ = check(sub->create_datareader(topic(participant_, options_.behavior_topic,
+      dds::TypeSupport(new fabl_idl::msg::BehaviorPubSubType())), fabl_dds_node::reader_qos(*sub, ros_default),
+      listener_.get()), "behaviour reader");
+  } catch (...) {
+    participant_->delete_contained_entities();
+    dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+    throw;
+  }
+}
+
+BridgeNode::~BridgeNode()
+{
+  if (behavior_reader_) {behavior_reader_->set_listener(nullptr);}
+  if (command_reader_) {command_reader_->set_listener(nullptr);}
+  participant_->delete_contained_entities();
+  dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+}
+
+double BridgeNode::now() const {return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();}
+
+void BridgeNode::on_behavior(const std::string & label, double score, std::uint32_t person, double stamp)
+{
+  if (options_.person_id != 0 && person != options_.person_id) {return;}
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto event = machine_.on_behavior(label, score, now());
+  if (!event) {return;}
+  const auto & action = task_.actions.at(event->action);
+  const ArmPose & from = action.arm == Arm::left ? left_pose_ : right_pose_;
+  motion_.emplace(Motion{action.arm, ArmTrajectory(from, action.waypoints, task_.settings.speed_fraction), action.gripper, now(), stamp});
+  log_("[fabl_baxter_bridge] step " + std::to_string(event->step + 1) + "/" + std::to_string(task_.steps.size()) + ": '" +
+    event->trigger + "' -> " + event->action + " (" + to_string(action.arm) + " arm, " +
+    std::to_string(motion_->trajectory.duration()).substr(0, 4) + " s)");
+  publish_status();
+}
+
+void BridgeNode::on_command(const std::string & command)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (command == "stop") {
+    machine_.stop();
+    motion_.reset();   // nothing more is streamed; the limb holds where it was last commanded
+    log_("[fabl_baxter_bridge] stop: all streaming halted");
+  } else if (command == "reset") {
+    machine_.reset();
+    motion_.reset();
+    log_("[fabl_baxter_bridge] reset: task restarted at step 1");
+  } else {
+    log_("[fabl_baxter_bridge] warning: unknown command '" + command + "' on " + options_.command_topic + " (stop, reset)");
+  }
+  publish_status();
+}
+
+void BridgeNode::tick()
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  const double t = now();
+  machine_.on_tick(t);
+  if (motion_) {
+    const double elapsed = t - motion_->start;
+    const ArmPose pose = motion_->trajectory.at(elapsed);
+    // Belt and braces: the trajectory cannot leave the limits, but nothing outside them is ever sent.
+    if (first_joint_out_of_limits(pose) >= 0) {
+      machine_.stop();
+      motion_.reset();
+      log_("[fabl_baxter_bridge] error: a commanded pose left Baxter's limits; stopped");
+    } else {
+      baxter_core_msgs::msg::JointCommand cmd;
+      cmd.mode(baxter_core_msgs::msg::JointCommand_Constants::POSITION_MODE);
+      cmd.command().assign(pose.begin(), pose.end());
+      for (int j = 0; j < kArmJoints; ++j) {cmd.names().push_back(joint_name(motion_->arm, j));}
+      (motion_->arm == Arm::left ? left_joints_ : right_joints_)->write(&cmd);
+      (motion_->arm == Arm::left ? left_pose_ : right_pose_) = pose;
+      if (elapsed >= motion_->trajectory.duration()) {
+        if (!motion_->gripper.empty()) {
+          baxter_core_msgs::msg::EndEffectorCommand g;
+          g.id(options_.gripper_id);
+          g.command(motion_->gripper);
+          g.args("{}");
+          g.sender("fabl_baxter_bridge");
+          g.sequence_number(++sequence_);
+          (motion_->arm == Arm::left ? left_gripper_ : right_gripper_)->write(&g);
+        }
+        log_("[fabl_baxter_bridge] done: " + machine_.status().running_action +
+          (motion_->gripper.empty() ? "" : " (" + motion_->gripper + ")"));
+        motion_.reset();
+        machine_.on_action_finished();
+      }
+    }
+  }
+  const auto & s = machine_.status();
+  const std::string key = std::to_string(s.step) + to_string(s.phase) + s.last_ignored;
+  if (key != last_status_key_ || t >= next_status_) {publish_status();}
+}
+
+void BridgeNode::publish_status()
+{
+  const auto & s = machine_.status();
+  fabl_idl::msg::BridgeStatus m;
+  m.header().stamp(fabl_dds_node::to_time(now()));
+  m.task(task_.name);
+  m.step(static_cast<uint32_t>(s.step));
+  m.steps(static_cast<uint32_t>(s.steps));
+  m.phase(to_string(s.phase));
+  m.running_action(s.running_action);
+  m.last_trigger(s.last_trigger);
+  m.last_ignored(s.last_ignored);
+  m.wrong_triggers(static_cast<uint32_t>(s.wrong_triggers));
+  status_writer_->write(&m);
+  last_status_key_ = std::to_string(s.step) + to_string(s.phase) + s.last_ignored;
+  next_status_ = now() + 0.5;
+}
+
+BridgeStatus BridgeNode::status() const
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  return machine_.status();
+}
+
+}  // namespace fabl_baxter_bridge

@@ -1,0 +1,192 @@
+// fabl_baxter_bridge in-process: a test participant publishes behaviours and reads Baxter's commands.
+// All traffic on 127.0.0.1, a domain of its own; waits are for matches and messages.
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <condition_variable>
+#include <mutex>
+#include <thread>
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+
+#include "baxter_core_msgs/msg/EndEffectorCommandPubSubTypes.h"
+#include "baxter_core_msgs/msg/JointCommandPubSubTypes.h"
+#include "fabl_baxter_bridge/bridge_node.hpp"
+#include "fabl_idl/msg/BehaviorPubSubTypes.h"
+#include "fabl_idl/msg/BridgeCommandPubSubTypes.h"
+
+namespace
+{
+
+namespace dds = eprosima::fastdds::dds;
+using namespace std::chrono_literals;
+using namespace fabl_baxter_bridge;
+
+template<typename Msg>
+struct Inbox : dds::DataReaderListener
+{
+  void on_data_available(dds::DataReader * r) override
+  {
+    Msg m;
+    dds::SampleInfo info;
+    while (r->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) {continue;}
+      std::lock_guard<std::mutex> l(mutex);
+      messages.push_back(m);
+      cv.notify_all();
+    }
+  }
+  bool wait_for(std::size_t n, std::chrono::seconds timeout)
+  {
+    std::unique_lock<std::mutex> l(mutex);
+    return cv.wait_for(l, timeout, [&] {return messages.size() >= n;});
+  }
+  std::size_t size()
+  {
+    std::lock_guard<std::mutex> l(mutex);
+    return messages.size();
+  }
+  std::mutex mutex;
+  std::condition_variable cv;
+  std::vector<Msg> messages;
+};
+
+class BridgeNodeTest : public ::testing::Test
+{
+protected:
+  void SetUp() override
+  {
+    options_.domain_id = 60 + static_cast<int>(::getpid() % 50);
+    options_.localhost_only = true;
+    auto task = load_task(std::string(FABL_CONFIG_DIR) + "/serving_drinks.yaml");
+    task.settings.speed_fraction = 1.0;   // short motions for the test
+    node_ = std::make_unique<BridgeNode>(task, BridgeOptions{}, options_, [](const std::string &) {});
+    ticker_ = std::thread([this] {
+        while (!done_) {
+          node_->tick();
+          std::this_thread::sleep_for(10ms);
+        }
+      });
+    participant_ = fabl_dds_node::create_participant(options_);
+    dds::TypeSupport be(new fabl_idl::msg::BehaviorPubSubType()), co(new fabl_idl::msg::BridgeCommandPubSubType()),
+    jc(new baxter_core_msgs::msg::JointCommandPubSubType()), ee(new baxter_core_msgs::msg::EndEffectorCommandPubSubType());
+    for (auto * t : {&be, &co, &jc, &ee}) {t->register_type(participant_);}
+    auto * pub = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
+    auto * sub = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
+    const fabl_dds_node::TopicQos q{"reliable", "volatile", 1000};
+    auto topic = [&](const char * n, const dds::TypeSupport & t) {return participant_->create_topic(n, t.get_type_name(), dds::TOPIC_QOS_DEFAULT);};
+    behaviors_ = pub->create_datawriter(topic("rt/fabl/behaviors", be), fabl_dds_node::writer_qos(*pub, q));
+    commands_ = pub->create_datawriter(topic("rt/fabl/bridge/command", co), fabl_dds_node::writer_qos(*pub, q));
+    sub->create_datareader(topic("rt/robot/limb/right/joint_command", jc), fabl_dds_node::reader_qos(*sub, q), &right_);
+    sub->create_datareader(topic("rt/robot/end_effector/right_gripper/command", ee), fabl_dds_node::reader_qos(*sub, q), &gripper_);
+    dds::PublicationMatchedStatus s;
+    const auto deadline = std::chrono::steady_clock::now() + 10s;
+    do {
+      behaviors_->get_publication_matched_status(s);
+      std::this_thread::sleep_for(10ms);
+    } while (s.current_count < 1 && std::chrono::steady_clock::now() < deadline);
+    ASSERT_GE(s.current_count, 1);
+  }
+
+  void TearDown() override
+  {
+    done_ = true;
+    ticker_.join();
+    participant_->delete_contained_entities();
+    dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+  }
+
+  void behave(const std::string & label, int times)
+  {
+    for (int i = 0; i < times; ++i) {
+      fabl_idl::msg::Behavior b;
+      b.person_id(1);
+      b.label(label);
+      b.score(0.9);
+      behaviors_->write(&b);
+      std::this_thread::sleep_for(5ms);
+    }
+  }
+
+  bool wait_step(int step)
+  {
+    const auto deadline = std::chrono::steady_clock::now() + 10s;
+    while (std::chrono::steady_clock::now() < deadline) {
+      if (node_->status().step == step && node_->status().phase != Phase::running) {return true;}
+      std::this_thread::sleep_for(10ms);
+    }
+    return false;
+  }
+
+  fabl_dds_node::ParticipantOptions options_;
+  std::unique_ptr<BridgeNode> node_;
+  std::thread ticker_;
+  std::atomic<bool> done_{false};
+  dds::DomainParticipant * participant_{nullptr};
+  dds::DataWriter * behaviors_{nullptr};
+  dds::DataWriter * commands_{nullptr};
+  Inbox<baxter_core_msgs::msg::JointCommand> right_;
+  Inbox<baxter_core_msgs::msg::EndEffectorCommand> gripper_;
+};
+
+TEST_F(BridgeNodeTest, held_gesture_streams_the_right_arm_then_grips)
+{
+  behave("right arm up", 5);   // hold_decisions: 5
+  ASSERT_TRUE(gripper_.wait_for(1, 10s)) << "no gripper command";
+  EXPECT_EQ(gripper_.messages.front().command(), "grip");
+  EXPECT_EQ(gripper_.messages.front().sender(), "fabl_baxter_bridge");
+  ASSERT_TRUE(wait_step(1));
+  std::lock_guard<std::mutex> l(right_.mutex);
+  ASSERT_GE(right_.messages.size(), 3u);   // streamed, not one jump
+  for (const auto & c : right_.messages) {
+    EXPECT_EQ(c.mode(), baxter_core_msgs::msg::JointCommand_Constants::POSITION_MODE);
+    ASSERT_EQ(c.names().size(), 7u);
+    EXPECT_EQ(c.names()[0], "right_s0");
+    ArmPose p{};
+    std::copy(c.command().begin(), c.command().end(), p.begin());
+    EXPECT_EQ(first_joint_out_of_limits(p), -1);
+  }
+  // The last command is the action's last waypoint (at_bottle).
+  EXPECT_NEAR(right_.messages.back().command()[3], 1.45, 1e-12);
+}
+
+TEST_F(BridgeNodeTest, gesture_out_of_order_moves_nothing)
+{
+  behave("right pour", 8);
+  std::this_thread::sleep_for(300ms);
+  EXPECT_EQ(right_.size(), 0u);
+  EXPECT_EQ(node_->status().wrong_triggers, 1);
+  EXPECT_EQ(node_->status().step, 0);
+}
+
+TEST_F(BridgeNodeTest, stop_halts_streaming_at_once_and_reset_restarts)
+{
+  behave("right arm up", 5);
+  ASSERT_TRUE(right_.wait_for(1, 10s));
+  fabl_idl::msg::BridgeCommand stop;
+  stop.command("stop");
+  commands_->write(&stop);
+  const auto deadline = std::chrono::steady_clock::now() + 5s;
+  while (node_->status().phase != Phase::stopped && std::chrono::steady_clock::now() < deadline) {std::this_thread::sleep_for(5ms);}
+  ASSERT_EQ(node_->status().phase, Phase::stopped);
+  const auto after_stop = right_.size();
+  std::this_thread::sleep_for(300ms);
+  EXPECT_EQ(right_.size(), after_stop) << "commands streamed after stop";
+  EXPECT_EQ(gripper_.size(), 0u);
+  fabl_idl::msg::BridgeCommand reset;
+  reset.command("reset");
+  commands_->write(&reset);
+  ASSERT_TRUE(wait_step(0));
+  behave("right arm up", 5);
+  EXPECT_TRUE(gripper_.wait_for(1, 10s));
+}
+
+}  // namespace

@@ -1,0 +1,8 @@
+# Baxter's joint command (baxter_core_msgs/JointCommand of Rethink's SDK, as its ROS 2 port carries it).
+int32 mode
+float64[] command
+string[] names
+int32 POSITION_MODE=1
+int32 VELOCITY_MODE=2
+int32 TORQUE_MODE=3
+int32 RAW_POSITION_MODE=4
