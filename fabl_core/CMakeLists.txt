@@ -33,6 +33,7 @@ add_library(fabl_core
   src/report_svg.cpp
   src/skeleton_sequence.cpp
   src/streaming_recognizer.cpp
+  src/synthetic_gestures.cpp
   src/training.cpp
 )
 add_library(fabl_core::fabl_core ALIAS fabl_core)
@@ -69,6 +70,7 @@ add_executable(fabl
   app/cli_common.cpp
   app/cli_eval.cpp
   app/cli_predict.cpp
+  app/cli_synth.cpp
   app/cli_train.cpp
   app/json_report.cpp
   app/report.cpp

@@ -57,6 +57,13 @@ dds::Topic * topic(dds::DomainParticipant * p, const std::string & ros_name, dds
   return t;
 }
 
+std::string stamp_text(double stamp)
+{
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.6f", stamp);
+  return buf;
+}
+
 template<typename T>
 T * check(T * e, const std::string & what)
 {
@@ -121,7 +128,7 @@ void BridgeNode::on_behavior(const std::string & label, double score, std::uint3
   motion_.emplace(Motion{action.arm, ArmTrajectory(from, action.waypoints, task_.settings.speed_fraction), action.gripper, now(), stamp});
   log_("[fabl_baxter_bridge] step " + std::to_string(event->step + 1) + "/" + std::to_string(task_.steps.size()) + ": '" +
     event->trigger + "' -> " + event->action + " (" + to_string(action.arm) + " arm, " +
-    std::to_string(motion_->trajectory.duration()).substr(0, 4) + " s)");
+    std::to_string(motion_->trajectory.duration()).substr(0, 4) + " s, decision stamp " + stamp_text(stamp) + ")");
   publish_status();
 }
 

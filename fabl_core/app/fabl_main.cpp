@@ -17,6 +17,7 @@ int main(int argc, char ** argv)
   fabl_cli::add_train_command(app);
   fabl_cli::add_eval_command(app);
   fabl_cli::add_predict_command(app);
+  fabl_cli::add_synth_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError & e) {

@@ -4,6 +4,7 @@
 #include <signal.h>
 
 #include <chrono>
+#include <cstdio>
 #include <iostream>
 #include <sstream>
 #include <thread>
@@ -104,6 +105,7 @@ int main(int argc, char ** argv)
     std::size_t longest = 0;
     for (const auto & p : persons) {longest = std::max<std::size_t>(longest, static_cast<std::size_t>(p.frames()));}
     const double t0 = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+    std::fprintf(stderr, "[fabl_replay] first frame stamp %.6f, %.1f Hz\n", t0, rate);
     const auto wall0 = std::chrono::steady_clock::now();
     fabl_idl::msg::SkeletonArray msg;
     msg.header().frame_id(frame_id);

@@ -1,0 +1,54 @@
+#!/usr/bin/env bash
+# The end-to-end demo, on a machine with no camera and no robot: generates synthetic people performing the
+# serving-drinks gestures, trains a model on four of them, starts fabl_dds_node and fabl_baxter_bridge, and
+# replays a fifth person's scripted session (the task's gestures in order, with idle, random and
+# distracting motion between them). Prints the recognised gestures and the robot actions as they happen,
+# then a summary. Exit 0 only if the task completed in order. All traffic stays on 127.0.0.1.
+# Usage: scripts/run_demo.sh        (FABL_DEMO_SPEED=2 replays twice as fast; FABL_DEMO_NO_BUILD=1 skips the build)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+[ "${FABL_DEMO_NO_BUILD:-0}" = 1 ] || scripts/build.sh >/dev/null
+export ROS_LOCALHOST_ONLY=1 ROS_DOMAIN_ID="${ROS_DOMAIN_ID:-44}"
+speed="${FABL_DEMO_SPEED:-1}"
+bin=install
+work=$(mktemp -d)
+node_pid=""; bridge_pid=""
+trap 'kill $node_pid $bridge_pid 2>/dev/null || true; rm -rf "$work"' EXIT
+echo "[demo] generating 4 synthetic people x 8 gestures x 10 repetitions and training a model"
+$bin/fabl_core/bin/fabl -q synth --out "$work/train" --subjects 1,2,3,4 --repetitions 10
+$bin/fabl_core/bin/fabl -q train --data "$work/train" -o "$work/model.yaml"
+$bin/fabl_core/bin/fabl -q synth --session "$work/session.txt" --session-subject 9 > "$work/schedule.json"
+$bin/fabl_dds_node/bin/fabl_dds_node --config config/fabl_dds_node.yaml -p model:="$work/model.yaml" \
+  2> >(grep --line-buffered -v ': none' | tee "$work/node.log" >&2) &
+node_pid=$!
+$bin/fabl_baxter_bridge/bin/fabl_baxter_bridge --task config/serving_drinks.yaml 2> >(tee "$work/bridge.log" >&2) &
+bridge_pid=$!
+echo "[demo] replaying person 9: $(/usr/bin/python3 -c "import json,sys; print(', '.join(g['gesture'] for g in json.load(open(sys.argv[1]))))" "$work/schedule.json")"
+$bin/fabl_dds_node/bin/fabl_replay --format baxter --speed "$speed" --wait-for-subscribers 1 "$work/session.txt" \
+  2> >(tee "$work/replay.log" >&2)
+sleep 3
+kill -INT $bridge_pid; wait $bridge_pid || true
+kill -INT $node_pid; wait $node_pid || true
+sleep 0.5
+# Summary: steps done, wrong triggers, and for each step how long after the gesture's last frame the
+# triggering decision came (stamp time: the replay stamps frames 1/30 s apart from its first stamp).
+/usr/bin/python3 - "$work" <<'PY'
+import json, re, sys
+work = sys.argv[1]
+schedule = json.load(open(f"{work}/schedule.json"))
+t0, rate = map(float, re.search(r"first frame stamp ([\d.]+), ([\d.]+) Hz", open(f"{work}/replay.log").read()).groups())
+bridge = open(f"{work}/bridge.log").read()
+steps = re.findall(r"step (\d+)/(\d+): '([^']+)' -> (\S+) .*decision stamp ([\d.]+)", bridge)
+end = re.search(r"shutting down at step (\d+)/(\d+) \((\w+)\), wrong triggers (\d+)", bridge)
+print("[demo] summary:")
+used = -1
+for n, total, trigger, action, stamp in steps:
+    # the first scheduled performance of the trigger after the previous step's
+    k = next(i for i, g in enumerate(schedule) if i > used and g["gesture"] == trigger)
+    used = k
+    latency = (float(stamp) - (t0 + schedule[k]["end_frame"] / rate)) * 1000
+    print(f"  step {n}/{total}: {trigger:15s} -> {action:16s} decision {latency:+7.0f} ms after the gesture's last frame")
+done, total, phase, wrong = end.groups()
+print(f"  steps done {done}/{total} ({phase}), wrong triggers {wrong}")
+sys.exit(0 if phase == "done" and done == total else 1)
+PY
