@@ -20,3 +20,12 @@ endif()
 
 # Nothing to install but the manifest; colcon warns about packages without an install step.
 install(FILES package.xml DESTINATION share/${PROJECT_NAME})
+
+# The end-to-end demo as a test: synthetic people, fabl_dds_node, fabl_baxter_bridge and a replayed session;
+# passes only if the serving-drinks task completes in order. Uses the installed workspace (colcon test runs
+# after colcon build), all traffic on 127.0.0.1.
+if(BUILD_TESTING)
+  add_test(NAME end_to_end_demo COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/../scripts/run_demo.sh)
+  set_tests_properties(end_to_end_demo PROPERTIES TIMEOUT 300
+    ENVIRONMENT "FABL_DEMO_NO_BUILD=1;ROS_LOCALHOST_ONLY=1;ROS_DOMAIN_ID=91")
+endif()
