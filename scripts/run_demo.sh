@@ -4,9 +4,12 @@
 # replays a fifth person's scripted session (the task's gestures in order, with idle, random and
 # distracting motion between them). Prints the recognised gestures and the robot actions as they happen,
 # then a summary. Exit 0 only if the task completed in order. All traffic stays on 127.0.0.1.
-# Usage: scripts/run_demo.sh        (FABL_DEMO_SPEED=2 replays twice as fast; FABL_DEMO_NO_BUILD=1 skips the build)
+# Usage: scripts/run_demo.sh [--baxter-data [DATASETS_DIR]]
+#   --baxter-data: the same chain on the real recordings in ../shared/datasets/baxter_fabl instead
+#   (FABL_DEMO_SPEED=2 replays twice as fast; FABL_DEMO_NO_BUILD=1 skips the build)
 set -euo pipefail
 cd "$(dirname "$0")/.."
+if [ "${1:-}" = "--baxter-data" ]; then shift; exec scripts/run_bridge_demo.sh "$@"; fi
 [ "${FABL_DEMO_NO_BUILD:-0}" = 1 ] || scripts/build.sh >/dev/null
 export ROS_LOCALHOST_ONLY=1 ROS_DOMAIN_ID="${ROS_DOMAIN_ID:-44}"
 speed="${FABL_DEMO_SPEED:-1}"
