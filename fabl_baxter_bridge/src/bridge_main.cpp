@@ -1,15 +1,12 @@
 // fabl_baxter_bridge: turns recognised behaviours into Baxter commands, step by step through a task.
 
-#include <pthread.h>
-#include <signal.h>
-
-#include <ctime>
 #include <iostream>
 
 #include <CLI/CLI.hpp>
 
 #include "fabl_baxter_bridge/bridge_node.hpp"
 #include "fabl_core/errors.hpp"
+#include "fabl_dds_node/shutdown_signals.hpp"
 
 int main(int argc, char ** argv)
 {
@@ -25,24 +22,14 @@ int main(int argc, char ** argv)
   app.add_option("--gripper-id", o.gripper_id, "Baxter gripper hardware id in EndEffectorCommand")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
-  sigset_t signals;
-  sigemptyset(&signals);
-  sigaddset(&signals, SIGINT);
-  sigaddset(&signals, SIGTERM);
-  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+  const fabl_dds_node::ShutdownSignals shutdown;   // before Fast DDS starts its threads
   try {
     auto task = fabl_baxter_bridge::load_task(task_file);
     const double rate = task.settings.command_rate_hz;
     fabl_baxter_bridge::BridgeNode node(std::move(task), o,
       fabl_dds_node::participant_options_from_environment("fabl_baxter_bridge"));
     std::cerr << "[fabl_baxter_bridge] task " << task_file << ", following " << o.behavior_topic << std::endl;
-    const long period_ns = static_cast<long>(1e9 / rate);
-    const timespec tick{period_ns / 1000000000L, period_ns % 1000000000L};
-    for (;;) {
-      const int sig = sigtimedwait(&signals, nullptr, &tick);
-      if (sig == SIGINT || sig == SIGTERM) {break;}
-      node.tick();
-    }
+    while (!shutdown.wait(1.0 / rate)) {node.tick();}
     const auto s = node.status();
     std::cerr << "[fabl_baxter_bridge] shutting down at step " << s.step << "/" << s.steps << " ("
               << fabl_baxter_bridge::to_string(s.phase) << "), wrong triggers " << s.wrong_triggers << std::endl;

@@ -1,9 +1,5 @@
 // fabl_dds_node: recognises the behaviour of every tracked person from a DDS skeleton stream.
 
-#include <pthread.h>
-#include <signal.h>
-
-#include <ctime>
 #include <iostream>
 
 #include <CLI/CLI.hpp>
@@ -11,6 +7,7 @@
 #include "fabl_core/errors.hpp"
 #include "fabl_core/model_io.hpp"
 #include "fabl_dds_node/recognizer_node.hpp"
+#include "fabl_dds_node/shutdown_signals.hpp"
 
 int main(int argc, char ** argv)
 {
@@ -30,12 +27,7 @@ int main(int argc, char ** argv)
     return 0;
   }
 
-  // Block the signals before Fast DDS starts its threads, so that only sigtimedwait() below sees them.
-  sigset_t signals;
-  sigemptyset(&signals);
-  sigaddset(&signals, SIGINT);
-  sigaddset(&signals, SIGTERM);
-  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+  const fabl_dds_node::ShutdownSignals shutdown;   // before Fast DDS starts its threads
 
   try {
     fabl_dds_node::NodeConfig config = config_file.empty() ? fabl_dds_node::NodeConfig{} :
@@ -49,12 +41,8 @@ int main(int argc, char ** argv)
     std::cerr << "[fabl_dds_node] domain " << participant.domain_id << (participant.localhost_only ? " (localhost only)" : "")
               << ": " << config.skeleton_topic << " -> " << config.behavior_topic << ", model " << config.model << " ("
               << m->class_count() << " classes, layout " << m->layout.name << ")" << std::endl;
-    const timespec tick{0, 50 * 1000 * 1000};   // 50 ms: timeouts and statistics are checked this often
-    for (;;) {
-      const int sig = sigtimedwait(&signals, nullptr, &tick);
-      if (sig == SIGINT || sig == SIGTERM) {break;}
-      node.tick();
-    }
+    constexpr double kTickSeconds = 0.05;   // timeouts and statistics are checked this often
+    while (!shutdown.wait(kTickSeconds)) {node.tick();}
     std::cerr << "[fabl_dds_node] shutting down: " << node.counters().summary() << std::endl;
   } catch (const fabl_core::FablError & e) {
     std::cerr << "fabl_dds_node: error: " << e.what() << std::endl;

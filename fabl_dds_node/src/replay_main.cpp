@@ -1,8 +1,5 @@
 // fabl_replay: publishes recorded skeleton sequences as fabl_idl/msg/SkeletonArray, one person per file.
 
-#include <pthread.h>
-#include <signal.h>
-
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -22,6 +19,7 @@
 #include "fabl_core/msr_reader.hpp"
 #include "fabl_dds_node/conversions.hpp"
 #include "fabl_dds_node/participant_setup.hpp"
+#include "fabl_dds_node/shutdown_signals.hpp"
 #include "fabl_idl/msg/SkeletonArrayPubSubTypes.h"
 
 namespace fdds = eprosima::fastdds::dds;
@@ -54,16 +52,8 @@ int main(int argc, char ** argv)
   CLI11_PARSE(app, argc, argv);
   if (layout.empty()) {layout = format == "msr" ? "kinect_v1_20" : "openni15";}
 
-  sigset_t signals;
-  sigemptyset(&signals);
-  sigaddset(&signals, SIGINT);
-  sigaddset(&signals, SIGTERM);
-  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
-  auto interrupted = [&signals] {
-      timespec zero{0, 0};
-      const int s = sigtimedwait(&signals, nullptr, &zero);
-      return s == SIGINT || s == SIGTERM;
-    };
+  const fabl_dds_node::ShutdownSignals shutdown;   // before Fast DDS starts its threads
+  auto interrupted = [&shutdown] {return shutdown.wait(0.0);};
 
   fdds::DomainParticipant * participant = nullptr;
   try {
