@@ -12,6 +12,7 @@ settings:
   stale_seconds: 1.0       # no behaviour message for this long pauses the task
   command_rate_hz: 100.0   # position commands while an arm moves
   speed_fraction: 0.3      # of Baxter's maximum joint speeds
+  rest_labels: [idle]      # labels that mean no gesture: like none, they break holds and are no wrong trigger
 home:
   left:  [0.0, -0.55, 0.0, 0.75, 0.0, 1.26, 0.0]
   right: [0.0, -0.55, 0.0, 0.75, 0.0, 1.26, 0.0]

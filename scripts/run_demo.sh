@@ -17,8 +17,8 @@ bin=install
 work=$(mktemp -d)
 node_pid=""; bridge_pid=""
 trap 'kill $node_pid $bridge_pid 2>/dev/null || true; rm -rf "$work"' EXIT
-echo "[demo] generating 4 synthetic people x 8 gestures x 10 repetitions and training a model"
-$bin/fabl_core/bin/fabl -q synth --out "$work/train" --subjects 1,2,3,4 --repetitions 10
+echo "[demo] generating 4 synthetic people x (8 gestures + idle) x 10 repetitions and training a model"
+$bin/fabl_core/bin/fabl -q synth --out "$work/train" --subjects 1,2,3,4 --repetitions 10 --idle-class
 $bin/fabl_core/bin/fabl -q train --data "$work/train" -o "$work/model.yaml"
 $bin/fabl_core/bin/fabl -q synth --session "$work/session.txt" --session-subject 9 > "$work/schedule.json"
 $bin/fabl_dds_node/bin/fabl_dds_node --config config/fabl_dds_node.yaml -p model:="$work/model.yaml" \

@@ -120,7 +120,9 @@ Task load_task(const std::string & path)
   Task t;
   t.name = get<std::string>(path, root, "name", "a string");
   if (const auto s = root["settings"]) {
-    reject_unknown(path, s, {"hold_decisions", "hold_seconds", "min_score", "stale_seconds", "command_rate_hz", "speed_fraction"}, "settings");
+    reject_unknown(path, s, {"hold_decisions", "hold_seconds", "min_score", "stale_seconds", "command_rate_hz", "speed_fraction",
+      "rest_labels"}, "settings");
+    if (s["rest_labels"]) {t.settings.rest_labels = get<std::vector<std::string>>(path, s, "rest_labels", "a list of labels");}
     if (s["hold_decisions"]) {t.settings.hold_decisions = get<int>(path, s, "hold_decisions", "an integer");}
     if (s["hold_seconds"]) {t.settings.hold_seconds = get<double>(path, s, "hold_seconds", "a number");}
     if (s["min_score"]) {t.settings.min_score = get<double>(path, s, "min_score", "a number");}

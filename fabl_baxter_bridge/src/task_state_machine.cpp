@@ -1,5 +1,7 @@
 #include "fabl_baxter_bridge/task_state_machine.hpp"
 
+#include <algorithm>
+
 namespace fabl_baxter_bridge
 {
 
@@ -39,7 +41,10 @@ std::optional<TriggerEvent> TaskStateMachine::on_behavior(const std::string & la
   }
   if (status_.phase == Phase::stopped || status_.phase == Phase::done) {return std::nullopt;}
   // A flickering or weak behaviour breaks any hold: only a steady gesture may move the robot.
-  if (label == "none" || label.empty() || score < task_.settings.min_score) {
+  const auto & rest = task_.settings.rest_labels;
+  if (label == "none" || label.empty() || score < task_.settings.min_score ||
+    std::find(rest.begin(), rest.end(), label) != rest.end())
+  {
     clear_hold();
     return std::nullopt;
   }

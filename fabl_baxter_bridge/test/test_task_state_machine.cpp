@@ -64,6 +64,18 @@ TEST(TaskStateMachine, flickering_behaviour_never_triggers)
   EXPECT_EQ(m.status().phase, Phase::waiting);
 }
 
+TEST(TaskStateMachine, rest_labels_break_holds_and_are_not_wrong_triggers)
+{
+  TaskStateMachine m(two_step_task());   // rest_labels: idle
+  double t = 0;
+  EXPECT_EQ(feed(m, "idle", 10, t), 0);
+  EXPECT_EQ(m.status().wrong_triggers, 0);
+  EXPECT_EQ(feed(m, "right arm up", 2, t), 0);
+  EXPECT_EQ(feed(m, "idle", 1, t), 0);
+  EXPECT_EQ(feed(m, "right arm up", 2, t), 0);   // the hold started again
+  EXPECT_EQ(feed(m, "right arm up", 1, t), 1);
+}
+
 TEST(TaskStateMachine, hold_in_seconds_when_configured)
 {
   auto task = two_step_task();

@@ -9,6 +9,7 @@
 
 #include "cli_common.hpp"
 #include "commands.hpp"
+#include "fabl_core/baxter_reader.hpp"
 #include "fabl_core/errors.hpp"
 #include "fabl_core/synthetic_gestures.hpp"
 
@@ -23,6 +24,7 @@ struct SynthArgs
   std::string out;
   std::string subjects{"1,2,3,4"};
   int repetitions{10};
+  bool idle_class{false};
   std::string session;
   int session_subject{9};
   std::string gestures{"idle,right arm up,idle,left pour,idle,left arm up,random,right pour,idle,right arm down,idle,"
@@ -50,6 +52,18 @@ void run_synth(const SynthArgs & a)
           const auto seq = fabl_core::synthesize_gesture(static_cast<fabl_core::SyntheticGesture>(g), subject,
               static_cast<std::uint32_t>(1000 * s + e));
           fabl_core::write_baxter_sequence(seq, fmt::format("{}/s{}_a{}_e{}.txt", a.out, s, g + 1, e));
+          ++files;
+        }
+      }
+    }
+    if (a.idle_class) {
+      // Action 9: idle and random motion, alternately, so that the model learns what is no gesture.
+      for (int s : parse_subject_list(a.subjects, "--subjects")) {
+        const auto subject = fabl_core::synthetic_subject(static_cast<std::uint32_t>(s));
+        for (int e = 1; e <= a.repetitions; ++e) {
+          const auto g = e % 2 ? fabl_core::SyntheticGesture::idle : fabl_core::SyntheticGesture::random;
+          fabl_core::write_baxter_sequence(fabl_core::synthesize_gesture(g, subject, static_cast<std::uint32_t>(2000 * s + e)),
+            fmt::format("{}/s{}_a{}_e{}.txt", a.out, s, fabl_core::kBaxterIdleAction, e));
           ++files;
         }
       }
@@ -84,6 +98,8 @@ void add_synth_command(CLI::App & app)
   cmd->add_option("--out", args->out, "Write a data set s{S}_a{A}_e{E}.txt to this folder");
   cmd->add_option("--subjects", args->subjects, "Subjects of the data set (each a different synthetic person)")->capture_default_str();
   cmd->add_option("--repetitions", args->repetitions, "Repetitions of each gesture per subject")->capture_default_str();
+  cmd->add_flag("--idle-class", args->idle_class,
+    "Also write idle and random motion as action 9 (class 'idle'), so that the model knows what is no gesture");
   cmd->add_option("--session", args->session, "Write one scripted session to this file; its schedule is printed as JSON");
   cmd->add_option("--session-subject", args->session_subject, "The synthetic person of the session")->capture_default_str();
   cmd->add_option("--gestures", args->gestures, "The session's gestures in order, comma-separated")->capture_default_str();

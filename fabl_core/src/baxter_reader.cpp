@@ -113,9 +113,12 @@ Dataset read_baxter_dataset(const std::string & directory, const JointLayout & l
     const std::string name = f.filename().string();
     std::regex_match(name, m, name_re);
     const int action = std::stoi(m[2].str());
-    if (action < 1 || action > static_cast<int>(ds.class_names.size())) {
+    if (action < 1 || action > kBaxterIdleAction) {
       throw ParseError(f.string(), 0, "action number " + std::to_string(action) + " is outside 1.." +
-              std::to_string(ds.class_names.size()));
+              std::to_string(kBaxterIdleAction));
+    }
+    if (action == kBaxterIdleAction && ds.class_names.size() < static_cast<std::size_t>(kBaxterIdleAction)) {
+      ds.class_names.push_back(kBaxterIdleName);
     }
     LabeledSequence seq;
     seq.skeleton = read_baxter_sequence(f.string(), layout.size());

@@ -144,13 +144,23 @@ TEST_F(BaxterReader, dataset_reads_subject_and_action_from_file_names)
   }
 }
 
+TEST_F(BaxterReader, action_9_adds_the_idle_class)
+{
+  write("s1_a1_e1.txt", recording(3));
+  write("s1_a9_e1.txt", recording(3));
+  const auto ds = fabl_core::read_baxter_dataset(dir_.string(), fabl_core::testing::three_joint_layout());
+  ASSERT_EQ(ds.class_names.size(), 9u);
+  EXPECT_EQ(ds.class_names.back(), "idle");
+  EXPECT_EQ(ds.sequences.back().label, 8);
+}
+
 TEST_F(BaxterReader, dataset_errors_for_missing_or_empty_directories)
 {
   const auto three = fabl_core::testing::three_joint_layout();
   EXPECT_THROW(fabl_core::read_baxter_dataset((dir_ / "nope").string(), three), fabl_core::ParseError);
   EXPECT_THROW(fabl_core::read_baxter_dataset(dir_.string(), three), fabl_core::ParseError);
-  write("s1_a9_e1.txt", recording(2));
-  EXPECT_THROW(fabl_core::read_baxter_dataset(dir_.string(), three), fabl_core::ParseError);   // action 9
+  write("s1_a10_e1.txt", recording(2));
+  EXPECT_THROW(fabl_core::read_baxter_dataset(dir_.string(), three), fabl_core::ParseError);   // action 10
 }
 
 }  // namespace

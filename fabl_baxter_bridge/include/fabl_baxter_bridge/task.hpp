@@ -43,6 +43,8 @@ struct BridgeSettings
   double stale_seconds{1.0};      ///< no behaviour message for this long pauses the task
   double command_rate_hz{100.0};  ///< position commands while moving (Baxter drops a limb after 0.2 s)
   double speed_fraction{0.3};     ///< of Baxter's maximum joint speeds
+  /// Labels that mean "no gesture" (besides none): they break a hold like none and are not wrong triggers.
+  std::vector<std::string> rest_labels{"idle"};
   /// @throws fabl_core::ConfigError naming the key.
   void validate() const;
 };
