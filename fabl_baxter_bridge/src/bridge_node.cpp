@@ -125,7 +125,7 @@ void BridgeNode::on_behavior(const std::string & label, double score, std::uint3
   if (!event) {return;}
   const auto & action = task_.actions.at(event->action);
   const ArmPose & from = action.arm == Arm::left ? left_pose_ : right_pose_;
-  motion_.emplace(Motion{action.arm, ArmTrajectory(from, action.waypoints, task_.settings.speed_fraction), action.gripper, now(), stamp});
+  motion_.emplace(Motion{action.arm, ArmTrajectory(from, action.waypoints, task_.settings.speed_fraction), action.gripper, now()});
   log_("[fabl_baxter_bridge] step " + std::to_string(event->step + 1) + "/" + std::to_string(task_.steps.size()) + ": '" +
     event->trigger + "' -> " + event->action + " (" + to_string(action.arm) + " arm, " +
     std::to_string(motion_->trajectory.duration()).substr(0, 4) + " s, decision stamp " + stamp_text(stamp) + ")");

@@ -4,22 +4,19 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
-#include <condition_variable>
-#include <mutex>
 #include <thread>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
-#include <fastdds/dds/subscriber/DataReaderListener.hpp>
-#include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 
 #include "baxter_core_msgs/msg/EndEffectorCommandPubSubTypes.h"
 #include "baxter_core_msgs/msg/JointCommandPubSubTypes.h"
 #include "fabl_baxter_bridge/bridge_node.hpp"
+#include "fabl_dds_node/testing/inbox.hpp"
 #include "fabl_idl/msg/BehaviorPubSubTypes.h"
 #include "fabl_idl/msg/BridgeCommandPubSubTypes.h"
 
@@ -31,33 +28,7 @@ using namespace std::chrono_literals;
 using namespace fabl_baxter_bridge;
 
 template<typename Msg>
-struct Inbox : dds::DataReaderListener
-{
-  void on_data_available(dds::DataReader * r) override
-  {
-    Msg m;
-    dds::SampleInfo info;
-    while (r->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK) {
-      if (!info.valid_data) {continue;}
-      std::lock_guard<std::mutex> l(mutex);
-      messages.push_back(m);
-      cv.notify_all();
-    }
-  }
-  bool wait_for(std::size_t n, std::chrono::seconds timeout)
-  {
-    std::unique_lock<std::mutex> l(mutex);
-    return cv.wait_for(l, timeout, [&] {return messages.size() >= n;});
-  }
-  std::size_t size()
-  {
-    std::lock_guard<std::mutex> l(mutex);
-    return messages.size();
-  }
-  std::mutex mutex;
-  std::condition_variable cv;
-  std::vector<Msg> messages;
-};
+using Inbox = fabl_dds_node::testing::Inbox<Msg>;
 
 class BridgeNodeTest : public ::testing::Test
 {
@@ -140,13 +111,13 @@ protected:
 TEST_F(BridgeNodeTest, held_gesture_streams_the_right_arm_then_grips)
 {
   behave("right arm up", 5);   // hold_decisions: 5
-  ASSERT_TRUE(gripper_.wait_for(1, 10s)) << "no gripper command";
-  EXPECT_EQ(gripper_.messages.front().command(), "grip");
-  EXPECT_EQ(gripper_.messages.front().sender(), "fabl_baxter_bridge");
+  ASSERT_TRUE(gripper_.wait_for_count(1, 10s)) << "no gripper command";
+  EXPECT_EQ(gripper_.messages().front().command(), "grip");
+  EXPECT_EQ(gripper_.messages().front().sender(), "fabl_baxter_bridge");
   ASSERT_TRUE(wait_step(1));
-  std::lock_guard<std::mutex> l(right_.mutex);
-  ASSERT_GE(right_.messages.size(), 3u);   // streamed, not one jump
-  for (const auto & c : right_.messages) {
+  const auto commands = right_.messages();
+  ASSERT_GE(commands.size(), 3u);   // streamed, not one jump
+  for (const auto & c : commands) {
     EXPECT_EQ(c.mode(), baxter_core_msgs::msg::JointCommand_Constants::POSITION_MODE);
     ASSERT_EQ(c.names().size(), 7u);
     EXPECT_EQ(c.names()[0], "right_s0");
@@ -155,7 +126,7 @@ TEST_F(BridgeNodeTest, held_gesture_streams_the_right_arm_then_grips)
     EXPECT_EQ(first_joint_out_of_limits(p), -1);
   }
   // The last command is the action's last waypoint (at_bottle).
-  EXPECT_NEAR(right_.messages.back().command()[3], 1.45, 1e-12);
+  EXPECT_NEAR(commands.back().command()[3], 1.45, 1e-12);
 }
 
 TEST_F(BridgeNodeTest, gesture_out_of_order_moves_nothing)
@@ -170,7 +141,7 @@ TEST_F(BridgeNodeTest, gesture_out_of_order_moves_nothing)
 TEST_F(BridgeNodeTest, stop_halts_streaming_at_once_and_reset_restarts)
 {
   behave("right arm up", 5);
-  ASSERT_TRUE(right_.wait_for(1, 10s));
+  ASSERT_TRUE(right_.wait_for_count(1, 10s));
   fabl_idl::msg::BridgeCommand stop;
   stop.command("stop");
   commands_->write(&stop);
@@ -186,7 +157,7 @@ TEST_F(BridgeNodeTest, stop_halts_streaming_at_once_and_reset_restarts)
   commands_->write(&reset);
   ASSERT_TRUE(wait_step(0));
   behave("right arm up", 5);
-  EXPECT_TRUE(gripper_.wait_for(1, 10s));
+  EXPECT_TRUE(gripper_.wait_for_count(1, 10s));
 }
 
 }  // namespace

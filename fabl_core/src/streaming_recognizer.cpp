@@ -111,17 +111,19 @@ void grow(const Layout & L, Person & p)
 {
   const int cap = std::max(8, 2 * p.capacity);
   const int J3 = 3 * L.joints;
+  // Recompute mode keeps only positions and stamps; the incremental per-frame bins are not needed.
+  const std::size_t hist_cap = L.recompute ? 0 : static_cast<std::size_t>(cap);
   std::vector<double> stamp(cap), pos(static_cast<std::size_t>(cap) * J3);
-  std::vector<std::uint8_t> rel(static_cast<std::size_t>(cap) * J3), step(static_cast<std::size_t>(cap) * J3),
-  dist(static_cast<std::size_t>(cap) * L.joints);
-  std::vector<double> column(static_cast<std::size_t>(cap) * J3);
+  std::vector<std::uint8_t> rel(hist_cap * J3), step(hist_cap * J3), dist(hist_cap * L.joints);
+  std::vector<double> column(hist_cap * J3);
   for (int i = 0; i < p.size; ++i) {
     const int s = p.slot(i);
+    stamp[i] = p.stamp[s];
+    std::copy_n(&p.pos[static_cast<std::size_t>(s) * J3], J3, &pos[static_cast<std::size_t>(i) * J3]);
+    if (L.recompute) {continue;}
     for (int ja = 0; ja < J3; ++ja) {
       column[static_cast<std::size_t>(ja) * cap + i] = p.column[static_cast<std::size_t>(ja) * p.capacity + s];
     }
-    stamp[i] = p.stamp[s];
-    std::copy_n(&p.pos[static_cast<std::size_t>(s) * J3], J3, &pos[static_cast<std::size_t>(i) * J3]);
     std::copy_n(&p.bin_rel[static_cast<std::size_t>(s) * J3], J3, &rel[static_cast<std::size_t>(i) * J3]);
     std::copy_n(&p.bin_step[static_cast<std::size_t>(s) * J3], J3, &step[static_cast<std::size_t>(i) * J3]);
     std::copy_n(&p.bin_dist[static_cast<std::size_t>(s) * L.joints], L.joints, &dist[static_cast<std::size_t>(i) * L.joints]);
@@ -349,10 +351,12 @@ PushOutcome StreamingRecognizer::push(
   auto & slot = persons_[id];
   if (!slot) {
     slot = std::make_unique<Person>();
-    auto & p = *slot;
-    p.counts.assign(static_cast<std::size_t>(model_->feature_dimension()), 0);
-    p.sumsq.assign(static_cast<std::size_t>(L.histograms), 0.0);
-    p.dot.assign(static_cast<std::size_t>(L.histograms) * L.classes, 0.0);
+    if (!L.recompute) {
+      auto & p = *slot;
+      p.counts.assign(static_cast<std::size_t>(model_->feature_dimension()), 0);
+      p.sumsq.assign(static_cast<std::size_t>(L.histograms), 0.0);
+      p.dot.assign(static_cast<std::size_t>(L.histograms) * L.classes, 0.0);
+    }
   }
   Person & p = *slot;
   if (stamp < p.last_stamp) {

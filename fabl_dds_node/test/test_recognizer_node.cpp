@@ -5,7 +5,6 @@
 
 #include <atomic>
 #include <chrono>
-#include <condition_variable>
 #include <functional>
 #include <mutex>
 #include <thread>
@@ -14,8 +13,6 @@
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
-#include <fastdds/dds/subscriber/DataReaderListener.hpp>
-#include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 
@@ -23,6 +20,7 @@
 #include "fabl_core/training.hpp"
 #include "fabl_dds_node/conversions.hpp"
 #include "fabl_dds_node/recognizer_node.hpp"
+#include "fabl_dds_node/testing/inbox.hpp"
 #include "fabl_idl/msg/BehaviorPubSubTypes.h"
 #include "fabl_idl/msg/RecognizerStatisticsPubSubTypes.h"
 #include "fabl_idl/msg/SkeletonArrayPubSubTypes.h"
@@ -48,38 +46,8 @@ int next_domain()
   return d++;
 }
 
-/// Collects messages from a listener and lets the test wait for a condition on them.
 template<typename Msg>
-class Inbox : public dds::DataReaderListener
-{
-public:
-  void on_data_available(dds::DataReader * reader) override
-  {
-    Msg m;
-    dds::SampleInfo info;
-    while (reader->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK) {
-      if (!info.valid_data) {continue;}
-      std::lock_guard<std::mutex> lock(mutex_);
-      messages_.push_back(m);
-      cv_.notify_all();
-    }
-  }
-  bool wait_for(const std::function<bool(const std::vector<Msg> &)> & done, std::chrono::seconds timeout)
-  {
-    std::unique_lock<std::mutex> lock(mutex_);
-    return cv_.wait_for(lock, timeout, [&] {return done(messages_);});
-  }
-  std::vector<Msg> messages()
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return messages_;
-  }
-
-private:
-  std::mutex mutex_;
-  std::condition_variable cv_;
-  std::vector<Msg> messages_;
-};
+using Inbox = fabl_dds_node::testing::Inbox<Msg>;
 
 /// The other side of the node: a tracker and a consumer in one participant.
 class Peer

@@ -63,8 +63,7 @@ private:
     Arm arm;
     ArmTrajectory trajectory;
     std::string gripper;
-    double start;
-    double trigger_stamp;
+    double start;   ///< steady-clock seconds
   };
   std::optional<Motion> motion_;
   ArmPose left_pose_{}, right_pose_{};
