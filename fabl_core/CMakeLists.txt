@@ -26,6 +26,7 @@ add_library(fabl_core
   src/generic_reader.cpp
   src/group_structure.cpp
   src/histogram_features.cpp
+  src/incremental_histograms.cpp
   src/joint_layout.cpp
   src/model_io.cpp
   src/msr_reader.cpp

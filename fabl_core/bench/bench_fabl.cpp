@@ -236,6 +236,7 @@ void BM_StreamingFrame(benchmark::State & state)
   const auto & f = stream_fixture();
   fabl_core::StreamingSettings settings;
   settings.window_frames = 45;
+  settings.stride = static_cast<int>(state.range(0));
   fabl_core::StreamingRecognizer r(f.model, settings);
   fabl_core::Decision d;
   const auto & P = f.sequence.positions;
@@ -277,7 +278,9 @@ void BM_StreamingFrame_RecomputeBaseline(benchmark::State & state)
 
 int main(int argc, char ** argv)
 {
-  benchmark::RegisterBenchmark("Streaming/frame_20_joints", BM_StreamingFrame)->Unit(benchmark::kNanosecond);
+  // Argument: the decision stride (1: a decision with every frame, the figure of the target).
+  benchmark::RegisterBenchmark("Streaming/frame_20_joints", BM_StreamingFrame)->Arg(1)->Arg(3)->Arg(1000000)
+  ->Unit(benchmark::kNanosecond);
   benchmark::RegisterBenchmark("Streaming/recompute_window_baseline", BM_StreamingFrame_RecomputeBaseline)
   ->Unit(benchmark::kNanosecond);
   const char * env = std::getenv("FABL_DATASETS");

@@ -49,8 +49,8 @@ fabl_core::SkeletonSequence stream(int subject)
 fabl_core::SkeletonSequence window_of(const std::deque<std::pair<double, Eigen::VectorXd>> & frames)
 {
   fabl_core::SkeletonSequence s;
-  s.joint_count = 3;
-  s.positions.resize(static_cast<Eigen::Index>(frames.size()), 9);
+  s.joint_count = static_cast<int>(frames.front().second.size() / 3);
+  s.positions.resize(static_cast<Eigen::Index>(frames.size()), frames.front().second.size());
   for (std::size_t i = 0; i < frames.size(); ++i) {
     s.positions.row(static_cast<Eigen::Index>(i)) = frames[i].second.transpose();
     s.timestamps.push_back(frames[i].first);
@@ -112,6 +112,83 @@ TEST(StreamingRecognizer, seconds_window_with_irregular_timestamps_equals_the_ba
   std::vector<double> stamps{0.0};
   for (int t = 1; t < seq.frames(); ++t) {stamps.push_back(stamps.back() + gap(rng));}
   expect_matches_batch(r, 1, seq, stamps, s);
+}
+
+/// A 20-joint model over a stream that exercises every path of the incremental first-frame histograms:
+/// still joints (one bin), slow and fast ones (few and many bins), jumps between "people" (all bins), and
+/// coordinates on a 1-mm grid, as trackers quantise them, so that values fall exactly on bin edges.
+struct TwentyJointCase
+{
+  std::shared_ptr<const fabl_core::FablModel> model;
+  fabl_core::SkeletonSequence stream;
+};
+
+TwentyJointCase twenty_joint_case()
+{
+  constexpr int kJoints = 20, kFrames = 400;
+  constexpr double kGrid = 0.001;   // metres
+  TwentyJointCase c;
+  auto & s = c.stream;
+  s.joint_count = kJoints;
+  s.positions.resize(kFrames, 3 * kJoints);
+  std::mt19937 rng(11);
+  std::normal_distribution<double> noise(0.0, 0.004);
+  for (int t = 0; t < kFrames; ++t) {
+    const double offset = (t / 130) * 0.35;   // a jump every 130 frames
+    for (int j = 0; j < kJoints; ++j) {
+      const double speed = (j % 4) * 0.7;     // 0: still ... 2.1: fast
+      for (int a = 0; a < 3; ++a) {
+        const double v = offset + 0.1 * j + 0.2 * std::sin(speed * t / 30.0 + a) + (j % 4 ? noise(rng) : 0.0);
+        s.positions(t, 3 * j + a) = std::round(v / kGrid) * kGrid;
+      }
+    }
+    s.timestamps.push_back(t / 30.0);
+  }
+  auto m = std::make_shared<fabl_core::FablModel>();
+  m->layout.name = "twenty";
+  for (int j = 0; j < kJoints; ++j) {m->layout.joints.push_back({"j" + std::to_string(j), j == 0 ? -1 : 0});}
+  m->layout.torso = 0;
+  m->class_names = {"a", "b", "c", "d", "e", "f", "g", "h"};
+  // Ranges from short pieces, as training fits them on segmented sequences: first-frame ranges are
+  // narrow, so a window spans many bins.
+  std::vector<fabl_core::SkeletonSequence> pieces;
+  for (int t0 = 0; t0 + 30 <= 130; t0 += 30) {
+    fabl_core::SkeletonSequence p;
+    p.joint_count = kJoints;
+    p.positions = s.positions.middleRows(t0, 30);
+    p.timestamps.assign(s.timestamps.begin() + t0, s.timestamps.begin() + t0 + 30);
+    pieces.push_back(p);
+  }
+  std::vector<const fabl_core::SkeletonSequence *> ptrs;
+  for (const auto & p : pieces) {ptrs.push_back(&p);}
+  m->ranges = fabl_core::fit_histogram_ranges(ptrs, 0);
+  std::mt19937 wrng(5);
+  std::uniform_real_distribution<double> w(-1.0, 1.0);
+  m->weights = Eigen::MatrixXd::NullaryExpr(m->recipe.dimension(kJoints), 8, [&]() {return w(wrng);});
+  m->bias = Eigen::VectorXd::NullaryExpr(8, [&]() {return w(wrng);});
+  c.model = m;
+  return c;
+}
+
+TEST(StreamingRecognizer, twenty_joints_on_a_millimetre_grid_equal_the_batch_at_every_decision)
+{
+  const auto c = twenty_joint_case();
+  for (int stride : {1, 3}) {
+    StreamingSettings s;
+    s.window_frames = 45;
+    s.stride = stride;
+    StreamingRecognizer r(c.model, s);
+    expect_matches_batch(r, 3, c.stream, c.stream.timestamps, s);
+  }
+}
+
+TEST(StreamingRecognizer, twenty_joints_in_a_seconds_window_equal_the_batch)
+{
+  const auto c = twenty_joint_case();
+  StreamingSettings s;
+  s.window_seconds = 1.2;
+  StreamingRecognizer r(c.model, s);
+  expect_matches_batch(r, 4, c.stream, c.stream.timestamps, s);
 }
 
 TEST(StreamingRecognizer, periodic_refresh_does_not_change_the_scores)

@@ -2,10 +2,12 @@
 /// @file streaming_recognizer.hpp
 /// Real-time recognition of many persons from a stream of skeleton frames.
 ///
-/// Each person has a sliding window of the last frames. A new frame adds its histogram bins, the oldest
-/// removes its own, and the class scores are kept as running dot products of the weights with the bin
-/// counts, so neither the window's features nor W^T x are recomputed per frame. On any window the
-/// features equal histogram_features() of the same frames (up to rounding at a bin edge).
+/// Each person has a sliding window of the last frames. For histogram models a new frame adds its bins and
+/// the oldest removes its own, the first-frame displacement histograms are recounted from the window's
+/// extremes and exact bin edges rather than by binning every value, and the class scores are kept as
+/// running sums of per-histogram terms, so neither the window's features nor W^T x are recomputed per
+/// frame (src/incremental_histograms.hpp says how). On any window the features equal
+/// histogram_features() of the same frames, count for count.
 
 #include <cstdint>
 #include <limits>
@@ -94,7 +96,8 @@ public:
   /// Frames in @p person's window (0 for an unknown person).
   int window_size(std::uint32_t person) const;
   /// The feature vector of @p person's current window, as histogram_features() would compute it.
-  /// For tests and inspection; not used on the hot path. @throws InvalidInput for an unknown person.
+  /// For tests and inspection; not used on the hot path. (It brings the person's lazily updated
+  /// first-frame histograms up to date, which changes no result.) @throws InvalidInput for an unknown person.
   Eigen::VectorXd window_features(std::uint32_t person) const;
 
   const FablModel & model() const {return *model_;}
@@ -104,9 +107,7 @@ public:
   struct Person;   // one person's window and running sums
 
 private:
-  void decide(Person & p, std::uint32_t id, Decision & d) const;
   void finish(const Person & p, std::uint32_t id, Decision & d) const;
-  void scores_from_window(const Person & p, Decision & d) const;
   SkeletonSequence window_sequence(const Person & p) const;
 
   std::shared_ptr<const FablModel> model_;
