@@ -24,15 +24,16 @@ constexpr int kCompareCountBins = 5;
 /// First capacity of a growing window (seconds mode); it doubles as needed.
 constexpr int kInitialCapacity = 8;
 
+// __restrict: the running sums never overlap the weights, and without it the class loops stay scalar.
 template<int kClasses>
-inline void axpy(double * y, const double * x, double a, int classes)
+inline void axpy(double * __restrict y, const double * __restrict x, double a, int classes)
 {
   const int c = kClasses > 0 ? kClasses : classes;
   for (int i = 0; i < c; ++i) {y[i] += a * x[i];}
 }
 
 /// y += a - b, over the classes; the 8-class case (the Baxter task) unrolled by the compiler.
-inline void add_difference(double * y, const double * a, const double * b, int classes)
+inline void add_difference(double * __restrict y, const double * __restrict a, const double * __restrict b, int classes)
 {
   if (classes == 8) {
     for (int i = 0; i < 8; ++i) {y[i] += a[i] - b[i];}
@@ -371,6 +372,7 @@ void IncrementalHistograms::update_first_frame_histograms()
 {
   const auto & T = *t_;
   const int J3 = 3 * T.joints;
+  const int C = T.classes;
   const double * anchor = &pos_[static_cast<std::size_t>(head_) * J3];
   int fresh[256];
   for (int ja = 0; ja < J3; ++ja) {
@@ -388,12 +390,21 @@ void IncrementalHistograms::update_first_frame_histograms()
     } else {
       count_bins(h, r, &column_[static_cast<std::size_t>(ja) * capacity_], blo, bhi, fresh);
     }
-    const int from = std::min(olo, blo), to = std::max(ohi, bhi);
-    for (int b = from; b <= to; ++b) {
-      const int now = (b >= blo && b <= bhi) ? fresh[b] : 0;
-      const int delta = now - counts_[static_cast<std::size_t>(off + b)];
-      if (delta != 0) {add(h, b, delta);}
+    // The histogram is new as a whole: its running sums are rebuilt from the few bins in use rather
+    // than updated bin by bin.
+    int * counts = &counts_[static_cast<std::size_t>(off)];
+    std::fill(counts + olo, counts + ohi + 1, 0);
+    double * dot = &dot_[static_cast<std::size_t>(h) * C];
+    std::fill_n(dot, C, 0.0);
+    double sq = 0.0;
+    for (int b = blo; b <= bhi; ++b) {
+      const int c = fresh[b];
+      counts[b] = c;
+      if (C == 8) {axpy<8>(dot, &T.wt[static_cast<std::size_t>(off + b) * 8], c, 8);} else {axpy<0>(dot, &T.wt[static_cast<std::size_t>(off + b) * C], c, C);}
+      sq += static_cast<double>(c) * c;
     }
+    sumsq_[static_cast<std::size_t>(h)] = sq;
+    mark(h);
     first_lo_[static_cast<std::size_t>(ja)] = static_cast<std::uint8_t>(blo);
     first_hi_[static_cast<std::size_t>(ja)] = static_cast<std::uint8_t>(bhi);
   }
@@ -412,9 +423,10 @@ void IncrementalHistograms::term(int h, double * out) const
     return;
   }
   const double inv = 1.0 / std::sqrt(norm_sq);
-  const double * dot = &dot_[static_cast<std::size_t>(h) * C];
-  const double * ws = &T.wsum[static_cast<std::size_t>(h) * C];
-  for (int c = 0; c < C; ++c) {out[c] = (dot[c] - mean * ws[c]) * inv;}
+  const double * __restrict dot = &dot_[static_cast<std::size_t>(h) * C];
+  const double * __restrict ws = &T.wsum[static_cast<std::size_t>(h) * C];
+  double * __restrict o = out;
+  for (int c = 0; c < C; ++c) {o[c] = (dot[c] - mean * ws[c]) * inv;}
 }
 
 void IncrementalHistograms::recompute_dot()
