@@ -1,15 +1,22 @@
 // DDS benchmarks of fabl_dds_node across processes on loopback (ROS_LOCALHOST_ONLY=1 is forced).
 //
-//   bench_dds latency [--frames N] [--rate HZ]   skeleton written -> behaviour received through a
-//       fabl_dds_node process, beside the raw Fast DDS round trip of the same message through an echo
-//       process and its one-way latency, all in the same run.
+//   bench_dds latency [--frames N] [--rate HZ] [--reliability reliable|best_effort]
+//       skeleton written -> behaviour received through a fabl_dds_node process, beside the raw Fast DDS
+//       round trip of the same message through an echo process and its one-way latency, and beside a
+//       plain UDP datagram of the same size through the same echo process (the operating system's floor),
+//       all in the same run. Each raw hop has the QoS of the fabl hop it mirrors: skeletons best effort
+//       (ROS 2's sensor-data profile), so the one-way figure is the floor of the first hop; behaviours and
+//       the echo's reply --reliability (default reliable, ROS 2's default).
 //   bench_dds soak [--persons P] [--seconds S]   P persons x 30 Hz through fabl_dds_node: behaviours
 //       lost, the node's memory over time and its CPU use.
 //   bench_dds echo                               (internal) the echo process of `latency`.
 //
 // Needs the Baxter data (../shared/datasets/baxter_fabl or $FABL_DATASETS/baxter_fabl); skips without it.
 
+#include <arpa/inet.h>
+#include <netinet/in.h>
 #include <signal.h>
+#include <sys/socket.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -18,6 +25,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -111,7 +119,6 @@ struct Endpoints
 };
 
 const fabl_dds_node::TopicQos kSensorData{"best_effort", "volatile", 5};
-const fabl_dds_node::TopicQos kDefault{"reliable", "volatile", 10};
 
 bool wait_matched(fdds::DataWriter * w, int n, std::chrono::seconds timeout)
 {
@@ -215,20 +222,76 @@ private:
   fabl_idl::msg::SkeletonArray m_;
 };
 
-int run_echo()
+/// The size of the UDP datagram that carries one skeleton message over RTPS (measured with strace): the
+/// socket floor is measured with datagrams of the same size.
+constexpr std::size_t kDatagramBytes = 564;
+
+/// A UDP socket bound to 127.0.0.1 on an ephemeral port; -1 on failure.
+int loopback_socket(sockaddr_in & address)
+{
+  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
+  if (fd < 0) {return -1;}
+  address = sockaddr_in{};
+  address.sin_family = AF_INET;
+  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  address.sin_port = 0;
+  socklen_t len = sizeof(address);
+  if (::bind(fd, reinterpret_cast<sockaddr *>(&address), sizeof(address)) != 0 ||
+    ::getsockname(fd, reinterpret_cast<sockaddr *>(&address), &len) != 0)
+  {
+    ::close(fd);
+    return -1;
+  }
+  return fd;
+}
+
+/// Echoes datagrams to @p peer_port on 127.0.0.1 and records their one-way latency (the sender's
+/// CLOCK_MONOTONIC is in the first 8 bytes). The first datagram tells the peer where to send.
+void socket_echo(int peer_port, std::vector<double> & one_way, std::atomic<bool> & running)
+{
+  sockaddr_in self{}, peer{};
+  const int fd = loopback_socket(self);
+  if (fd < 0) {return;}
+  peer.sin_family = AF_INET;
+  peer.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  peer.sin_port = htons(static_cast<std::uint16_t>(peer_port));
+  timeval timeout{0, 200000};   // wake up now and then to see whether to stop
+  ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &timeout, sizeof(timeout));
+  char buffer[kDatagramBytes] = {};
+  ::sendto(fd, buffer, 1, 0, reinterpret_cast<sockaddr *>(&peer), sizeof(peer));
+  while (running) {
+    const ssize_t n = ::recv(fd, buffer, sizeof(buffer), 0);
+    if (n < 8) {continue;}
+    double sent;
+    std::memcpy(&sent, buffer, sizeof(sent));
+    one_way.push_back(mono_now() - sent);
+    ::sendto(fd, buffer, static_cast<std::size_t>(n), 0, reinterpret_cast<sockaddr *>(&peer), sizeof(peer));
+  }
+  ::close(fd);
+}
+
+int run_echo(const fabl_dds_node::TopicQos & raw_qos, int socket_peer_port)
 {
   sigset_t s;
   sigemptyset(&s);
   sigaddset(&s, SIGTERM);
   pthread_sigmask(SIG_BLOCK, &s, nullptr);   // before Fast DDS's threads exist: only sigwait() sees it
   Endpoints e("bench_dds_echo");
-  auto * w = e.writer("rt/bench/pong", e.skeletons, kDefault);
+  // Each hop with the QoS of the fabl path's hop: in as skeletons (sensor data), out as behaviours.
+  auto * w = e.writer("rt/bench/pong", e.skeletons, raw_qos);
   Echo echo(w);
-  e.reader("rt/bench/ping", e.skeletons, kDefault, &echo);
+  e.reader("rt/bench/ping", e.skeletons, kSensorData, &echo);
+  std::vector<double> socket_one_way;
+  std::atomic<bool> running{true};
+  std::thread udp(socket_echo, socket_peer_port, std::ref(socket_one_way), std::ref(running));
   int sig = 0;
   sigwait(&s, &sig);
-  std::printf("p50 %7.1f us  p99 %7.1f us  (%zu samples)\n", 1e6 * percentile(echo.one_way, 0.5),
-    1e6 * percentile(echo.one_way, 0.99), echo.one_way.size());
+  running = false;
+  udp.join();
+  std::printf("raw    one-way (echo process, shared monotonic clock):                 p50 %7.1f us  p99 %7.1f us  (%zu samples)\n",
+    1e6 * percentile(echo.one_way, 0.5), 1e6 * percentile(echo.one_way, 0.99), echo.one_way.size());
+  std::printf("socket UDP datagram of %zu bytes, one-way (no DDS):                     p50 %7.1f us  p99 %7.1f us  (%zu samples)\n",
+    kDatagramBytes, 1e6 * percentile(socket_one_way, 0.5), 1e6 * percentile(socket_one_way, 0.99), socket_one_way.size());
   std::fflush(stdout);
   return 0;
 }
@@ -270,22 +333,46 @@ long stamp_key(double stamp)
   return t.sec() * 1000000L + t.nanosec() / 1000;
 }
 
-int run_latency(const Data & d, int frames, double rate, const char * self)
+/// Round trips of plain UDP datagrams through the echo process, at @p rate; empty if sockets fail.
+std::vector<double> socket_round_trips(int fd, int frames, double rate)
 {
+  std::vector<double> rtt;
+  char buffer[kDatagramBytes] = {};
+  sockaddr_in echo{};
+  socklen_t len = sizeof(echo);
+  timeval timeout{2, 0};
+  ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &timeout, sizeof(timeout));
+  if (::recvfrom(fd, buffer, sizeof(buffer), 0, reinterpret_cast<sockaddr *>(&echo), &len) < 0) {return rtt;}   // its hello
+  const auto start = Clock::now();
+  for (int f = 0; f < frames; ++f) {
+    std::this_thread::sleep_until(start + std::chrono::duration<double>(f / rate));
+    const double t = mono_now();
+    std::memcpy(buffer, &t, sizeof(t));
+    ::sendto(fd, buffer, sizeof(buffer), 0, reinterpret_cast<sockaddr *>(&echo), sizeof(echo));
+    if (::recv(fd, buffer, sizeof(buffer), 0) > 0) {rtt.push_back(mono_now() - t);}
+  }
+  return rtt;
+}
+
+int run_latency(const Data & d, int frames, double rate, const std::string & reliability, const char * self)
+{
+  const fabl_dds_node::TopicQos raw_qos{reliability, "volatile", 10};
   const std::string domain = std::to_string(150 + ::getpid() % 40);
   setenv("ROS_DOMAIN_ID", domain.c_str(), 1);
   setenv("ROS_LOCALHOST_ONLY", "1", 1);
   const pid_t node = spawn({FABL_DDS_NODE_EXECUTABLE, "--model", d.model_path, "-p", "window_frames:=20",
-      "-p", "log_behaviors:=none", "-p", "min_score:=-1e9"});
-  const pid_t echo = spawn({self, "echo"});
+      "-p", "log_behaviors:=none", "-p", "min_score:=-1e9", "-p", "qos.behaviors.reliability:=" + reliability});
+  sockaddr_in socket_address{};
+  const int socket_fd = loopback_socket(socket_address);
+  const pid_t echo = spawn({self, "echo", reliability, std::to_string(ntohs(socket_address.sin_port))});
   {
     Endpoints e("bench_dds_latency");
     auto * sk = e.writer("rt/fabl/skeletons", e.skeletons, kSensorData);
-    auto * ping = e.writer("rt/bench/ping", e.skeletons, kDefault);
+    auto * ping = e.writer("rt/bench/ping", e.skeletons, kSensorData);
     Stamps<fabl_idl::msg::Behavior> behaviors;
     Stamps<fabl_idl::msg::SkeletonArray> pongs;
-    auto * br = e.reader("rt/fabl/behaviors", e.behaviors, kDefault, &behaviors);
-    auto * pr = e.reader("rt/bench/pong", e.skeletons, kDefault, &pongs);
+    auto * br = e.reader("rt/fabl/behaviors", e.behaviors, raw_qos, &behaviors);
+    auto * pr = e.reader("rt/bench/pong", e.skeletons, raw_qos, &pongs);
     if (!wait_matched(sk, 1, 20s) || !wait_matched(ping, 1, 20s) || !wait_matched(br, 1, 20s) ||
       !wait_matched(pr, 1, 20s))
     {
@@ -323,7 +410,8 @@ int run_latency(const Data & d, int frames, double rate, const char * self)
     for (const auto & [k, t] : pongs.received()) {
       if (auto it = sent_raw.find(k); it != sent_raw.end()) {raw.push_back(t - it->second);}
     }
-    std::printf("frames %d at %.0f Hz, 15 joints, one person\n", frames, rate);
+    std::printf("frames %d at %.0f Hz, 15 joints, one person; behaviours and raw path %s\n", frames, rate,
+      reliability.c_str());
     std::printf("fabl   skeleton written -> behaviour received (2 hops + recognition): p50 %7.1f us  p99 %7.1f us  (%zu samples)\n",
       1e6 * percentile(fabl, 0.5), 1e6 * percentile(fabl, 0.99), fabl.size());
     std::printf("raw    same message, echo round trip (2 hops):                         p50 %7.1f us  p99 %7.1f us  (%zu samples)\n",
@@ -333,9 +421,14 @@ int run_latency(const Data & d, int frames, double rate, const char * self)
     std::fflush(stdout);
   }
   stop(node);
-  std::printf("raw    one-way (echo process, shared monotonic clock): ");
+  if (socket_fd >= 0) {
+    const auto rtt = socket_round_trips(socket_fd, frames, rate);
+    std::printf("socket UDP datagram of %zu bytes, echo round trip (no DDS):              p50 %7.1f us  p99 %7.1f us  (%zu samples)\n",
+      kDatagramBytes, 1e6 * percentile(rtt, 0.5), 1e6 * percentile(rtt, 0.99), rtt.size());
+    ::close(socket_fd);
+  }
   std::fflush(stdout);
-  stop(echo);
+  stop(echo);   // prints the one-way figures it recorded
   return 0;
 }
 
@@ -423,9 +516,25 @@ int main(int argc, char ** argv)
       }
       return fallback;
     };
-  if (role == "echo") {return run_echo();}
+  auto text = [&](const char * name, const char * fallback) {
+      for (int i = 2; i + 1 < argc; ++i) {
+        if (std::string(argv[i]) == name) {return std::string(argv[i + 1]);}
+      }
+      return std::string(fallback);
+    };
+  if (role == "echo") {
+    if (argc < 4) {return 1;}
+    return run_echo({argv[2], "volatile", 10}, std::atoi(argv[3]));
+  }
   if (role != "latency" && role != "soak") {
-    std::fprintf(stderr, "usage: bench_dds latency [--frames N] [--rate HZ] | soak [--persons P] [--seconds S]\n");
+    std::fprintf(stderr,
+      "usage: bench_dds latency [--frames N] [--rate HZ] [--reliability reliable|best_effort]\n"
+      "       bench_dds soak [--persons P] [--seconds S]\n");
+    return 1;
+  }
+  const std::string reliability = text("--reliability", "reliable");
+  if (reliability != "reliable" && reliability != "best_effort") {
+    std::fprintf(stderr, "bench_dds: --reliability '%s': expected reliable or best_effort\n", reliability.c_str());
     return 1;
   }
   Data d;
@@ -433,7 +542,7 @@ int main(int argc, char ** argv)
   char self[4096];
   const ssize_t n = readlink("/proc/self/exe", self, sizeof(self) - 1);
   self[n > 0 ? n : 0] = '\0';
-  const int rc = role == "latency" ? run_latency(d, static_cast<int>(arg("--frames", 2000)), arg("--rate", 100), self) :
+  const int rc = role == "latency" ? run_latency(d, static_cast<int>(arg("--frames", 2000)), arg("--rate", 100), reliability, self) :
     run_soak(d, static_cast<int>(arg("--persons", 100)), static_cast<int>(arg("--seconds", 60)));
   std::remove(d.model_path.c_str());
   return rc;
