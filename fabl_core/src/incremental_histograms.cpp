@@ -42,6 +42,29 @@ inline void add_difference(double * __restrict y, const double * __restrict a, c
   }
 }
 
+/// Histogram term: the weights times the normalised histogram, (c - n/B) . w / |c - n/B|, from the running
+/// sums (|c - n/B|^2 = sum c^2 - n^2/B); the new term replaces the old one in @p term and in the total.
+template<int kClasses>
+inline void update_term(
+  double mean, double inv, const double * __restrict dot, const double * __restrict wsum,
+  double * __restrict term, double * __restrict total, int classes)
+{
+  const int C = kClasses > 0 ? kClasses : classes;
+  double fresh[kClasses > 0 ? kClasses : 1];
+  if (kClasses > 0) {
+    // Separate passes over a local array: the compiler keeps them in registers and vectorises.
+    for (int c = 0; c < C; ++c) {fresh[c] = (dot[c] - mean * wsum[c]) * inv;}
+    for (int c = 0; c < C; ++c) {total[c] += fresh[c] - term[c];}
+    for (int c = 0; c < C; ++c) {term[c] = fresh[c];}
+    return;
+  }
+  for (int c = 0; c < C; ++c) {
+    const double t = (dot[c] - mean * wsum[c]) * inv;
+    total[c] += t - term[c];
+    term[c] = t;
+  }
+}
+
 }  // namespace
 
 HistogramTables::HistogramTables(const FablModel & m)
@@ -94,10 +117,11 @@ IncrementalHistograms::IncrementalHistograms(const HistogramTables & tables, int
   total_.assign(static_cast<std::size_t>(t_->classes), 0.0);
   is_dirty_.assign(static_cast<std::size_t>(t_->histograms), 0);
   dirty_.reserve(static_cast<std::size_t>(t_->histograms));
+  inverse_norm_.reserve(static_cast<std::size_t>(t_->histograms));
+  for (int h = 0; h < t_->histograms; ++h) {all_histograms_.push_back(h);}
   first_lo_.assign(static_cast<std::size_t>(J3), 0);
   first_hi_.assign(static_cast<std::size_t>(J3), 0);
   new_bins_.resize(static_cast<std::size_t>(7 * t_->joints));
-  fresh_term_.resize(static_cast<std::size_t>(t_->classes));
   if (fixed_) {
     block_min_.assign(static_cast<std::size_t>(J3), kInf);
     block_max_.assign(static_cast<std::size_t>(J3), -kInf);
@@ -393,14 +417,18 @@ void IncrementalHistograms::update_first_frame_histograms()
     // The histogram is new as a whole: its running sums are rebuilt from the few bins in use rather
     // than updated bin by bin.
     int * counts = &counts_[static_cast<std::size_t>(off)];
-    std::fill(counts + olo, counts + ohi + 1, 0);
+    for (int b = olo; b < blo; ++b) {counts[b] = 0;}
+    for (int b = bhi + 1; b <= ohi; ++b) {counts[b] = 0;}
     double * dot = &dot_[static_cast<std::size_t>(h) * C];
-    std::fill_n(dot, C, 0.0);
+    const double * w = &T.wt[static_cast<std::size_t>(off) * C];
     double sq = 0.0;
+    for (int c = 0; c < C; ++c) {dot[c] = fresh[blo] * w[static_cast<std::size_t>(blo) * C + c];}
     for (int b = blo; b <= bhi; ++b) {
       const int c = fresh[b];
       counts[b] = c;
-      if (C == 8) {axpy<8>(dot, &T.wt[static_cast<std::size_t>(off + b) * 8], c, 8);} else {axpy<0>(dot, &T.wt[static_cast<std::size_t>(off + b) * C], c, C);}
+      if (b > blo) {
+        if (C == 8) {axpy<8>(dot, w + static_cast<std::size_t>(b) * 8, c, 8);} else {axpy<0>(dot, w + static_cast<std::size_t>(b) * C, c, C);}
+      }
       sq += static_cast<double>(c) * c;
     }
     sumsq_[static_cast<std::size_t>(h)] = sq;
@@ -410,23 +438,34 @@ void IncrementalHistograms::update_first_frame_histograms()
   }
 }
 
-void IncrementalHistograms::term(int h, double * out) const
+void IncrementalHistograms::update_terms(const int * hs, int count)
 {
   const auto & T = *t_;
   const int C = T.classes;
-  // Histogram h normalised: (c - n/B) / |c - n/B|, and |c - n/B|^2 = sum c^2 - n^2/B.
   const double n = size_;
-  const double mean = n / T.bins[h];
-  const double norm_sq = sumsq_[static_cast<std::size_t>(h)] - n * mean;
-  if (norm_sq <= kUniformNormSq) {
-    std::fill_n(out, C, 0.0);
-    return;
+  // The square roots and divisions first, in one loop over all histograms (it vectorises); one at a time
+  // their latency would serialise the updates of the total.
+  inverse_norm_.resize(static_cast<std::size_t>(count));
+  double * __restrict inv = inverse_norm_.data();
+  for (int i = 0; i < count; ++i) {
+    const int h = hs[i];
+    inv[i] = sumsq_[static_cast<std::size_t>(h)] - n * (n / T.bins[h]);
   }
-  const double inv = 1.0 / std::sqrt(norm_sq);
-  const double * __restrict dot = &dot_[static_cast<std::size_t>(h) * C];
-  const double * __restrict ws = &T.wsum[static_cast<std::size_t>(h) * C];
-  double * __restrict o = out;
-  for (int c = 0; c < C; ++c) {o[c] = (dot[c] - mean * ws[c]) * inv;}
+  for (int i = 0; i < count; ++i) {
+    // Unconditional arithmetic on a clamped value, then a select: no branch, so the loop vectorises.
+    const double r = 1.0 / std::sqrt(std::max(inv[i], kUniformNormSq));
+    inv[i] = inv[i] <= kUniformNormSq ? 0.0 : r;
+  }
+  for (int i = 0; i < count; ++i) {
+    const int h = hs[i];
+    const auto k = static_cast<std::size_t>(h) * C;
+    const double mean = n / T.bins[h];
+    if (C == 8) {
+      update_term<8>(mean, inv[i], &dot_[k], &T.wsum[k], &term_[k], total_.data(), 8);
+    } else {
+      update_term<0>(mean, inv[i], &dot_[k], &T.wsum[k], &term_[k], total_.data(), C);
+    }
+  }
 }
 
 void IncrementalHistograms::recompute_dot()
@@ -455,27 +494,16 @@ void IncrementalHistograms::scores(double * out)
     since_refresh_ = 0;
   }
   if (refresh || terms_size_ != size_) {
-    // All terms depend on the window length; rebuild them.
+    // All terms depend on the window length; rebuild them (and the total, so that no rounding carries over).
     std::fill(total_.begin(), total_.end(), 0.0);
-    for (int h = 0; h < T.histograms; ++h) {
-      double * th = &term_[static_cast<std::size_t>(h) * C];
-      term(h, th);
-      axpy<0>(total_.data(), th, 1.0, C);
-    }
-    for (int h : dirty_) {is_dirty_[static_cast<std::size_t>(h)] = 0;}
-    dirty_.clear();
+    std::fill(term_.begin(), term_.end(), 0.0);
     terms_size_ = size_;
+    update_terms(all_histograms_.data(), T.histograms);
   } else {
-    double * fresh_term = fresh_term_.data();
-    for (int h : dirty_) {
-      double * th = &term_[static_cast<std::size_t>(h) * C];
-      term(h, fresh_term);
-      add_difference(total_.data(), fresh_term, th, C);
-      std::copy_n(fresh_term, C, th);
-      is_dirty_[static_cast<std::size_t>(h)] = 0;
-    }
-    dirty_.clear();
+    update_terms(dirty_.data(), static_cast<int>(dirty_.size()));
   }
+  for (int h : dirty_) {is_dirty_[static_cast<std::size_t>(h)] = 0;}
+  dirty_.clear();
   for (int c = 0; c < C; ++c) {out[c] = T.bias(c) + total_[static_cast<std::size_t>(c)];}
 }
 

@@ -80,7 +80,8 @@ private:
   void update_first_frame_histograms();
   /// Counts of bins blo..bhi of first-frame histogram h over the window in @p column (all values fall there).
   void count_bins(int h, double anchor, const double * column, int blo, int bhi, int * counts);
-  void term(int h, double * out) const;
+  /// Recomputes the terms of histograms hs[0..count) from their running sums and moves the total by the change.
+  void update_terms(const int * hs, int count);
   void recompute_dot();
 
   const HistogramTables * t_;
@@ -97,6 +98,8 @@ private:
   std::vector<double> total_;          // [C] sum of term_ over histograms
   std::vector<int> dirty_;             // histograms whose counts changed since their term was computed
   std::vector<std::uint8_t> is_dirty_; // [H]
+  std::vector<int> all_histograms_;    // 0 .. H-1
+  std::vector<double> inverse_norm_;   // scratch of update_terms()
   int terms_size_{-1};                 // window size the terms were computed for; -1: none yet
   std::vector<std::uint8_t> first_lo_, first_hi_;   // [3J] range of non-empty first-frame bins
   // Sliding extremes of a fixed window (van Herk/Gil-Werman): frames are cut into blocks of the window's
@@ -107,7 +110,6 @@ private:
   int refresh_interval_;
   int since_refresh_{0};
   std::vector<std::uint8_t> new_bins_; // [3J + 3J + J] the entering frame's bins
-  std::vector<double> fresh_term_;     // [C]
   std::vector<int> bin_scratch_;       // [cap]
 };
 
