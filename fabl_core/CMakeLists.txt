@@ -27,6 +27,7 @@ add_library(fabl_core
   src/group_structure.cpp
   src/histogram_features.cpp
   src/incremental_histograms.cpp
+  src/incremental_pyramid.cpp
   src/joint_layout.cpp
   src/model_io.cpp
   src/msr_reader.cpp
@@ -38,10 +39,11 @@ add_library(fabl_core
   src/training.cpp
 )
 add_library(fabl_core::fabl_core ALIAS fabl_core)
-# The streaming recogniser's score updates take 1/sqrt of ~150 values per frame; one at a time their
-# latency was the bottleneck. Without errno and FP-exception semantics (neither is used there) the compiler
+# The streaming recogniser's score updates take 1/sqrt of ~150 values per frame, its pyramid windows
+# ~1400 square roots per decision; one at a time their latency was the bottleneck. Without errno and FP-exception semantics (neither is used there) the compiler
 # vectorises that loop; both flags leave every rounded result unchanged.
-set_source_files_properties(src/incremental_histograms.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
+set_source_files_properties(src/incremental_histograms.cpp src/incremental_pyramid.cpp
+  PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
 target_compile_features(fabl_core PUBLIC cxx_std_17)
 target_include_directories(fabl_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

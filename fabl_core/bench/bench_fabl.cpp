@@ -254,6 +254,36 @@ void BM_StreamingFrame(benchmark::State & state)
   state.SetLabel(f.source);
 }
 
+/// The default recipe (temporal pyramid, standardised) has no incremental form: the recogniser keeps the
+/// window and computes its features at each decision. Same stream and window; random weights.
+void BM_StreamingFramePyramidModel(benchmark::State & state)
+{
+  const auto & f = stream_fixture();
+  auto model = std::make_shared<fabl_core::FablModel>(*f.model);
+  model->kind = fabl_core::FeatureKind::pyramid;
+  model->recipe.name = "pyramid";
+  const int d = model->pyramid.dimension(model->layout.size());
+  model->weights = Eigen::MatrixXd::Random(d, 8);
+  model->feature_mean = Eigen::VectorXd::Zero(d);
+  model->feature_scale = Eigen::VectorXd::Ones(d);
+  fabl_core::StreamingSettings settings;
+  settings.window_frames = 45;
+  settings.stride = static_cast<int>(state.range(0));
+  fabl_core::StreamingRecognizer r(model, settings);
+  fabl_core::Decision dec;
+  const auto & P = f.sequence.positions;
+  Eigen::VectorXd x(P.cols());
+  long t = 0, decided = 0;
+  for (auto _ : state) {
+    x = P.row(t % P.rows()).transpose();
+    decided += r.push(0, static_cast<double>(t) / 30.0, x, dec).decided;
+    ++t;
+  }
+  benchmark::DoNotOptimize(decided);
+  state.SetItemsProcessed(state.iterations());
+  state.SetLabel(f.source);
+}
+
 /// Baseline: the same window recomputed from scratch per frame (batch features, then W^T x + b).
 void BM_StreamingFrame_RecomputeBaseline(benchmark::State & state)
 {
@@ -280,6 +310,8 @@ int main(int argc, char ** argv)
 {
   // Argument: the decision stride (1: a decision with every frame, the figure of the target).
   benchmark::RegisterBenchmark("Streaming/frame_20_joints", BM_StreamingFrame)->Arg(1)->Arg(3)->Arg(1000000)
+  ->Unit(benchmark::kNanosecond);
+  benchmark::RegisterBenchmark("Streaming/frame_20_joints_pyramid_model", BM_StreamingFramePyramidModel)->Arg(1)->Arg(3)
   ->Unit(benchmark::kNanosecond);
   benchmark::RegisterBenchmark("Streaming/recompute_window_baseline", BM_StreamingFrame_RecomputeBaseline)
   ->Unit(benchmark::kNanosecond);

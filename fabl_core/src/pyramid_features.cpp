@@ -15,8 +15,6 @@ namespace
 {
 
 constexpr int kValuesPerJoint = 3 + 3 + 3 + 1;
-/// Below this body size (metres) the skeleton is degenerate (all joints on the torso); no scaling then.
-constexpr double kMinBodySize = 1e-6;
 constexpr int kMaxLevels = 6;
 
 double body_size(const SkeletonSequence & s, int torso)
@@ -31,7 +29,7 @@ double body_size(const SkeletonSequence & s, int torso)
   }
   std::nth_element(per_frame.begin(), per_frame.begin() + per_frame.size() / 2, per_frame.end());
   const double m = per_frame[per_frame.size() / 2];
-  return m > kMinBodySize ? m : 1.0;
+  return m > kPyramidMinBodySize ? m : 1.0;
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 
 #include "fabl_core/errors.hpp"
 #include "incremental_histograms.hpp"
+#include "incremental_pyramid.hpp"
 
 namespace fabl_core
 {
@@ -50,6 +51,10 @@ struct StreamingRecognizer::Layout
   bool recompute{false};
   int joints{0}, classes{0};
   std::unique_ptr<detail::HistogramTables> tables;
+  /// Pyramid models: the standardisation folded into the weights, scores = W'^T x + b' on raw features
+  /// (W' = W / scale row-wise, b' = b - W'^T mean), so that a decision needs no standardised copy.
+  Eigen::MatrixXd folded_weights;   // [d x classes]
+  Eigen::VectorXd folded_bias;
 };
 
 struct StreamingRecognizer::Person
@@ -58,18 +63,26 @@ struct StreamingRecognizer::Person
   int since_decision{0};
   /// Histogram models: the incremental window.
   std::unique_ptr<detail::IncrementalHistograms> histograms;
+  /// Pyramid models with a window in frames: the incremental window, and its feature vectors.
+  std::unique_ptr<detail::IncrementalPyramid> pyramid;
+  Eigen::VectorXd raw, standardized;
   /// Recompute mode: a ring of the window's stamps and positions.
   int capacity{0}, head{0}, size{0};
   std::vector<double> stamp, pos;   // [cap], [cap x 3J]
 
   int slot(int i) const {return (head + i) % capacity;}
-  int frames() const {return histograms ? histograms->size() : size;}
+  int frames() const {return histograms ? histograms->size() : pyramid ? pyramid->size() : size;}
 };
 
 namespace
 {
 
 using Person = StreamingRecognizer::Person;
+
+/// Frames between rebuilds of an incremental pyramid window's running sums from the window (about 3 us
+/// for 45 frames of 20 joints): often enough that the sums' rounding stays near one unit in the last place
+/// of the data, and a person who walks away from the reference values is re-referenced within seconds.
+constexpr int kPyramidRebuildFrames = 128;
 
 /// Recompute mode: appends a frame to the ring, doubling it when full.
 void store_frame(int joints, Person & p, double stamp, const double * x)
@@ -116,6 +129,25 @@ StreamingRecognizer::StreamingRecognizer(std::shared_ptr<const FablModel> model,
   } else {
     L.tables = std::make_unique<detail::HistogramTables>(*model_);
   }
+  if (model_->kind == FeatureKind::pyramid) {
+    Eigen::MatrixXd w = model_->weights;
+    Eigen::VectorXd b = model_->bias;
+    if (model_->feature_mean.size() > 0) {
+      w.array().colwise() /= model_->feature_scale.array();
+      b -= w.transpose() * model_->feature_mean;
+    }
+    L.folded_weights = w;
+    L.folded_bias = b;
+  }
+}
+
+const Eigen::VectorXd & StreamingRecognizer::standardized_features(Person & p) const
+{
+  p.pyramid->features(p.raw);
+  if (model_->feature_mean.size() == 0) {return p.raw;}
+  // As FablModel::features(): (x - mean) / scale.
+  p.standardized.array() = (p.raw - model_->feature_mean).array() / model_->feature_scale.array();
+  return p.standardized;
 }
 
 StreamingRecognizer::~StreamingRecognizer() = default;
@@ -141,6 +173,11 @@ PushOutcome StreamingRecognizer::push(
     if (!L.recompute) {
       slot->histograms = std::make_unique<detail::IncrementalHistograms>(
         *L.tables, settings_.window_seconds > 0.0 ? 0 : settings_.window_frames, settings_.refresh_interval);
+    } else if (model_->kind == FeatureKind::pyramid && settings_.window_seconds == 0.0) {
+      slot->pyramid = std::make_unique<detail::IncrementalPyramid>(L.joints, model_->layout.torso, model_->pyramid,
+        settings_.window_frames, std::min(settings_.refresh_interval, kPyramidRebuildFrames));
+      slot->raw.resize(model_->feature_dimension());
+      slot->standardized.resize(model_->feature_dimension());
     }
   }
   Person & p = *slot;
@@ -161,7 +198,9 @@ PushOutcome StreamingRecognizer::push(
     contiguous = frame;
     x = contiguous.data();
   }
-  if (p.histograms) {
+  if (p.pyramid) {
+    p.pyramid->push(x);
+  } else if (p.histograms) {
     auto & w = *p.histograms;
     w.push(stamp, x);   // a full window of window_frames drops its oldest frame here
     if (settings_.window_seconds > 0.0) {
@@ -180,6 +219,10 @@ PushOutcome StreamingRecognizer::push(
     decision.scores.resize(L.classes);   // reuses the storage once it has the right size
     if (p.histograms) {
       p.histograms->scores(decision.scores.data());
+    } else if (p.pyramid) {
+      p.pyramid->features(p.raw);
+      decision.scores.noalias() = L.folded_weights.transpose() * p.raw;
+      decision.scores += L.folded_bias;
     } else {
       decision.scores = model_->classify(window_sequence(p)).scores;
     }
@@ -254,7 +297,9 @@ Eigen::VectorXd StreamingRecognizer::window_features(std::uint32_t person) const
   const auto it = persons_.find(person);
   if (it == persons_.end()) {throw InvalidInput("streaming recogniser: unknown person " + std::to_string(person));}
   auto & p = *it->second;
-  return p.histograms ? p.histograms->features() : model_->features(window_sequence(p));
+  if (p.histograms) {return p.histograms->features();}
+  if (p.pyramid) {return standardized_features(p);}
+  return model_->features(window_sequence(p));
 }
 
 }  // namespace fabl_core

@@ -21,12 +21,34 @@ using fabl_core::StreamingSettings;
 // Running sums of integer counts: only the final normalisation rounds.
 constexpr double kFeatureTolerance = 1e-12;
 constexpr double kScoreTolerance = 1e-9;
+// Pyramid windows keep running means and sums of squared deviations (Welford) per segment. Their rounding
+// is relative to the segment's spread, and it stays behind when a large value leaves a segment (a jump
+// between motions): up to ~1e-12 in feature units (values of order 1 after the body-size scaling) before
+// the next rebuild. Features are compared in those units (the standardised difference times the training
+// scale), scores with what that difference can make of them. A wrong frame or segment is off by 1e-3 or more.
+constexpr double kPyramidFeatureTolerance = 1e-10;
+constexpr double kPyramidScoreTolerance = 1e-6;
 
 std::shared_ptr<const fabl_core::FablModel> model()
 {
   static const auto m = std::make_shared<const fabl_core::FablModel>(fabl_core::testing::synthetic_model());
   return m;
 }
+
+/// The default recipe: temporal-pyramid statistics, standardised.
+std::shared_ptr<const fabl_core::FablModel> pyramid_model()
+{
+  static const auto m = [] {
+      fabl_core::TrainingOptions o;
+      o.kind = fabl_core::FeatureKind::pyramid;
+      o.recipe.name = "pyramid";
+      o.standardize = true;
+      return std::make_shared<const fabl_core::FablModel>(fabl_core::testing::synthetic_model(o));
+    }();
+  return m;
+}
+
+bool is_pyramid(const fabl_core::FablModel & m) {return m.kind == fabl_core::FeatureKind::pyramid;}
 
 /// A long stream: the three motions one after another, with noise, 30 Hz.
 fabl_core::SkeletonSequence stream(int subject)
@@ -79,11 +101,17 @@ void expect_matches_batch(StreamingRecognizer & r, std::uint32_t id, const fabl_
     ASSERT_EQ(r.window_size(id), static_cast<int>(window.size()));
     const Eigen::VectorXd batch = m.features(window_of(window));
     const Eigen::VectorXd incremental = r.window_features(id);
-    ASSERT_LT((batch - incremental).cwiseAbs().maxCoeff(), kFeatureTolerance) << "frame " << t;
+    if (is_pyramid(m)) {
+      ASSERT_LT(((batch - incremental).array() * m.feature_scale.array()).abs().maxCoeff(), kPyramidFeatureTolerance)
+        << "frame " << t;
+    } else {
+      ASSERT_LT((batch - incremental).cwiseAbs().maxCoeff(), kFeatureTolerance) << "frame " << t;
+    }
     if (out.decided) {
       ++decisions;
       const auto expected = m.classify_features(batch);
-      EXPECT_LT((d.scores - expected.scores).cwiseAbs().maxCoeff(), kScoreTolerance) << "frame " << t;
+      const double score_tolerance = is_pyramid(m) ? kPyramidScoreTolerance : kScoreTolerance;
+      EXPECT_LT((d.scores - expected.scores).cwiseAbs().maxCoeff(), score_tolerance) << "frame " << t;
       EXPECT_EQ(d.best_class, expected.label);
       EXPECT_EQ(d.frames, static_cast<int>(window.size()));
       EXPECT_EQ(d.person, id);
@@ -189,6 +217,44 @@ TEST(StreamingRecognizer, twenty_joints_in_a_seconds_window_equal_the_batch)
   s.window_seconds = 1.2;
   StreamingRecognizer r(c.model, s);
   expect_matches_batch(r, 4, c.stream, c.stream.timestamps, s);
+}
+
+TEST(StreamingRecognizer, pyramid_windows_equal_the_batch_features)
+{
+  // Long enough to slide far past several rebuilds of the running sums (every 128 frames).
+  StreamingSettings s;
+  s.window_frames = 20;
+  StreamingRecognizer r(pyramid_model(), s);
+  auto seq = stream(3);
+  const auto again = stream(5);
+  const int first = seq.frames();
+  seq.positions.conservativeResize(first + again.frames(), Eigen::NoChange);
+  seq.positions.bottomRows(again.frames()) = again.positions;
+  for (int t = 0; t < again.frames(); ++t) {seq.timestamps.push_back((first + t) / 30.0);}
+  ASSERT_GT(seq.frames(), 300);
+  expect_matches_batch(r, 7, seq, seq.timestamps, s);
+}
+
+TEST(StreamingRecognizer, pyramid_windows_of_every_short_length_equal_the_batch_features)
+{
+  // Lengths 2 and 3 make segments of one frame and windows whose both ends are one-sided differences.
+  for (int window : {2, 3, 5, 8}) {
+    StreamingSettings s;
+    s.window_frames = window;
+    s.stride = window % 2 + 1;
+    StreamingRecognizer r(pyramid_model(), s);
+    const auto seq = stream(2);
+    expect_matches_batch(r, 1, seq, seq.timestamps, s);
+  }
+}
+
+TEST(StreamingRecognizer, pyramid_windows_in_seconds_equal_the_batch_features)
+{
+  StreamingSettings s;
+  s.window_seconds = 0.5;
+  StreamingRecognizer r(pyramid_model(), s);
+  const auto seq = stream(4);
+  expect_matches_batch(r, 1, seq, seq.timestamps, s);
 }
 
 TEST(StreamingRecognizer, periodic_refresh_does_not_change_the_scores)

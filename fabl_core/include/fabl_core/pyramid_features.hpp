@@ -20,6 +20,9 @@
 namespace fabl_core
 {
 
+/// Below this median body size (metres) the skeleton is degenerate (all joints on the torso): no scaling then.
+constexpr double kPyramidMinBodySize = 1e-6;
+
 struct PyramidRecipe
 {
   int levels{3};   ///< 3: 1 + 2 + 4 = 7 segments

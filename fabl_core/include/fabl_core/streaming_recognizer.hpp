@@ -8,6 +8,11 @@
 /// running sums of per-histogram terms, so neither the window's features nor W^T x are recomputed per
 /// frame (src/incremental_histograms.hpp says how). On any window the features equal
 /// histogram_features() of the same frames, count for count.
+///
+/// For pyramid models (the default recipe) with a window in frames, each pyramid segment's running mean
+/// and sum of squared deviations move by one frame per frame (src/incremental_pyramid.hpp); the features
+/// equal pyramid_features() of the same frames up to rounding (~1e-12). Windows in seconds change their
+/// segments with every frame; for pyramid models those are computed from the kept frames at each decision.
 
 #include <cstdint>
 #include <limits>
@@ -108,6 +113,8 @@ public:
 
 private:
   void finish(const Person & p, std::uint32_t id, Decision & d) const;
+  /// Pyramid models: the window's standardised features, in @p p's storage.
+  const Eigen::VectorXd & standardized_features(Person & p) const;
   SkeletonSequence window_sequence(const Person & p) const;
 
   std::shared_ptr<const FablModel> model_;
