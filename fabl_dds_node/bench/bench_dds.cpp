@@ -9,6 +9,7 @@
 //       the echo's reply --reliability (default reliable, ROS 2's default).
 //   bench_dds soak [--persons P] [--seconds S]   P persons x 30 Hz through fabl_dds_node: behaviours
 //       lost, the node's memory over time and its CPU use.
+//   --recipe default|paper (both roles): the model's recipe, default as `fabl train` (temporal pyramid).
 //   bench_dds echo                               (internal) the echo process of `latency`.
 //
 // Needs the Baxter data (../shared/datasets/baxter_fabl or $FABL_DATASETS/baxter_fabl); skips without it.
@@ -172,7 +173,7 @@ struct Data
   std::string model_path;
 };
 
-bool load_data(Data & d)
+bool load_data(Data & d, const std::string & recipe)
 {
   const char * env = std::getenv("FABL_DATASETS");
   const std::string dir = std::string(env ? env : FABL_DATASETS_DIR) + "/baxter_fabl";
@@ -187,7 +188,13 @@ bool load_data(Data & d)
     if (s.subject == 1) {train.push_back(&s);} else {d.sequences.push_back(s.skeleton);}
   }
   d.model_path = "/tmp/bench_dds_model_" + std::to_string(::getpid()) + ".yaml";
-  fabl_core::save_model(fabl_core::train_model(train, layout, ds.class_names, fabl_core::TrainingOptions{}), d.model_path);
+  fabl_core::TrainingOptions options;   // the authors' histograms ("paper")
+  if (recipe == "default") {            // as `fabl train` by default: temporal pyramid, standardised
+    options.kind = fabl_core::FeatureKind::pyramid;
+    options.recipe.name = "pyramid";
+    options.standardize = true;
+  }
+  fabl_core::save_model(fabl_core::train_model(train, layout, ds.class_names, options), d.model_path);
   return true;
 }
 
@@ -528,8 +535,8 @@ int main(int argc, char ** argv)
   }
   if (role != "latency" && role != "soak") {
     std::fprintf(stderr,
-      "usage: bench_dds latency [--frames N] [--rate HZ] [--reliability reliable|best_effort]\n"
-      "       bench_dds soak [--persons P] [--seconds S]\n");
+      "usage: bench_dds latency [--frames N] [--rate HZ] [--reliability reliable|best_effort] [--recipe default|paper]\n"
+      "       bench_dds soak [--persons P] [--seconds S] [--recipe default|paper]\n");
     return 1;
   }
   const std::string reliability = text("--reliability", "reliable");
@@ -537,8 +544,14 @@ int main(int argc, char ** argv)
     std::fprintf(stderr, "bench_dds: --reliability '%s': expected reliable or best_effort\n", reliability.c_str());
     return 1;
   }
+  const std::string recipe = text("--recipe", "default");
+  if (recipe != "default" && recipe != "paper") {
+    std::fprintf(stderr, "bench_dds: --recipe '%s': expected default or paper\n", recipe.c_str());
+    return 1;
+  }
   Data d;
-  if (!load_data(d)) {return 0;}
+  if (!load_data(d, recipe)) {return 0;}
+  std::printf("model: recipe %s, trained on Baxter subject 1\n", recipe.c_str());
   char self[4096];
   const ssize_t n = readlink("/proc/self/exe", self, sizeof(self) - 1);
   self[n > 0 ? n : 0] = '\0';
