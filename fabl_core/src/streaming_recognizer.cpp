@@ -43,11 +43,12 @@ void StreamingSettings::validate() const
   if (refresh_interval < 1) {fail("refresh_interval", std::to_string(refresh_interval), "an integer >= 1");}
 }
 
-/// What all persons share: the histogram tables of a histogram model (none in recompute mode).
+/// What all persons share: the histogram tables of a histogram model, the folded weights of a pyramid model.
 struct StreamingRecognizer::Layout
 {
-  /// Features other than the authors' histograms have no incremental form here: the window is kept and
-  /// its features computed at each decision (33 us for 45 frames of 20 joints, fine at 30 Hz per person).
+  /// No incremental histogram tables: pyramid models (incremental in frames windows, see Person), and
+  /// standardised histogram models and pyramid models in seconds windows, whose kept frames are turned
+  /// into features at each decision (~33 us for 45 frames of 20 joints, fine at 30 Hz per person).
   bool recompute{false};
   int joints{0}, classes{0};
   std::unique_ptr<detail::HistogramTables> tables;
@@ -66,7 +67,7 @@ struct StreamingRecognizer::Person
   /// Pyramid models with a window in frames: the incremental window, and its feature vectors.
   std::unique_ptr<detail::IncrementalPyramid> pyramid;
   Eigen::VectorXd raw, standardized;
-  /// Recompute mode: a ring of the window's stamps and positions.
+  /// Otherwise (recompute mode): a ring of the window's stamps and positions.
   int capacity{0}, head{0}, size{0};
   std::vector<double> stamp, pos;   // [cap], [cap x 3J]
 
