@@ -259,18 +259,21 @@ TEST(StreamingRecognizer, pyramid_windows_in_seconds_equal_the_batch_features)
 
 TEST(StreamingRecognizer, periodic_refresh_does_not_change_the_scores)
 {
-  StreamingSettings often, never;
-  often.window_frames = never.window_frames = 15;
-  often.refresh_interval = 1;
-  never.refresh_interval = 1 << 30;
-  StreamingRecognizer a(model(), often), b(model(), never);
-  const auto seq = stream(2);
-  Decision da, db;
-  for (int t = 0; t < seq.frames(); ++t) {
-    const Eigen::VectorXd x = seq.positions.row(t).transpose();
-    const bool decided = a.push(0, seq.timestamps[t], x, da).decided;
-    ASSERT_EQ(b.push(0, seq.timestamps[t], x, db).decided, decided);
-    if (decided) {EXPECT_LT((da.scores - db.scores).cwiseAbs().maxCoeff(), kScoreTolerance);}
+  for (const auto & m : {model(), pyramid_model()}) {
+    StreamingSettings often, never;
+    often.window_frames = never.window_frames = 15;
+    often.refresh_interval = 1;
+    never.refresh_interval = 1 << 30;
+    StreamingRecognizer a(m, often), b(m, never);
+    const auto seq = stream(2);
+    Decision da, db;
+    const double tolerance = is_pyramid(*m) ? kPyramidScoreTolerance : kScoreTolerance;
+    for (int t = 0; t < seq.frames(); ++t) {
+      const Eigen::VectorXd x = seq.positions.row(t).transpose();
+      const bool decided = a.push(0, seq.timestamps[t], x, da).decided;
+      ASSERT_EQ(b.push(0, seq.timestamps[t], x, db).decided, decided);
+      if (decided) {EXPECT_LT((da.scores - db.scores).cwiseAbs().maxCoeff(), tolerance);}
+    }
   }
 }
 
