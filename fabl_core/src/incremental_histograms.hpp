@@ -12,9 +12,9 @@
 ///    They are rebuilt lazily, at decisions only. The window's minimum and maximum per coordinate (a van
 ///    Herk/Gil-Werman sliding extremum, O(1) per frame) give the bins in use; a coordinate whose window
 ///    stays in one bin needs no counting (a joint that barely moves); the others are binned in one
-///    vectorised pass and counted bin by bin.
+///    vectorised pass, counted bin by bin, and their running sums rebuilt from the few bins in use.
 ///  - the score of a histogram model is a sum of per-histogram terms, and only histograms whose counts
-///    changed have their term recomputed.
+///    changed have their term recomputed, in one batch per decision (so that the 1/sqrt loop vectorises).
 /// Every count equals what histogram_features() would count on the same frames, to the last bit.
 
 #include <cstdint>
