@@ -10,35 +10,64 @@ namespace fabl_core
 namespace detail
 {
 
-IncrementalPyramid::IncrementalPyramid(
-  int joints, int torso, const PyramidRecipe & recipe, int window_frames, int rebuild_interval)
-: joints_(joints), torso_(torso), window_(window_frames), j3_(3 * joints), width_(7 * joints), recipe_(recipe),
-  rebuild_interval_(rebuild_interval)
+namespace
 {
-  const int T = window_;
-  // The segments of pyramid_features() for a sequence of T frames.
-  for (int level = 0; level < recipe_.levels; ++level) {
-    const int parts = 1 << level;
-    for (int p = 0; p < parts; ++p) {
-      Segment s{};
-      s.begin = std::min(T - 1, p * T / parts);
-      s.end = std::max(s.begin + 1, (p + 1) * T / parts);
-      s.core_begin = std::max(s.begin, 1);
-      s.core_end = std::min(s.end, T - 1);
-      segments_.push_back(s);
-    }
-  }
-  const auto n = segments_.size();
-  values_.assign(static_cast<std::size_t>(T) * width_, 0.0);
-  velocity_.assign(static_cast<std::size_t>(T) * j3_, 0.0);
-  body_.assign(static_cast<std::size_t>(T), 0.0);
-  mean_.assign(n * width_, 0.0);
-  m2_.assign(n * width_, 0.0);
-  vmean_.assign(n * j3_, 0.0);
-  vm2_.assign(n * j3_, 0.0);
+
+/// First ring capacity; it doubles whenever the window (and the frames not yet taken out of the
+/// statistics) would not fit.
+constexpr int kInitialCapacity = 16;
+
+/// Segment p of 2^level of a window of T frames, in window positions, as pyramid_features() cuts it
+/// (a short window repeats frames rather than leaving a segment empty).
+void segment_bounds(int T, int level, int p, int & begin, int & end)
+{
+  const int parts = 1 << level;
+  begin = std::min(T - 1, p * T / parts);
+  end = std::max(begin + 1, (p + 1) * T / parts);
+}
+
+/// Welford's update of a mean and a sum of squared deviations by one value in or out of n.
+inline void add_value(double x, double inv_count, double & mean, double & m2)
+{
+  const double delta = x - mean;
+  mean += delta * inv_count;   // inv_count: 1 / (n + 1)
+  m2 += delta * (x - mean);
+}
+
+inline void remove_value(double x, double inv_count, double & mean, double & m2)
+{
+  const double delta = x - mean;
+  mean -= delta * inv_count;   // inv_count: 1 / (n - 1)
+  m2 -= delta * (x - mean);
+}
+
+/// Both at once, the common case of a window sliding by one frame: x_in replaces x_out in a sample of n.
+inline void replace_value(double x_in, double x_out, double inv_count, double & mean, double & m2)
+{
+  const double delta = x_in - x_out;
+  const double old_mean = mean;
+  mean = old_mean + delta * inv_count;   // inv_count: 1 / n
+  m2 += delta * ((x_in - mean) + (x_out - old_mean));
+}
+
+}  // namespace
+
+IncrementalPyramid::IncrementalPyramid(int joints, int torso, const PyramidRecipe & recipe, int rebuild_interval)
+: joints_(joints), torso_(torso), j3_(3 * joints), width_(7 * joints), recipe_(recipe),
+  rebuild_interval_(rebuild_interval), segment_count_(recipe.segments()), capacity_(kInitialCapacity)
+{
+  const auto S = static_cast<std::size_t>(segment_count_);
+  values_.assign(static_cast<std::size_t>(capacity_) * width_, 0.0);
+  velocity_.assign(static_cast<std::size_t>(capacity_) * j3_, 0.0);
+  body_.assign(static_cast<std::size_t>(capacity_), 0.0);
+  stamp_.assign(static_cast<std::size_t>(capacity_), 0.0);
+  have_.resize(S);
+  have_core_.resize(S);
+  mean_.assign(S * width_, 0.0);
+  m2_.assign(S * width_, 0.0);
+  vmean_.assign(S * j3_, 0.0);
+  vm2_.assign(S * j3_, 0.0);
   row_.resize(static_cast<std::size_t>(width_));
-  for (const auto & g : segments_) {inverse_length_.push_back(1.0 / (g.end - g.begin));}
-  scratch_.resize(static_cast<std::size_t>(T));
 }
 
 void IncrementalPyramid::frame_values(const double * x, double * row, double & body) const
@@ -60,8 +89,38 @@ void IncrementalPyramid::frame_values(const double * x, double * row, double & b
   body = sum / joints_;
 }
 
-void IncrementalPyramid::push(const double * x)
+void IncrementalPyramid::grow()
 {
+  // Frames still needed: the window and any the statistics have not let go of yet.
+  long oldest = start_;
+  for (const auto & r : have_) {if (r.end > r.begin) {oldest = std::min(oldest, r.begin);}}
+  for (const auto & r : have_core_) {if (r.end > r.begin) {oldest = std::min(oldest, r.begin);}}
+  oldest = std::max(0L, oldest - 1);   // the frame before a core's first, for nothing but safety
+  const int cap = 2 * capacity_;
+  std::vector<double> values(static_cast<std::size_t>(cap) * width_), velocity(static_cast<std::size_t>(cap) * j3_);
+  std::vector<double> body(static_cast<std::size_t>(cap)), stamp(static_cast<std::size_t>(cap));
+  for (long f = oldest; f < frames_; ++f) {
+    const auto from = static_cast<std::size_t>(slot(f)), to = static_cast<std::size_t>(f % cap);
+    std::copy_n(&values_[from * width_], width_, &values[to * width_]);
+    std::copy_n(&velocity_[from * j3_], j3_, &velocity[to * j3_]);
+    body[to] = body_[from];
+    stamp[to] = stamp_[from];
+  }
+  values_.swap(values);
+  velocity_.swap(velocity);
+  body_.swap(body);
+  stamp_.swap(stamp);
+  capacity_ = cap;
+}
+
+void IncrementalPyramid::push(double stamp, const double * x)
+{
+  // Before the new frame may overwrite a slot: let the statistics follow the window as it is now (after
+  // any pop_oldest()), while the frames that left are still in the ring.
+  if (frames_ > start_) {follow_window();}
+  long oldest = start_;
+  for (const auto & r : have_) {if (r.end > r.begin) {oldest = std::min(oldest, r.begin);}}
+  if (frames_ + 1 - std::max(0L, oldest - 1) > capacity_) {grow();}
   const long f = frames_;
   double body = 0.0;
   frame_values(x, row_.data(), body);
@@ -72,148 +131,140 @@ void IncrementalPyramid::push(const double * x)
     double * v = &velocity_[static_cast<std::size_t>(slot(f - 1)) * j3_];
     for (int k = 0; k < j3_; ++k) {v[k] = (x[k] - before[k]) / 2;}
   }
-  if (f >= window_ && valid_) {slide(row_.data());}   // before the entering frame overwrites the leaving one
   const auto s = static_cast<std::size_t>(slot(f));
   std::copy(row_.begin(), row_.end(), values_.begin() + static_cast<std::ptrdiff_t>(s * width_));
   body_[s] = body;
+  stamp_[s] = stamp;
   ++frames_;
   ++since_rebuild_;
 }
 
-namespace
+template<typename RowOf>
+void IncrementalPyramid::move_range(Range & have, Range want, int columns, const RowOf & row_of, double * mean, double * m2)
 {
-
-/// One value of a fixed-size sample is replaced: the running mean and sum of squared deviations (M2)
-/// are updated in the stable form of Welford's method, whose rounding is relative to the deviations,
-/// not to the values.
-inline void replace(double x_in, double x_out, double n, double & mean, double & m2)
-{
-  const double delta = x_in - x_out;
-  const double old_mean = mean;
-  mean = old_mean + delta / n;
-  m2 += delta * ((x_in - mean) + (x_out - old_mean));
-}
-
-}  // namespace
-
-void IncrementalPyramid::slide(const double * entering)
-{
-  // The window moves from [s, s + T) to [s + 1, s + T + 1): each segment loses the frame at its begin and
-  // gains the one at its end; its core of central differences likewise.
-  const long s = frames_ - window_;
-  for (std::size_t i = 0; i < segments_.size(); ++i) {
-    const auto & g = segments_[i];
-    const double n = g.end - g.begin;
-    const double * __restrict out = values(s + g.begin);
-    const double * __restrict in = g.end == window_ ? entering : values(s + g.end);
-    double * __restrict mean = &mean_[i * width_];
-    double * __restrict m2 = &m2_[i * width_];
-    for (int k = 0; k < width_; ++k) {replace(in[k], out[k], n, mean[k], m2[k]);}
-    if (g.core_begin < g.core_end) {
-      const double nc = g.core_end - g.core_begin;
-      const double * __restrict vout = velocity(s + g.core_begin);
-      const double * __restrict vin = velocity(s + g.core_end);
-      double * __restrict vmean = &vmean_[i * j3_];
-      double * __restrict vm2 = &vm2_[i * j3_];
-      for (int k = 0; k < j3_; ++k) {replace(vin[k], vout[k], nc, vmean[k], vm2[k]);}
-    }
+  const long steps = std::abs(want.begin - have.begin) + std::abs(want.end - have.end);
+  const bool overlap = have.begin < have.end && want.begin < want.end && want.begin < have.end && have.begin < want.end;
+  if (want.begin >= want.end) {   // empty (a core of a window of one or two frames)
+    have = want;
+    return;
   }
-}
-
-void IncrementalPyramid::rebuild()
-{
-  // Two-pass per segment, as pyramid_features() computes mean and deviation; row by row, so that the
-  // loops run over contiguous values.
-  const long s = frames_ - window_;
-  const auto two_pass = [](int from, int to, int width, const auto & row_of, double * __restrict mean, double * __restrict m2) {
-      std::fill(mean, mean + width, 0.0);
-      std::fill(m2, m2 + width, 0.0);
-      for (int t = from; t < to; ++t) {
-        const double * __restrict row = row_of(t);
-        for (int k = 0; k < width; ++k) {mean[k] += row[k];}
+  if (!overlap || steps >= want.end - want.begin || since_rebuild_ == 0) {
+    // From scratch, two-pass as pyramid_features(): a new range, a jump, or a rebuild.
+    std::fill(mean, mean + columns, 0.0);
+    std::fill(m2, m2 + columns, 0.0);
+    for (long t = want.begin; t < want.end; ++t) {
+      const double * __restrict row = row_of(t);
+      for (int k = 0; k < columns; ++k) {mean[k] += row[k];}
+    }
+    const double inv = 1.0 / static_cast<double>(want.end - want.begin);
+    for (int k = 0; k < columns; ++k) {mean[k] *= inv;}
+    for (long t = want.begin; t < want.end; ++t) {
+      const double * __restrict row = row_of(t);
+      for (int k = 0; k < columns; ++k) {
+        const double d = row[k] - mean[k];
+        m2[k] += d * d;
       }
-      const double n = to - from;
-      for (int k = 0; k < width; ++k) {mean[k] /= n;}
-      for (int t = from; t < to; ++t) {
-        const double * __restrict row = row_of(t);
-        for (int k = 0; k < width; ++k) {
-          const double d = row[k] - mean[k];
-          m2[k] += d * d;
-        }
-      }
+    }
+    have = want;
+    return;
+  }
+  long n = have.end - have.begin;
+  if (want.begin == have.begin + 1 && want.end == have.end + 1) {   // slid by one frame: one pass
+    const double * __restrict in = row_of(have.end);
+    const double * __restrict out = row_of(have.begin);
+    const double inv = 1.0 / static_cast<double>(n);
+    for (int k = 0; k < columns; ++k) {replace_value(in[k], out[k], inv, mean[k], m2[k]);}
+    have = want;
+    return;
+  }
+  // Values in before values out, so that the count never reaches zero.
+  const auto add = [&](long t) {
+      const double * __restrict row = row_of(t);
+      const double inv = 1.0 / static_cast<double>(++n);
+      for (int k = 0; k < columns; ++k) {add_value(row[k], inv, mean[k], m2[k]);}
     };
-  for (std::size_t i = 0; i < segments_.size(); ++i) {
-    const auto & g = segments_[i];
-    two_pass(g.begin, g.end, width_, [&](int t) {return values(s + t);}, &mean_[i * width_], &m2_[i * width_]);
-    if (g.core_begin < g.core_end) {
-      two_pass(g.core_begin, g.core_end, j3_, [&](int t) {return velocity(s + t);}, &vmean_[i * j3_], &vm2_[i * j3_]);
+  const auto remove = [&](long t) {
+      const double * __restrict row = row_of(t);
+      const double inv = 1.0 / static_cast<double>(--n);
+      for (int k = 0; k < columns; ++k) {remove_value(row[k], inv, mean[k], m2[k]);}
+    };
+  while (have.end < want.end) {add(have.end++);}
+  while (have.begin > want.begin) {add(--have.begin);}
+  while (have.begin < want.begin) {remove(have.begin++);}
+  while (have.end > want.end) {remove(--have.end);}
+}
+
+void IncrementalPyramid::follow_window()
+{
+  const int T = size();
+  if (since_rebuild_ >= rebuild_interval_) {since_rebuild_ = 0;}   // 0: move_range() rebuilds every range
+  int i = 0;
+  for (int level = 0; level < recipe_.levels; ++level) {
+    for (int p = 0; p < (1 << level); ++p, ++i) {
+      int b = 0, e = 0;
+      segment_bounds(T, level, p, b, e);
+      const auto k = static_cast<std::size_t>(i);
+      move_range(have_[k], {start_ + b, start_ + e}, width_, [&](long t) {return values(t);}, &mean_[k * width_], &m2_[k * width_]);
+      // Central differences exist for window positions 1 .. T-2.
+      move_range(have_core_[k], {start_ + std::max(b, 1), start_ + std::min(e, T - 1)}, j3_,
+        [&](long t) {return velocity(t);}, &vmean_[k * j3_], &vm2_[k * j3_]);
     }
   }
-  valid_ = true;
-  since_rebuild_ = 0;
+  if (since_rebuild_ == 0) {since_rebuild_ = 1;}
 }
 
 void IncrementalPyramid::features(Eigen::Ref<Eigen::VectorXd> out)
 {
-  if (frames_ < window_) {
-    // Filling up: the segments change with every frame, so the window is computed as a whole.
-    SkeletonSequence w;
-    w.joint_count = joints_;
-    w.positions.resize(frames_, j3_);
-    for (long t = 0; t < frames_; ++t) {
-      w.positions.row(t) = Eigen::Map<const Eigen::RowVectorXd>(values(t) + j3_, j3_);
-      w.timestamps.push_back(static_cast<double>(t));
-    }
-    out = pyramid_features(w, torso_, recipe_);
-    return;
-  }
-  if (!valid_ || since_rebuild_ >= rebuild_interval_) {rebuild();}
+  follow_window();
   read_window(out.data());
 }
 
 void IncrementalPyramid::read_window(double * out)
 {
-  const int T = window_;
-  const long s = frames_ - T;
+  const int T = size();
+  const long s = start_;
   // Median body size of the window, selected as body_size() does.
-  auto & sizes = scratch_;
-  std::copy(body_.begin(), body_.end(), sizes.begin());
-  std::nth_element(sizes.begin(), sizes.begin() + T / 2, sizes.end());
-  const double m = sizes[static_cast<std::size_t>(T / 2)];
+  scratch_.resize(static_cast<std::size_t>(T));
+  for (int t = 0; t < T; ++t) {scratch_[static_cast<std::size_t>(t)] = body_[static_cast<std::size_t>(slot(s + t))];}
+  std::nth_element(scratch_.begin(), scratch_.begin() + T / 2, scratch_.end());
+  const double m = scratch_[static_cast<std::size_t>(T / 2)];
   const double scale = 1.0 / (m > kPyramidMinBodySize ? m : 1.0);
   const double * first = values(s) + j3_;                // positions of the window's first frame
-  const double * second = values(s + 1) + j3_;
+  const double * second = values(s + std::min(1, T - 1)) + j3_;
   const double * last = values(frames_ - 1) + j3_;
-  const double * before_last = values(frames_ - 2) + j3_;
-  const int S = static_cast<int>(segments_.size());
-  // Means now; deviations first as variances, then square-rooted in one vectorised pass below.
+  const double * before_last = values(frames_ - 1 - std::min(1, T - 1)) + j3_;
+  const int S = segment_count_;
   double * o = out;
   // Modality-major, then coordinate, then segment (level-major), then mean and deviation: pyramid_features().
-  // Torso displacement, frame displacement (velocity), first-frame displacement, distance.
+  // Means now; deviations first as variances, then square-rooted in one vectorised pass below.
   for (int col = 0; col < j3_; ++col, o += 2 * S) {torso_or_position(col, 0.0, scale, o);}
   for (int col = 0; col < j3_; ++col, o += 2 * S) {
-    // The window's end frames have one-sided differences, (p(1) - p(0)) / 1 and (p(T-1) - p(T-2)) / 1,
-    // joined to the statistics of the central differences between them.
-    const double head = (second[col] - first[col]) / 1, tail = (last[col] - before_last[col]) / 1;
+    // The window's end frames have one-sided differences, (p(1) - p(0)) / 1 and (p(T-1) - p(T-2)) / 1
+    // (zero for a window of one frame), joined to the statistics of the central differences between them.
+    const double head = T > 1 ? (second[col] - first[col]) / 1 : 0.0;
+    const double tail = T > 1 ? (last[col] - before_last[col]) / 1 : 0.0;
     for (int i = 0; i < S; ++i) {
-      const auto & g = segments_[static_cast<std::size_t>(i)];
-      if (g.end - g.begin == 1) {   // one value: exactly it, deviation 0
-        o[2 * i] = scale * (g.begin == 0 ? head : g.end == T ? tail : velocity(s + g.begin)[col]);
+      const auto & r = have_[static_cast<std::size_t>(i)];
+      const auto & c = have_core_[static_cast<std::size_t>(i)];
+      const bool at_head = r.begin == s, at_tail = r.end == frames_;
+      if (r.end - r.begin == 1) {   // one value: exactly it, deviation 0
+        o[2 * i] = scale * (at_head ? head : at_tail ? tail : velocity(r.begin)[col]);
         o[2 * i + 1] = 0.0;
         continue;
       }
-      // Core (n_c values, mean_c, M2_c) and the end values x combined: mean = (n_c mean_c + sum x) / n,
+      // Core (n_c values, mean_c, M2_c) and the end values x joined: mean = (n_c mean_c + sum x) / n,
       // M2 = M2_c + n_c (mean_c - mean)^2 + sum (x - mean)^2 (deviations from the final mean: stable).
-      const double nc = g.core_end - g.core_begin;
+      const double nc = static_cast<double>(std::max(0L, c.end - c.begin));
       const auto j = static_cast<std::size_t>(i) * j3_ + static_cast<std::size_t>(col);
       const double mean_c = nc > 0 ? vmean_[j] : 0.0;
       const double m2_c = nc > 0 ? vm2_[j] : 0.0;
-      const double x0 = g.begin == 0 ? head : 0.0, x1 = g.end == T ? tail : 0.0;
-      const double mean = (nc * mean_c + x0 + x1) * inverse_length_[static_cast<std::size_t>(i)];
+      const double x0 = at_head ? head : 0.0, x1 = at_tail ? tail : 0.0;
+      const double inv_n = 1.0 / static_cast<double>(r.end - r.begin);
+      const double mean = (nc * mean_c + x0 + x1) * inv_n;
       const double dc = mean_c - mean, d0 = x0 - mean, d1 = x1 - mean;
-      const double m2 = m2_c + nc * dc * dc + (g.begin == 0 ? d0 * d0 : 0.0) + (g.end == T ? d1 * d1 : 0.0);
+      const double m2 = m2_c + nc * dc * dc + (at_head ? d0 * d0 : 0.0) + (at_tail ? d1 * d1 : 0.0);
       o[2 * i] = scale * mean;
-      o[2 * i + 1] = m2 * inverse_length_[static_cast<std::size_t>(i)];
+      o[2 * i + 1] = m2 * inv_n;
     }
   }
   // p(t) - p(first): the mean moves with the first frame, the deviation stays.
@@ -232,17 +283,16 @@ void IncrementalPyramid::read_window(double * out)
 
 void IncrementalPyramid::torso_or_position(int k, double shift, double scale, double * o) const
 {
-  const long s = frames_ - window_;
-  for (std::size_t i = 0; i < segments_.size(); ++i) {
-    const auto & g = segments_[i];
-    if (g.end - g.begin == 1) {   // one value: exactly it, deviation 0
-      o[2 * i] = scale * (values(s + g.begin)[k] - shift);
+  for (std::size_t i = 0; i < have_.size(); ++i) {
+    const auto & r = have_[i];
+    if (r.end - r.begin == 1) {   // one value: exactly it, deviation 0
+      o[2 * i] = scale * (values(r.begin)[k] - shift);
       o[2 * i + 1] = 0.0;
       continue;
     }
     const auto j = i * width_ + static_cast<std::size_t>(k);
     o[2 * i] = scale * (mean_[j] - shift);
-    o[2 * i + 1] = m2_[j] * inverse_length_[i];
+    o[2 * i + 1] = m2_[j] / static_cast<double>(r.end - r.begin);
   }
 }
 

@@ -1,19 +1,19 @@
 #pragma once
 /// @file incremental_pyramid.hpp
 /// Internal to fabl_core: one person's sliding window of the default (temporal pyramid) recipe, kept up
-/// to date frame by frame. Used by StreamingRecognizer for windows of a fixed number of frames.
+/// to date frame by frame. Used by StreamingRecognizer for windows in frames and in seconds.
 ///
 /// pyramid_features() takes, per modality coordinate and per segment of a temporal pyramid, the mean and
-/// the standard deviation of the values, all scaled by 1 / the window's median body size. With a fixed
-/// window length every segment covers fixed window positions, so sliding the window by one frame moves
-/// each segment by one frame: the frame that leaves it is subtracted from its running sums of values and
-/// squares and the frame that enters is added. O(segments x coordinates) per frame, no pass over the window:
+/// the standard deviation of the values, all scaled by 1 / the window's median body size. Each segment
+/// covers window positions [p T / parts, (p + 1) T / parts); when the window slides (or grows, or shrinks)
+/// a segment's ends move by a frame or so, and only the frames that enter or leave it change its running
+/// statistics. O(segments x coordinates) per frame, no pass over the window:
 ///  - torso displacement, torso distance: per-frame values;
 ///  - first-frame displacement p(t) - p(first): its mean is the mean of p minus p(first) and its standard
-///    deviation that of p, so the sums are over positions and the first frame enters only at the end;
+///    deviation that of p, so the statistics are of positions and the first frame enters only at the end;
 ///  - velocity (central differences): a frame's value is known once the next frame is there; the two
-///    one-sided values at the window's ends are added when the features are read;
-///  - the body size is a median of 45 per-frame numbers, selected when the features are read;
+///    one-sided values at the window's ends are joined when the features are read;
+///  - the body size is a median of the window's per-frame numbers, selected when the features are read;
 ///  - each segment keeps the mean and the sum of squared deviations of its values, updated in Welford's
 ///    stable form (rounding relative to the deviations, so a coordinate far from zero that barely moves
 ///    keeps its digits); a segment of one frame reads its value directly (deviation exactly 0); all are
@@ -25,7 +25,6 @@
 #include <Eigen/Core>
 
 #include "fabl_core/pyramid_features.hpp"
-#include "fabl_core/skeleton_sequence.hpp"
 
 namespace fabl_core
 {
@@ -35,48 +34,56 @@ namespace detail
 class IncrementalPyramid
 {
 public:
-  /// @p window_frames >= 2: the window length; @p rebuild_interval: frames between rebuilds of the sums.
-  IncrementalPyramid(int joints, int torso, const PyramidRecipe & recipe, int window_frames, int rebuild_interval);
+  /// @p rebuild_interval: frames between two-pass rebuilds of the statistics.
+  IncrementalPyramid(int joints, int torso, const PyramidRecipe & recipe, int rebuild_interval);
 
-  int size() const {return static_cast<int>(std::min<long>(frames_, window_));}
+  int size() const {return static_cast<int>(frames_ - start_);}
+  double oldest_stamp() const {return stamp_[static_cast<std::size_t>(slot(start_))];}
 
-  /// Adds one frame [3 * joints], metres (checked finite by the caller); a full window drops its oldest.
-  void push(const double * frame);
-  /// pyramid_features() of the window, before any standardisation of the model: [recipe.dimension(joints)].
+  /// Adds one frame [3 * joints], metres, taken at @p stamp (both checked finite by the caller).
+  void push(double stamp, const double * frame);
+  /// Removes the oldest frame (size() > 0).
+  void pop_oldest() {++start_;}
+  /// pyramid_features() of the window (size() > 0), before any standardisation of the model:
+  /// [recipe.dimension(joints)].
   void features(Eigen::Ref<Eigen::VectorXd> out);
 
 private:
-  struct Segment
+  /// The frames [begin, end) one set of running statistics describes, per coordinate.
+  struct Range
   {
-    int begin, end;            // window positions [begin, end)
-    int core_begin, core_end;  // positions whose velocity is a central difference: [max(begin, 1), min(end, T - 1))
+    long begin{0}, end{0};
   };
 
-  int slot(long frame) const {return static_cast<int>(frame % window_);}
+  int slot(long frame) const {return static_cast<int>(frame % capacity_);}
   const double * values(long frame) const {return &values_[static_cast<std::size_t>(slot(frame)) * width_];}
   const double * velocity(long frame) const {return &velocity_[static_cast<std::size_t>(slot(frame)) * j3_];}
   void frame_values(const double * x, double * row, double & body) const;
-  void rebuild();
-  void slide(const double * entering_row);
+  void grow();
+  /// Moves every segment's statistics onto the segments of the current window.
+  void follow_window();
+  /// Moves statistics @p mean, @p m2 [columns] of frames @p have onto frames @p want.
+  template<typename RowOf>
+  void move_range(Range & have, Range want, int columns, const RowOf & row_of, double * mean, double * m2);
   void read_window(double * out);
-  /// Means and variances (not yet deviations) of value column k of the row layout, less @p shift, times @p scale.
+  /// Means and variances (not yet deviations) of value column k, less @p shift, times @p scale.
   void torso_or_position(int k, double shift, double scale, double * out) const;
 
-  int joints_, torso_, window_, j3_, width_;   // width_: values kept per frame, [rel 3J | position 3J | distance J]
+  int joints_, torso_, j3_, width_;   // width_: values kept per frame, [rel 3J | position 3J | distance J]
   PyramidRecipe recipe_;
   int rebuild_interval_;
-  std::vector<Segment> segments_;   // level-major, as in pyramid_features()
-  std::vector<double> inverse_length_;   // [segments] 1 / frames
-  long frames_{0};                  // frames pushed; frame f lives in slot f % window
-  std::vector<double> values_;      // [window x width]
-  std::vector<double> velocity_;    // [window x 3J], central difference of each frame once its successor is in
-  std::vector<double> body_;        // [window] per-frame body size
-  bool valid_{false};               // the sums describe the current window
-  int since_rebuild_{0};
+  int segment_count_;
+  long start_{0}, frames_{0};       // the window is frames [start_, frames_); frame f lives in slot f % capacity_
+  int capacity_{0};
+  std::vector<double> values_;      // [cap x width]
+  std::vector<double> velocity_;    // [cap x 3J], central difference of each frame once its successor is in
+  std::vector<double> body_;        // [cap] per-frame body size
+  std::vector<double> stamp_;       // [cap]
+  std::vector<Range> have_, have_core_;   // [segments] frames the statistics below describe
   std::vector<double> mean_, m2_;   // [segments x width] mean and sum of squared deviations (Welford)
-  std::vector<double> vmean_, vm2_; // [segments x 3J], of the core's central-difference velocities
-  std::vector<double> row_, scratch_;        // [width], [window]
-  std::vector<double> variance_;             // [features / 2]
+  std::vector<double> vmean_, vm2_; // [segments x 3J], of the central-difference velocities inside the window
+  int since_rebuild_{0};
+  std::vector<double> row_, scratch_, variance_;
 };
 
 }  // namespace detail

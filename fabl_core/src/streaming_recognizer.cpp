@@ -46,8 +46,8 @@ void StreamingSettings::validate() const
 /// What all persons share: the histogram tables of a histogram model, the folded weights of a pyramid model.
 struct StreamingRecognizer::Layout
 {
-  /// No incremental histogram tables: pyramid models (incremental in frames windows, see Person), and
-  /// standardised histogram models and pyramid models in seconds windows, whose kept frames are turned
+  /// No incremental histogram tables: pyramid models (incremental windows of their own, see Person), and
+  /// standardised histogram models (no tool makes them; the library can), whose kept frames are turned
   /// into features at each decision (~33 us for 45 frames of 20 joints, fine at 30 Hz per person).
   bool recompute{false};
   int joints{0}, classes{0};
@@ -64,7 +64,7 @@ struct StreamingRecognizer::Person
   int since_decision{0};
   /// Histogram models: the incremental window.
   std::unique_ptr<detail::IncrementalHistograms> histograms;
-  /// Pyramid models with a window in frames: the incremental window, and its feature vectors.
+  /// Pyramid models: the incremental window, and its feature vectors.
   std::unique_ptr<detail::IncrementalPyramid> pyramid;
   Eigen::VectorXd raw, standardized;
   /// Otherwise (recompute mode): a ring of the window's stamps and positions.
@@ -80,9 +80,9 @@ namespace
 
 using Person = StreamingRecognizer::Person;
 
-/// Frames between rebuilds of an incremental pyramid window's running sums from the window (about 3 us
-/// for 45 frames of 20 joints): often enough that the sums' rounding stays near one unit in the last place
-/// of the data, and a person who walks away from the reference values is re-referenced within seconds.
+/// Frames between two-pass rebuilds of an incremental pyramid window's statistics (about 3 us for 45
+/// frames of 20 joints): often enough that what rounding a large value leaves behind when it slides out
+/// of a segment does not stay for long.
 constexpr int kPyramidRebuildFrames = 128;
 
 /// Recompute mode: appends a frame to the ring, doubling it when full.
@@ -174,9 +174,9 @@ PushOutcome StreamingRecognizer::push(
     if (!L.recompute) {
       slot->histograms = std::make_unique<detail::IncrementalHistograms>(
         *L.tables, settings_.window_seconds > 0.0 ? 0 : settings_.window_frames, settings_.refresh_interval);
-    } else if (model_->kind == FeatureKind::pyramid && settings_.window_seconds == 0.0) {
+    } else if (model_->kind == FeatureKind::pyramid) {
       slot->pyramid = std::make_unique<detail::IncrementalPyramid>(L.joints, model_->layout.torso, model_->pyramid,
-        settings_.window_frames, std::min(settings_.refresh_interval, kPyramidRebuildFrames));
+        std::min(settings_.refresh_interval, kPyramidRebuildFrames));
       slot->raw.resize(model_->feature_dimension());
       slot->standardized.resize(model_->feature_dimension());
     }
@@ -200,7 +200,13 @@ PushOutcome StreamingRecognizer::push(
     x = contiguous.data();
   }
   if (p.pyramid) {
-    p.pyramid->push(x);
+    auto & w = *p.pyramid;
+    w.push(stamp, x);
+    if (settings_.window_seconds > 0.0) {
+      while (w.size() > 1 && stamp - w.oldest_stamp() > settings_.window_seconds) {w.pop_oldest();}
+    } else {
+      while (w.size() > settings_.window_frames) {w.pop_oldest();}
+    }
   } else if (p.histograms) {
     auto & w = *p.histograms;
     w.push(stamp, x);   // a full window of window_frames drops its oldest frame here

@@ -9,10 +9,9 @@
 /// frame (src/incremental_histograms.hpp says how). On any window the features equal
 /// histogram_features() of the same frames, count for count.
 ///
-/// For pyramid models (the default recipe) with a window in frames, each pyramid segment's running mean
-/// and sum of squared deviations move by one frame per frame (src/incremental_pyramid.hpp); the features
-/// equal pyramid_features() of the same frames up to rounding (~1e-12). Windows in seconds change their
-/// segments with every frame; for pyramid models those are computed from the kept frames at each decision.
+/// For pyramid models (the default recipe) each pyramid segment's running mean and sum of squared
+/// deviations follow the window frame by frame, in frames or in seconds (src/incremental_pyramid.hpp); the
+/// features equal pyramid_features() of the same frames up to rounding (~1e-12).
 
 #include <cstdint>
 #include <limits>
