@@ -89,13 +89,17 @@ void IncrementalPyramid::frame_values(const double * x, double * row, double & b
   body = sum / joints_;
 }
 
-void IncrementalPyramid::grow()
+long IncrementalPyramid::oldest_needed() const
 {
-  // Frames still needed: the window and any the statistics have not let go of yet.
+  // The window and any frame the statistics have not let go of yet (cores lie inside their segments).
   long oldest = start_;
   for (const auto & r : have_) {if (r.end > r.begin) {oldest = std::min(oldest, r.begin);}}
-  for (const auto & r : have_core_) {if (r.end > r.begin) {oldest = std::min(oldest, r.begin);}}
-  oldest = std::max(0L, oldest - 1);   // the frame before a core's first, for nothing but safety
+  return oldest;
+}
+
+void IncrementalPyramid::grow()
+{
+  const long oldest = std::min(oldest_needed(), std::max(0L, frames_ - 2));
   const int cap = 2 * capacity_;
   std::vector<double> values(static_cast<std::size_t>(cap) * width_), velocity(static_cast<std::size_t>(cap) * j3_);
   std::vector<double> body(static_cast<std::size_t>(cap)), stamp(static_cast<std::size_t>(cap));
@@ -118,9 +122,9 @@ void IncrementalPyramid::push(double stamp, const double * x)
   // Before the new frame may overwrite a slot: let the statistics follow the window as it is now (after
   // any pop_oldest()), while the frames that left are still in the ring.
   if (frames_ > start_) {follow_window();}
-  long oldest = start_;
-  for (const auto & r : have_) {if (r.end > r.begin) {oldest = std::min(oldest, r.begin);}}
-  if (frames_ + 1 - std::max(0L, oldest - 1) > capacity_) {grow();}
+  // The new frame takes the slot of frame frames_ - capacity_, which must be older than every frame
+  // still needed, and the central difference below reads frame frames_ - 2.
+  if (frames_ + 1 - std::min(oldest_needed(), std::max(0L, frames_ - 2)) > capacity_) {grow();}
   const long f = frames_;
   double body = 0.0;
   frame_values(x, row_.data(), body);

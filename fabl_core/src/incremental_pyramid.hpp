@@ -59,6 +59,9 @@ private:
   const double * values(long frame) const {return &values_[static_cast<std::size_t>(slot(frame)) * width_];}
   const double * velocity(long frame) const {return &velocity_[static_cast<std::size_t>(slot(frame)) * j3_];}
   void frame_values(const double * x, double * row, double & body) const;
+  /// The oldest frame the window or the statistics still need.
+  long oldest_needed() const;
+  /// Doubles the ring, keeping frames oldest_needed() (and frames_ - 2) to frames_.
   void grow();
   /// Moves every segment's statistics onto the segments of the current window.
   void follow_window();

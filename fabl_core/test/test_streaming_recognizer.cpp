@@ -68,6 +68,17 @@ fabl_core::SkeletonSequence stream(int subject)
   return all;
 }
 
+/// @p n stamps 10 to 70 ms apart (a tracker that drops frames): a seconds window then holds 7 to 50
+/// frames and its pyramid segments' ends move by 0, 1 or more frames from one frame to the next.
+std::vector<double> irregular_stamps(int n)
+{
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> gap(0.01, 0.07);
+  std::vector<double> stamps{0.0};
+  for (int t = 1; t < n; ++t) {stamps.push_back(stamps.back() + gap(rng));}
+  return stamps;
+}
+
 fabl_core::SkeletonSequence window_of(const std::deque<std::pair<double, Eigen::VectorXd>> & frames)
 {
   fabl_core::SkeletonSequence s;
@@ -135,11 +146,7 @@ TEST(StreamingRecognizer, seconds_window_with_irregular_timestamps_equals_the_ba
   s.window_seconds = 0.5;
   StreamingRecognizer r(model(), s);
   const auto seq = stream(4);
-  std::mt19937 rng(3);
-  std::uniform_real_distribution<double> gap(0.01, 0.07);
-  std::vector<double> stamps{0.0};
-  for (int t = 1; t < seq.frames(); ++t) {stamps.push_back(stamps.back() + gap(rng));}
-  expect_matches_batch(r, 1, seq, stamps, s);
+  expect_matches_batch(r, 1, seq, irregular_stamps(seq.frames()), s);
 }
 
 /// A 20-joint model over a stream that exercises every path of the incremental first-frame histograms:
@@ -254,7 +261,7 @@ TEST(StreamingRecognizer, pyramid_windows_in_seconds_equal_the_batch_features)
   s.window_seconds = 0.5;
   StreamingRecognizer r(pyramid_model(), s);
   const auto seq = stream(4);
-  expect_matches_batch(r, 1, seq, seq.timestamps, s);
+  expect_matches_batch(r, 1, seq, irregular_stamps(seq.frames()), s);
 }
 
 TEST(StreamingRecognizer, periodic_refresh_does_not_change_the_scores)
