@@ -6,6 +6,7 @@
 
 #include "fabl_core/errors.hpp"
 #include "incremental_histograms.hpp"
+#include "frame_ring.hpp"
 #include "incremental_pyramid.hpp"
 
 namespace fabl_core
@@ -67,12 +68,10 @@ struct StreamingRecognizer::Person
   /// Pyramid models: the incremental window, and its feature vectors.
   std::unique_ptr<detail::IncrementalPyramid> pyramid;
   Eigen::VectorXd raw, standardized;
-  /// Otherwise (recompute mode): a ring of the window's stamps and positions.
-  int capacity{0}, head{0}, size{0};
-  std::vector<double> stamp, pos;   // [cap], [cap x 3J]
+  /// Otherwise (recompute mode): the window's stamps and positions.
+  detail::FrameRing ring;
 
-  int slot(int i) const {return (head + i) % capacity;}
-  int frames() const {return histograms ? histograms->size() : pyramid ? pyramid->size() : size;}
+  int frames() const {return histograms ? histograms->size() : pyramid ? pyramid->size() : ring.size();}
 };
 
 namespace
@@ -85,32 +84,16 @@ using Person = StreamingRecognizer::Person;
 /// of a segment does not stay for long.
 constexpr int kPyramidRebuildFrames = 128;
 
-/// Recompute mode: appends a frame to the ring, doubling it when full.
-void store_frame(int joints, Person & p, double stamp, const double * x)
+/// Drops the oldest frames of window @p w until it is what the settings say: the last window_frames
+/// frames, or those of the last window_seconds before @p newest (always at least the newest frame).
+template<typename Window>
+void trim(const StreamingSettings & settings, double newest, Window & w)
 {
-  const int J3 = 3 * joints;
-  if (p.size == p.capacity) {
-    const int cap = std::max(8, 2 * p.capacity);
-    std::vector<double> st(static_cast<std::size_t>(cap)), pos(static_cast<std::size_t>(cap) * J3);
-    for (int i = 0; i < p.size; ++i) {
-      st[static_cast<std::size_t>(i)] = p.stamp[static_cast<std::size_t>(p.slot(i))];
-      std::copy_n(&p.pos[static_cast<std::size_t>(p.slot(i)) * J3], J3, &pos[static_cast<std::size_t>(i) * J3]);
-    }
-    p.stamp.swap(st);
-    p.pos.swap(pos);
-    p.capacity = cap;
-    p.head = 0;
+  if (settings.window_seconds > 0.0) {
+    while (w.size() > 1 && newest - w.oldest_stamp() > settings.window_seconds) {w.pop_oldest();}
+  } else {
+    while (w.size() > settings.window_frames) {w.pop_oldest();}
   }
-  const auto s = static_cast<std::size_t>(p.slot(p.size));
-  p.stamp[s] = stamp;
-  std::copy_n(x, J3, &p.pos[s * J3]);
-  ++p.size;
-}
-
-void drop_oldest(Person & p)
-{
-  p.head = (p.head + 1) % p.capacity;
-  --p.size;
 }
 
 }  // namespace
@@ -171,6 +154,7 @@ PushOutcome StreamingRecognizer::push(
   auto & slot = persons_[id];
   if (!slot) {
     slot = std::make_unique<Person>();
+    slot->ring = detail::FrameRing(L.joints);
     if (!L.recompute) {
       slot->histograms = std::make_unique<detail::IncrementalHistograms>(
         *L.tables, settings_.window_seconds > 0.0 ? 0 : settings_.window_frames, settings_.refresh_interval);
@@ -200,26 +184,14 @@ PushOutcome StreamingRecognizer::push(
     x = contiguous.data();
   }
   if (p.pyramid) {
-    auto & w = *p.pyramid;
-    w.push(stamp, x);
-    if (settings_.window_seconds > 0.0) {
-      while (w.size() > 1 && stamp - w.oldest_stamp() > settings_.window_seconds) {w.pop_oldest();}
-    } else {
-      while (w.size() > settings_.window_frames) {w.pop_oldest();}
-    }
+    p.pyramid->push(stamp, x);
+    trim(settings_, stamp, *p.pyramid);
   } else if (p.histograms) {
-    auto & w = *p.histograms;
-    w.push(stamp, x);   // a full window of window_frames drops its oldest frame here
-    if (settings_.window_seconds > 0.0) {
-      while (w.size() > 1 && stamp - w.oldest_stamp() > settings_.window_seconds) {w.pop_oldest();}
-    }
+    p.histograms->push(stamp, x);   // a full window of window_frames drops its oldest frame here
+    trim(settings_, stamp, *p.histograms);
   } else {
-    store_frame(L.joints, p, stamp, x);
-    if (settings_.window_seconds > 0.0) {
-      while (p.size > 1 && stamp - p.stamp[static_cast<std::size_t>(p.head)] > settings_.window_seconds) {drop_oldest(p);}
-    } else {
-      while (p.size > settings_.window_frames) {drop_oldest(p);}
-    }
+    p.ring.push(stamp, x);
+    trim(settings_, stamp, p.ring);
   }
   if (p.frames() >= settings_.min_frames && ++p.since_decision >= settings_.stride) {
     p.since_decision = 0;
@@ -284,20 +256,7 @@ int StreamingRecognizer::window_size(std::uint32_t person) const
   return it == persons_.end() ? 0 : it->second->frames();
 }
 
-SkeletonSequence StreamingRecognizer::window_sequence(const Person & p) const
-{
-  const int J3 = 3 * layout_->joints;
-  SkeletonSequence w;
-  w.joint_count = layout_->joints;
-  w.positions.resize(p.size, J3);
-  w.timestamps.resize(static_cast<std::size_t>(p.size));
-  for (int i = 0; i < p.size; ++i) {
-    const int s = p.slot(i);
-    w.positions.row(i) = Eigen::Map<const Eigen::RowVectorXd>(&p.pos[static_cast<std::size_t>(s) * J3], J3);
-    w.timestamps[static_cast<std::size_t>(i)] = p.stamp[s];
-  }
-  return w;
-}
+SkeletonSequence StreamingRecognizer::window_sequence(const Person & p) const {return p.ring.sequence();}
 
 Eigen::VectorXd StreamingRecognizer::window_features(std::uint32_t person) const
 {

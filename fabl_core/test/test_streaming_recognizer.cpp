@@ -264,6 +264,23 @@ TEST(StreamingRecognizer, pyramid_windows_in_seconds_equal_the_batch_features)
   expect_matches_batch(r, 1, seq, irregular_stamps(seq.frames()), s);
 }
 
+TEST(StreamingRecognizer, standardised_histogram_models_are_computed_from_the_kept_frames)
+{
+  // No incremental form for these (the library can make them, no tool does): the window's frames are kept
+  // and turned into features at each decision, in frames and in seconds.
+  fabl_core::TrainingOptions o;
+  o.standardize = true;
+  const auto m = std::make_shared<const fabl_core::FablModel>(fabl_core::testing::synthetic_model(o));
+  ASSERT_GT(m->feature_mean.size(), 0);
+  StreamingSettings frames, seconds;
+  frames.window_frames = 12;
+  seconds.window_seconds = 0.4;
+  const auto seq = stream(1);
+  StreamingRecognizer a(m, frames), b(m, seconds);
+  expect_matches_batch(a, 1, seq, seq.timestamps, frames);
+  expect_matches_batch(b, 2, seq, irregular_stamps(seq.frames()), seconds);
+}
+
 TEST(StreamingRecognizer, periodic_refresh_does_not_change_the_scores)
 {
   for (const auto & m : {model(), pyramid_model()}) {
