@@ -38,8 +38,9 @@ struct StreamingSettings
   double min_score{-std::numeric_limits<double>::infinity()};
   double min_margin{0.0};       ///< best minus second-best score
   double person_timeout{1.0};   ///< s without frames after which expire() forgets a person
-  /// Running sums are recomputed from the integer bin counts this often (frames per person), so that
-  /// rounding cannot accumulate over hours of streaming.
+  /// Running sums are recomputed from the window this often (frames per person), so that rounding cannot
+  /// accumulate over hours of streaming: from the integer bin counts for histogram models; for pyramid
+  /// models the segment statistics are rebuilt at least every 128 frames whatever this says.
   int refresh_interval{4096};
 
   /// @throws ConfigError naming the setting and value.
