@@ -144,7 +144,8 @@ void IncrementalPyramid::push(double stamp, const double * x)
 }
 
 template<typename RowOf>
-void IncrementalPyramid::move_range(Range & have, Range want, int columns, const RowOf & row_of, double * mean, double * m2)
+void IncrementalPyramid::move_range(
+  Range & have, Range want, bool rebuild, int columns, const RowOf & row_of, double * mean, double * m2)
 {
   const long steps = std::abs(want.begin - have.begin) + std::abs(want.end - have.end);
   const bool overlap = have.begin < have.end && want.begin < want.end && want.begin < have.end && have.begin < want.end;
@@ -152,7 +153,7 @@ void IncrementalPyramid::move_range(Range & have, Range want, int columns, const
     have = want;
     return;
   }
-  if (!overlap || steps >= want.end - want.begin || since_rebuild_ == 0) {
+  if (rebuild || !overlap || steps >= want.end - want.begin) {
     // From scratch, two-pass as pyramid_features(): a new range, a jump, or a rebuild.
     std::fill(mean, mean + columns, 0.0);
     std::fill(m2, m2 + columns, 0.0);
@@ -201,20 +202,21 @@ void IncrementalPyramid::move_range(Range & have, Range want, int columns, const
 void IncrementalPyramid::follow_window()
 {
   const int T = size();
-  if (since_rebuild_ >= rebuild_interval_) {since_rebuild_ = 0;}   // 0: move_range() rebuilds every range
+  const bool rebuild = since_rebuild_ >= rebuild_interval_;
+  if (rebuild) {since_rebuild_ = 0;}
   int i = 0;
   for (int level = 0; level < recipe_.levels; ++level) {
     for (int p = 0; p < (1 << level); ++p, ++i) {
       int b = 0, e = 0;
       segment_bounds(T, level, p, b, e);
       const auto k = static_cast<std::size_t>(i);
-      move_range(have_[k], {start_ + b, start_ + e}, width_, [&](long t) {return values(t);}, &mean_[k * width_], &m2_[k * width_]);
+      move_range(have_[k], {start_ + b, start_ + e}, rebuild, width_, [&](long t) {return values(t);},
+        &mean_[k * width_], &m2_[k * width_]);
       // Central differences exist for window positions 1 .. T-2.
-      move_range(have_core_[k], {start_ + std::max(b, 1), start_ + std::min(e, T - 1)}, j3_,
+      move_range(have_core_[k], {start_ + std::max(b, 1), start_ + std::min(e, T - 1)}, rebuild, j3_,
         [&](long t) {return velocity(t);}, &vmean_[k * j3_], &vm2_[k * j3_]);
     }
   }
-  if (since_rebuild_ == 0) {since_rebuild_ = 1;}
 }
 
 void IncrementalPyramid::features(Eigen::Ref<Eigen::VectorXd> out)

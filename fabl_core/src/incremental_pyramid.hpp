@@ -65,9 +65,10 @@ private:
   void grow();
   /// Moves every segment's statistics onto the segments of the current window.
   void follow_window();
-  /// Moves statistics @p mean, @p m2 [columns] of frames @p have onto frames @p want.
+  /// Moves statistics @p mean, @p m2 [columns] of frames @p have onto frames @p want (from scratch when
+  /// @p rebuild, when they do not overlap, or when that is less work).
   template<typename RowOf>
-  void move_range(Range & have, Range want, int columns, const RowOf & row_of, double * mean, double * m2);
+  void move_range(Range & have, Range want, bool rebuild, int columns, const RowOf & row_of, double * mean, double * m2);
   void read_window(double * out);
   /// Means and variances (not yet deviations) of value column k, less @p shift, times @p scale.
   void torso_or_position(int k, double shift, double scale, double * out) const;
@@ -85,7 +86,7 @@ private:
   std::vector<Range> have_, have_core_;   // [segments] frames the statistics below describe
   std::vector<double> mean_, m2_;   // [segments x width] mean and sum of squared deviations (Welford)
   std::vector<double> vmean_, vm2_; // [segments x 3J], of the central-difference velocities inside the window
-  int since_rebuild_{0};
+  int since_rebuild_{0};           // frames since the statistics were last computed from scratch
   std::vector<double> row_, scratch_, variance_;
 };
 
