@@ -1,5 +1,7 @@
 // Task files: the shipped serving-drinks task loads; poses outside Baxter's limits and bad keys are refused.
 
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -22,7 +24,8 @@ std::string shipped()
 
 std::string write(const std::string & text)
 {
-  const auto p = ::testing::TempDir() + "task_test.yaml";
+  // One file per process: ctest runs every test case as a process of its own, in parallel.
+  const auto p = ::testing::TempDir() + "task_test_" + std::to_string(::getpid()) + ".yaml";
   std::ofstream(p) << text;
   return p;
 }

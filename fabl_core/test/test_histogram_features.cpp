@@ -1,5 +1,7 @@
 // FABL features: hand-computed histograms, layout of the vector, range fitting, invariances, ranges files.
 
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -209,7 +211,8 @@ class RangesCsv : public ::testing::Test
 protected:
   std::string write(const std::string & text)
   {
-    path_ = ::testing::TempDir() + "ranges_test.csv";
+    // One file per process: ctest runs every test case as a process of its own, in parallel.
+    path_ = ::testing::TempDir() + "ranges_test_" + std::to_string(::getpid()) + ".csv";
     std::ofstream(path_) << text;
     return path_;
   }

@@ -1,5 +1,7 @@
 // Model files: exact round trip, and a clear error for every kind of corruption.
 
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -47,7 +49,8 @@ protected:
 
 TEST_F(ModelIo, round_trip_is_exact)
 {
-  const auto path = ::testing::TempDir() + "model_io_test.yaml";
+  // One file per process: ctest runs every test case as a process of its own, in parallel.
+  const auto path = ::testing::TempDir() + "model_io_test_" + std::to_string(::getpid()) + ".yaml";
   fabl_core::save_model(model_, path);
   const auto back = fabl_core::load_model(path);
   std::remove(path.c_str());

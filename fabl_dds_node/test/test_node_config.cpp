@@ -1,5 +1,7 @@
 // Parameter file and overrides: the shipped file loads, and every bad key or value is named.
 
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -14,7 +16,8 @@ using fabl_dds_node::NodeConfig;
 
 std::string write(const std::string & text)
 {
-  const auto path = ::testing::TempDir() + "node_config_test.yaml";
+  // One file per process: ctest runs every test case as a process of its own, in parallel.
+  const auto path = ::testing::TempDir() + "node_config_test_" + std::to_string(::getpid()) + ".yaml";
   std::ofstream(path) << text;
   return path;
 }
