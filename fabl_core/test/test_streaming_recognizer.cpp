@@ -131,6 +131,19 @@ void expect_matches_batch(StreamingRecognizer & r, std::uint32_t id, const fabl_
   EXPECT_GT(decisions, 0);
 }
 
+/// Seconds windows over irregular stamps; 0.06 s makes the window shrink to a single frame whenever two
+/// stamps are more than 60 ms apart.
+void expect_seconds_windows_match(const std::shared_ptr<const fabl_core::FablModel> & m)
+{
+  for (double seconds : {0.5, 0.06}) {
+    StreamingSettings s;
+    s.window_seconds = seconds;
+    StreamingRecognizer r(m, s);
+    const auto seq = stream(4);
+    expect_matches_batch(r, 1, seq, irregular_stamps(seq.frames()), s);
+  }
+}
+
 TEST(StreamingRecognizer, every_window_equals_the_batch_features)
 {
   StreamingSettings s;
@@ -142,14 +155,7 @@ TEST(StreamingRecognizer, every_window_equals_the_batch_features)
 
 TEST(StreamingRecognizer, seconds_window_with_irregular_timestamps_equals_the_batch_features)
 {
-  // 0.06 s: the window shrinks to a single frame whenever two stamps are more than 60 ms apart.
-  for (double seconds : {0.5, 0.06}) {
-    StreamingSettings s;
-    s.window_seconds = seconds;
-    StreamingRecognizer r(model(), s);
-    const auto seq = stream(4);
-    expect_matches_batch(r, 1, seq, irregular_stamps(seq.frames()), s);
-  }
+  expect_seconds_windows_match(model());
 }
 
 /// A 20-joint model over a stream that exercises every path of the incremental first-frame histograms:
@@ -260,14 +266,7 @@ TEST(StreamingRecognizer, pyramid_windows_of_every_short_length_equal_the_batch_
 
 TEST(StreamingRecognizer, pyramid_windows_in_seconds_equal_the_batch_features)
 {
-  // 0.06 s: the window shrinks to a single frame whenever two stamps are more than 60 ms apart.
-  for (double seconds : {0.5, 0.06}) {
-    StreamingSettings s;
-    s.window_seconds = seconds;
-    StreamingRecognizer r(pyramid_model(), s);
-    const auto seq = stream(4);
-    expect_matches_batch(r, 1, seq, irregular_stamps(seq.frames()), s);
-  }
+  expect_seconds_windows_match(pyramid_model());
 }
 
 TEST(StreamingRecognizer, standardised_histogram_models_are_computed_from_the_kept_frames)
