@@ -166,12 +166,16 @@ void BM_FeaturesOfOneSequence(benchmark::State & state)
 struct StreamFixture
 {
   std::shared_ptr<fabl_core::FablModel> model;
+  /// The same weights over ranges fitted on the recordings one by one, as training on segmented
+  /// sequences fits them: narrower first-frame ranges, so more bins in use per window.
+  std::shared_ptr<fabl_core::FablModel> model_recording_ranges;
   fabl_core::SkeletonSequence sequence;
   std::string source;
 };
 
-/// Reads up to @p files MSR Action3D skeleton files (lines "x y z c", 20 per frame), skipping all-zero frames.
-std::vector<Eigen::VectorXd> msr_frames(const std::string & dir, int files)
+/// Reads up to @p files MSR Action3D skeleton files (lines "x y z c", 20 per frame), skipping all-zero frames;
+/// @p starts receives the index of each file's first frame.
+std::vector<Eigen::VectorXd> msr_frames(const std::string & dir, int files, std::vector<std::size_t> & starts)
 {
   std::vector<Eigen::VectorXd> frames;
   if (!std::filesystem::is_directory(dir)) {return frames;}
@@ -180,6 +184,7 @@ std::vector<Eigen::VectorXd> msr_frames(const std::string & dir, int files)
   std::sort(paths.begin(), paths.end());
   for (int i = 0; i < files && i < static_cast<int>(paths.size()); ++i) {
     std::ifstream in(paths[static_cast<std::size_t>(i)]);
+    starts.push_back(frames.size());
     Eigen::VectorXd f(60);
     double x, y, z, c;
     int j = 0;
@@ -201,11 +206,13 @@ const StreamFixture & stream_fixture()
       const auto layout = fabl_core::load_joint_layout(std::string(FABL_CONFIG_SOURCE_DIR) + "/layouts/kinect_v1_20.yaml");
       const int J = layout.size();
       const char * env = std::getenv("FABL_DATASETS");
-      auto frames = msr_frames(std::string(env ? env : FABL_DATASETS_DIR) + "/msr_action3d/MSRAction3DSkeletonReal3D", 60);
+      std::vector<std::size_t> starts;
+      auto frames = msr_frames(std::string(env ? env : FABL_DATASETS_DIR) + "/msr_action3d/MSRAction3DSkeletonReal3D", 60, starts);
       s.source = frames.empty() ? "synthetic" : "MSR Action3D";
       if (frames.empty()) {
         std::mt19937 rng(42);
         std::normal_distribution<double> jitter(0.0, 0.002);
+        starts = {0, 1500};
         for (int t = 0; t < 3000; ++t) {
           Eigen::VectorXd x(3 * J);
           for (int k = 0; k < 3 * J; ++k) {x(k) = 0.05 * std::sin(2 * M_PI * 0.5 * t / 30.0 + k) + 0.1 * k + jitter(rng);}
@@ -225,19 +232,34 @@ const StreamFixture & stream_fixture()
       const int d = s.model->recipe.dimension(J);
       s.model->weights = Eigen::MatrixXd::Random(d, 8);
       s.model->bias = Eigen::VectorXd::Random(8);
+      std::vector<fabl_core::SkeletonSequence> recordings;
+      starts.push_back(frames.size());
+      for (std::size_t i = 0; i + 1 < starts.size(); ++i) {
+        if (starts[i + 1] <= starts[i]) {continue;}
+        fabl_core::SkeletonSequence r;
+        r.joint_count = J;
+        r.positions = s.sequence.positions.middleRows(static_cast<Eigen::Index>(starts[i]),
+          static_cast<Eigen::Index>(starts[i + 1] - starts[i]));
+        r.timestamps.assign(r.positions.rows(), 0.0);
+        recordings.push_back(std::move(r));
+      }
+      std::vector<const fabl_core::SkeletonSequence *> ptrs;
+      for (const auto & r : recordings) {ptrs.push_back(&r);}
+      s.model_recording_ranges = std::make_shared<fabl_core::FablModel>(*s.model);
+      s.model_recording_ranges->ranges = fabl_core::fit_histogram_ranges(ptrs, layout.torso);
       return s;
     }();
   return f;
 }
 
 /// One frame through the streaming recogniser: window update and a decision, 45-frame window.
-void BM_StreamingFrame(benchmark::State & state)
+void BM_StreamingFrame(benchmark::State & state, bool recording_ranges)
 {
   const auto & f = stream_fixture();
   fabl_core::StreamingSettings settings;
   settings.window_frames = 45;
   settings.stride = static_cast<int>(state.range(0));
-  fabl_core::StreamingRecognizer r(f.model, settings);
+  fabl_core::StreamingRecognizer r(recording_ranges ? f.model_recording_ranges : f.model, settings);
   fabl_core::Decision d;
   const auto & P = f.sequence.positions;
   Eigen::VectorXd x(P.cols());
@@ -309,7 +331,9 @@ void BM_StreamingFrame_RecomputeBaseline(benchmark::State & state)
 int main(int argc, char ** argv)
 {
   // Argument: the decision stride (1: a decision with every frame, the figure of the target).
-  benchmark::RegisterBenchmark("Streaming/frame_20_joints", BM_StreamingFrame)->Arg(1)->Arg(3)->Arg(1000000)
+  benchmark::RegisterBenchmark("Streaming/frame_20_joints", BM_StreamingFrame, false)->Arg(1)->Arg(3)->Arg(1000000)
+  ->Unit(benchmark::kNanosecond);
+  benchmark::RegisterBenchmark("Streaming/frame_20_joints_recording_ranges", BM_StreamingFrame, true)->Arg(1)
   ->Unit(benchmark::kNanosecond);
   benchmark::RegisterBenchmark("Streaming/frame_20_joints_pyramid_model", BM_StreamingFramePyramidModel)->Arg(1)->Arg(3)
   ->Unit(benchmark::kNanosecond);
