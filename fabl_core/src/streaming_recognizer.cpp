@@ -47,11 +47,10 @@ void StreamingSettings::validate() const
 /// What all persons share: the histogram tables of a histogram model, the folded weights of a pyramid model.
 struct StreamingRecognizer::Layout
 {
-  /// No incremental histogram tables: pyramid models (incremental windows of their own, see Person), and
-  /// standardised histogram models (no tool makes them; the library can), whose kept frames are turned
-  /// into features at each decision (~33 us for 45 frames of 20 joints, fine at 30 Hz per person).
-  bool recompute{false};
   int joints{0}, classes{0};
+  /// Histogram models without standardisation only. Pyramid models have incremental windows of their own
+  /// (see Person); standardised histogram models (no tool makes them; the library can) keep their frames,
+  /// turned into features at each decision (~33 us for 45 frames of 20 joints, fine at 30 Hz per person).
   std::unique_ptr<detail::HistogramTables> tables;
   /// Pyramid models: the standardisation folded into the weights, scores = W'^T x + b' on raw features
   /// (W' = W / scale row-wise, b' = b - W'^T mean), so that a decision needs no standardised copy.
@@ -108,9 +107,7 @@ StreamingRecognizer::StreamingRecognizer(std::shared_ptr<const FablModel> model,
   auto & L = *layout_;
   L.joints = model_->layout.size();
   L.classes = model_->class_count();
-  if (model_->kind != FeatureKind::histogram || model_->feature_mean.size() > 0) {
-    L.recompute = true;
-  } else {
+  if (model_->kind == FeatureKind::histogram && model_->feature_mean.size() == 0) {
     L.tables = std::make_unique<detail::HistogramTables>(*model_);
   }
   if (model_->kind == FeatureKind::pyramid) {
@@ -155,7 +152,7 @@ PushOutcome StreamingRecognizer::push(
   if (!slot) {
     slot = std::make_unique<Person>();
     slot->ring = detail::FrameRing(L.joints);
-    if (!L.recompute) {
+    if (L.tables) {
       slot->histograms = std::make_unique<detail::IncrementalHistograms>(
         *L.tables, settings_.window_seconds > 0.0 ? 0 : settings_.window_frames, settings_.refresh_interval);
     } else if (model_->kind == FeatureKind::pyramid) {
