@@ -53,8 +53,8 @@ inline void replace_value(double x_in, double x_out, double inv_count, double & 
 }  // namespace
 
 IncrementalPyramid::IncrementalPyramid(int joints, int torso, const PyramidRecipe & recipe, int rebuild_interval)
-: joints_(joints), torso_(torso), j3_(3 * joints), width_(7 * joints), recipe_(recipe),
-  rebuild_interval_(rebuild_interval), segment_count_(recipe.segments()), capacity_(kInitialCapacity)
+: joints_(joints), torso_(torso), j3_(3 * joints), width_(7 * joints), values_per_segment_(width_ + j3_),
+  recipe_(recipe), rebuild_interval_(rebuild_interval), segment_count_(recipe.segments()), capacity_(kInitialCapacity)
 {
   const auto S = static_cast<std::size_t>(segment_count_);
   values_.assign(static_cast<std::size_t>(capacity_) * width_, 0.0);
@@ -219,86 +219,119 @@ void IncrementalPyramid::follow_window()
   }
 }
 
-void IncrementalPyramid::features(Eigen::Ref<Eigen::VectorXd> out)
+std::vector<int> IncrementalPyramid::feature_order(int joints, const PyramidRecipe & recipe)
 {
-  follow_window();
-  read_window(out.data());
-}
-
-void IncrementalPyramid::read_window(double * out)
-{
-  const int T = size();
-  const long s = start_;
-  // Median body size of the window, selected as body_size() does.
-  scratch_.resize(static_cast<std::size_t>(T));
-  for (int t = 0; t < T; ++t) {scratch_[static_cast<std::size_t>(t)] = body_[static_cast<std::size_t>(slot(s + t))];}
-  std::nth_element(scratch_.begin(), scratch_.begin() + T / 2, scratch_.end());
-  const double m = scratch_[static_cast<std::size_t>(T / 2)];
-  const double scale = 1.0 / (m > kPyramidMinBodySize ? m : 1.0);
-  const double * first = values(s) + j3_;                // positions of the window's first frame
-  const double * second = values(s + std::min(1, T - 1)) + j3_;
-  const double * last = values(frames_ - 1) + j3_;
-  const double * before_last = values(frames_ - 1 - std::min(1, T - 1)) + j3_;
-  const int S = segment_count_;
-  double * o = out;
-  // Modality-major, then coordinate, then segment (level-major), then mean and deviation: pyramid_features().
-  // Means now; deviations first as variances, then square-rooted in one vectorised pass below.
-  for (int col = 0; col < j3_; ++col, o += 2 * S) {torso_or_position(col, 0.0, scale, o);}
-  for (int col = 0; col < j3_; ++col, o += 2 * S) {
-    // The window's end frames have one-sided differences, (p(1) - p(0)) / 1 and (p(T-1) - p(T-2)) / 1
-    // (zero for a window of one frame), joined to the statistics of the central differences between them.
-    const double head = T > 1 ? (second[col] - first[col]) / 1 : 0.0;
-    const double tail = T > 1 ? (last[col] - before_last[col]) / 1 : 0.0;
+  // pyramid_features(): modality (pose, velocity, displacement, reach), coordinate, segment, then mean and
+  // deviation. Here: mean or deviation, segment, then [pose 3J | displacement 3J | reach J | velocity 3J].
+  const int S = recipe.segments(), j3 = 3 * joints, F = 10 * joints;
+  const int pose = 0, velocity = j3 * 2 * S, displacement = 2 * j3 * 2 * S, reach = 3 * j3 * 2 * S;
+  std::vector<int> order(static_cast<std::size_t>(2 * S * F));
+  auto k = order.begin();
+  for (int stat = 0; stat < 2; ++stat) {
     for (int i = 0; i < S; ++i) {
-      const auto & r = have_[static_cast<std::size_t>(i)];
-      const auto & c = have_core_[static_cast<std::size_t>(i)];
-      const bool at_head = r.begin == s, at_tail = r.end == frames_;
-      if (r.end - r.begin == 1) {   // one value: exactly it, deviation 0
-        o[2 * i] = scale * (at_head ? head : at_tail ? tail : velocity(r.begin)[col]);
-        o[2 * i + 1] = 0.0;
-        continue;
+      for (int o = 0; o < F; ++o) {
+        const int base = o < j3 ? pose : o < 2 * j3 ? displacement : o < 2 * j3 + joints ? reach : velocity;
+        const int column = o < j3 ? o : o < 2 * j3 ? o - j3 : o < 2 * j3 + joints ? o - 2 * j3 : o - 2 * j3 - joints;
+        *k++ = base + column * 2 * S + 2 * i + stat;
       }
-      // Core (n_c values, mean_c, M2_c) and the end values x joined: mean = (n_c mean_c + sum x) / n,
-      // M2 = M2_c + n_c (mean_c - mean)^2 + sum (x - mean)^2 (deviations from the final mean: stable).
-      const double nc = static_cast<double>(std::max(0L, c.end - c.begin));
-      const auto j = static_cast<std::size_t>(i) * j3_ + static_cast<std::size_t>(col);
-      const double mean_c = nc > 0 ? vmean_[j] : 0.0;
-      const double m2_c = nc > 0 ? vm2_[j] : 0.0;
-      const double x0 = at_head ? head : 0.0, x1 = at_tail ? tail : 0.0;
-      const double inv_n = 1.0 / static_cast<double>(r.end - r.begin);
-      const double mean = (nc * mean_c + x0 + x1) * inv_n;
-      const double dc = mean_c - mean, d0 = x0 - mean, d1 = x1 - mean;
-      const double m2 = m2_c + nc * dc * dc + (at_head ? d0 * d0 : 0.0) + (at_tail ? d1 * d1 : 0.0);
-      o[2 * i] = scale * mean;
-      o[2 * i + 1] = m2 * inv_n;
     }
   }
-  // p(t) - p(first): the mean moves with the first frame, the deviation stays.
-  for (int col = 0; col < j3_; ++col, o += 2 * S) {torso_or_position(j3_ + col, first[col], scale, o);}
-  for (int col = 0; col < joints_; ++col, o += 2 * S) {torso_or_position(2 * j3_ + col, 0.0, scale, o);}
-
-  // Deviations: every second value. Gathered into a contiguous array, so that the loop of square roots
-  // vectorises (this file is compiled without errno and FP-exception semantics for that).
-  const auto half = static_cast<int>((o - out) / 2);
-  variance_.resize(static_cast<std::size_t>(half));
-  double * __restrict var = variance_.data();
-  for (int i = 0; i < half; ++i) {var[i] = out[2 * i + 1];}
-  for (int i = 0; i < half; ++i) {var[i] = scale * std::sqrt(std::max(0.0, var[i]));}
-  for (int i = 0; i < half; ++i) {out[2 * i + 1] = var[i];}
+  return order;
 }
 
-void IncrementalPyramid::torso_or_position(int k, double shift, double scale, double * o) const
+void IncrementalPyramid::features(Eigen::Ref<Eigen::VectorXd> out)
 {
-  for (std::size_t i = 0; i < have_.size(); ++i) {
-    const auto & r = have_[i];
-    if (r.end - r.begin == 1) {   // one value: exactly it, deviation 0
-      o[2 * i] = scale * (values(r.begin)[k] - shift);
-      o[2 * i + 1] = 0.0;
-      continue;
-    }
-    const auto j = i * width_ + static_cast<std::size_t>(k);
-    o[2 * i] = scale * (mean_[j] - shift);
-    o[2 * i + 1] = m2_[j] / static_cast<double>(r.end - r.begin);
+  const auto order = feature_order(joints_, recipe_);
+  unordered_.resize(order.size());
+  unordered_features(unordered_.data());
+  for (std::size_t k = 0; k < order.size(); ++k) {out[order[k]] = unordered_[k];}
+}
+
+double IncrementalPyramid::median_body_size()
+{
+  const int T = size();
+  scratch_.resize(static_cast<std::size_t>(T));
+  for (int t = 0; t < T; ++t) {scratch_[static_cast<std::size_t>(t)] = body_[static_cast<std::size_t>(slot(start_ + t))];}
+  std::nth_element(scratch_.begin(), scratch_.begin() + T / 2, scratch_.end());
+  return scratch_[static_cast<std::size_t>(T / 2)];
+}
+
+void IncrementalPyramid::unordered_features(double * out)
+{
+  follow_window();
+  const int T = size();
+  const double m = median_body_size();
+  const double scale = 1.0 / (m > kPyramidMinBodySize ? m : 1.0);
+  const double * first = values(start_) + j3_;   // positions of the window's first frame
+  const double * second = values(start_ + std::min(1, T - 1)) + j3_;
+  const double * last = values(frames_ - 1) + j3_;
+  const double * before_last = values(frames_ - 1 - std::min(1, T - 1)) + j3_;
+  // The window's end frames have one-sided differences, (p(1) - p(0)) / 1 and (p(T-1) - p(T-2)) / 1
+  // (zero for a window of one frame), joined to the statistics of the central differences between them.
+  ends_.resize(static_cast<std::size_t>(2 * j3_));
+  double * head = ends_.data();
+  double * tail = head + j3_;
+  for (int k = 0; k < j3_; ++k) {
+    head[k] = T > 1 ? (second[k] - first[k]) / 1 : 0.0;
+    tail[k] = T > 1 ? (last[k] - before_last[k]) / 1 : 0.0;
+  }
+  const int F = values_per_segment_, all = segment_count_ * F;
+  for (int i = 0; i < segment_count_; ++i) {read_segment(i, scale, first, head, tail, out + i * F, out + all + i * F);}
+  // Deviations from the variances in one pass, so that the square roots vectorise (this file is compiled
+  // without errno and FP-exception semantics for that).
+  double * __restrict deviation = out + all;
+  for (int k = 0; k < all; ++k) {deviation[k] = scale * std::sqrt(std::max(0.0, deviation[k]));}
+}
+
+void IncrementalPyramid::read_segment(int i, double scale, const double * first, const double * head,
+  const double * tail, double * __restrict mean, double * __restrict variance) const
+{
+  const auto & r = have_[static_cast<std::size_t>(i)];
+  const long n = r.end - r.begin;
+  const int j3 = j3_, j6 = 2 * j3_, w = width_;
+  double * __restrict vmean = mean + w;   // the velocities follow the values kept per frame
+  double * __restrict vvariance = variance + w;
+  const bool at_head = r.begin == start_, at_tail = r.end == frames_;
+  if (n == 1) {   // one value: exactly it, deviation 0
+    const double * v = values(r.begin);
+    for (int k = 0; k < j3; ++k) {mean[k] = scale * v[k];}
+    for (int k = j3; k < j6; ++k) {mean[k] = scale * (v[k] - first[k - j3]);}
+    for (int k = j6; k < w; ++k) {mean[k] = scale * v[k];}
+    const double * one = at_head ? head : at_tail ? tail : velocity(r.begin);
+    for (int k = 0; k < j3; ++k) {vmean[k] = scale * one[k];}
+    std::fill(variance, variance + w + j3, 0.0);
+    return;
+  }
+  const double inv_n = 1.0 / static_cast<double>(n);
+  const double * __restrict mu = &mean_[static_cast<std::size_t>(i) * w];
+  const double * __restrict m2 = &m2_[static_cast<std::size_t>(i) * w];
+  // Torso displacement and distance as they are; p(t) - p(first): the mean moves with the first frame,
+  // the deviation stays.
+  for (int k = 0; k < j3; ++k) {mean[k] = scale * mu[k];}
+  for (int k = j3; k < j6; ++k) {mean[k] = scale * (mu[k] - first[k - j3]);}
+  for (int k = j6; k < w; ++k) {mean[k] = scale * mu[k];}
+  for (int k = 0; k < w; ++k) {variance[k] = m2[k] * inv_n;}
+  // Velocity: the central differences inside the segment (its core), joined with the one-sided value of
+  // a window end the segment touches: mean = (n_c mean_c + sum x) / n, M2 = M2_c + n_c (mean_c - mean)^2 +
+  // sum (x - mean)^2 (deviations from the final mean: stable).
+  const auto & c = have_core_[static_cast<std::size_t>(i)];
+  const long nc = std::max(0L, c.end - c.begin);
+  const double * __restrict cmu = &vmean_[static_cast<std::size_t>(i) * j3];
+  const double * __restrict cm2 = &vm2_[static_cast<std::size_t>(i) * j3];
+  if (nc == n) {   // a segment inside the window: its core is all of it
+    for (int k = 0; k < j3; ++k) {vmean[k] = scale * cmu[k];}
+    for (int k = 0; k < j3; ++k) {vvariance[k] = cm2[k] * inv_n;}
+    return;
+  }
+  const double dnc = static_cast<double>(nc);
+  const double use_head = at_head ? 1.0 : 0.0, use_tail = at_tail ? 1.0 : 0.0;
+  for (int k = 0; k < j3; ++k) {
+    const double mean_c = nc > 0 ? cmu[k] : 0.0, m2_c = nc > 0 ? cm2[k] : 0.0;
+    const double x0 = use_head * head[k], x1 = use_tail * tail[k];
+    const double average = (dnc * mean_c + x0 + x1) * inv_n;
+    const double dc = mean_c - average, d0 = x0 - average, d1 = x1 - average;
+    vmean[k] = scale * average;
+    vvariance[k] = (m2_c + dnc * dc * dc + use_head * d0 * d0 + use_tail * d1 * d1) * inv_n;
   }
 }
 

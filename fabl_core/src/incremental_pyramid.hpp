@@ -47,6 +47,12 @@ public:
   /// pyramid_features() of the window (size() > 0), before any standardisation of the model:
   /// [recipe.dimension(joints)].
   void features(Eigen::Ref<Eigen::VectorXd> out);
+  /// The same values in the window's own order, the order its statistics are kept in (so that every
+  /// loop that makes them runs over contiguous memory): @p out [dimension()] holds feature order()[k] of
+  /// pyramid_features() at k. A model whose weights are permuted by feature_order() scores them directly.
+  void unordered_features(double * out);
+  /// unordered_features() index -> pyramid_features() index, for @p joints joints and @p recipe.
+  static std::vector<int> feature_order(int joints, const PyramidRecipe & recipe);
 
 private:
   /// The frames [begin, end) one set of running statistics describes, per coordinate.
@@ -69,11 +75,16 @@ private:
   /// @p rebuild, when they do not overlap, or when that is less work).
   template<typename RowOf>
   void move_range(Range & have, Range want, bool rebuild, int columns, const RowOf & row_of, double * mean, double * m2);
-  void read_window(double * out);
-  /// Means and variances (not yet deviations) of value column k, less @p shift, times @p scale.
-  void torso_or_position(int k, double shift, double scale, double * out) const;
+  /// Median body size of the window, as body_size() selects it.
+  double median_body_size();
+  /// Segment i's means (scaled) into @p mean and variances (not scaled) into @p variance,
+  /// [values_per_segment_] each. @p first: positions of the window's first frame; @p head, @p tail: the
+  /// one-sided velocities at the window's ends [3J].
+  void read_segment(int i, double scale, const double * first, const double * head, const double * tail,
+    double * mean, double * variance) const;
 
   int joints_, torso_, j3_, width_;   // width_: values kept per frame, [rel 3J | position 3J | distance J]
+  int values_per_segment_;          // width_ + 3J: a segment's means, [rel | position - first | distance | velocity]
   PyramidRecipe recipe_;
   int rebuild_interval_;
   int segment_count_;
@@ -87,7 +98,7 @@ private:
   std::vector<double> mean_, m2_;   // [segments x width] mean and sum of squared deviations (Welford)
   std::vector<double> vmean_, vm2_; // [segments x 3J], of the central-difference velocities inside the window
   int since_rebuild_{0};           // frames since the statistics were last computed from scratch
-  std::vector<double> row_, scratch_, variance_;
+  std::vector<double> row_, scratch_, ends_, unordered_;   // ends_: [head 3J | tail 3J]
 };
 
 }  // namespace detail

@@ -53,7 +53,8 @@ struct StreamingRecognizer::Layout
   /// turned into features at each decision (~33 us for 45 frames of 20 joints, fine at 30 Hz per person).
   std::unique_ptr<detail::HistogramTables> tables;
   /// Pyramid models: the standardisation folded into the weights, scores = W'^T x + b' on raw features
-  /// (W' = W / scale row-wise, b' = b - W'^T mean), so that a decision needs no standardised copy.
+  /// (W' = W / scale row-wise, b' = b - W'^T mean), so that a decision needs no standardised copy; rows
+  /// in the order of IncrementalPyramid::unordered_features().
   Eigen::MatrixXd folded_weights;   // [d x classes]
   Eigen::VectorXd folded_bias;
 };
@@ -117,7 +118,10 @@ StreamingRecognizer::StreamingRecognizer(std::shared_ptr<const FablModel> model,
       w.array().colwise() /= model_->feature_scale.array();
       b -= w.transpose() * model_->feature_mean;
     }
-    L.folded_weights = w;
+    // Rows in the incremental window's own order, so that its values are scored where they are made.
+    const auto order = detail::IncrementalPyramid::feature_order(L.joints, model_->pyramid);
+    L.folded_weights.resize(w.rows(), w.cols());
+    for (std::size_t k = 0; k < order.size(); ++k) {L.folded_weights.row(static_cast<Eigen::Index>(k)) = w.row(order[k]);}
     L.folded_bias = b;
   }
 }
@@ -196,7 +200,7 @@ PushOutcome StreamingRecognizer::push(
     if (p.histograms) {
       p.histograms->scores(decision.scores.data());
     } else if (p.pyramid) {
-      p.pyramid->features(p.raw);
+      p.pyramid->unordered_features(p.raw.data());
       decision.scores.noalias() = L.folded_weights.transpose() * p.raw;
       decision.scores += L.folded_bias;
     } else {
