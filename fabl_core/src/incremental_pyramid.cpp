@@ -139,8 +139,16 @@ void IncrementalPyramid::push(double stamp, const double * x)
   std::copy(row_.begin(), row_.end(), values_.begin() + static_cast<std::ptrdiff_t>(s * width_));
   body_[s] = body;
   stamp_[s] = stamp;
+  sorted_body_.insert(std::upper_bound(sorted_body_.begin(), sorted_body_.end(), body), body);
   ++frames_;
   ++since_rebuild_;
+}
+
+void IncrementalPyramid::pop_oldest()
+{
+  // Any one of equal values will do: they are the same number.
+  sorted_body_.erase(std::lower_bound(sorted_body_.begin(), sorted_body_.end(), body_[static_cast<std::size_t>(slot(start_))]));
+  ++start_;
 }
 
 template<typename RowOf>
@@ -245,15 +253,6 @@ void IncrementalPyramid::features(Eigen::Ref<Eigen::VectorXd> out)
   unordered_.resize(order.size());
   unordered_features(unordered_.data());
   for (std::size_t k = 0; k < order.size(); ++k) {out[order[k]] = unordered_[k];}
-}
-
-double IncrementalPyramid::median_body_size()
-{
-  const int T = size();
-  scratch_.resize(static_cast<std::size_t>(T));
-  for (int t = 0; t < T; ++t) {scratch_[static_cast<std::size_t>(t)] = body_[static_cast<std::size_t>(slot(start_ + t))];}
-  std::nth_element(scratch_.begin(), scratch_.begin() + T / 2, scratch_.end());
-  return scratch_[static_cast<std::size_t>(T / 2)];
 }
 
 void IncrementalPyramid::unordered_features(double * out)

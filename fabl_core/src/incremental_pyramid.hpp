@@ -43,7 +43,7 @@ public:
   /// Adds one frame [3 * joints], metres, taken at @p stamp (both checked finite by the caller).
   void push(double stamp, const double * frame);
   /// Removes the oldest frame (size() > 0).
-  void pop_oldest() {++start_;}
+  void pop_oldest();
   /// pyramid_features() of the window (size() > 0), before any standardisation of the model:
   /// [recipe.dimension(joints)].
   void features(Eigen::Ref<Eigen::VectorXd> out);
@@ -75,8 +75,8 @@ private:
   /// @p rebuild, when they do not overlap, or when that is less work).
   template<typename RowOf>
   void move_range(Range & have, Range want, bool rebuild, int columns, const RowOf & row_of, double * mean, double * m2);
-  /// Median body size of the window, as body_size() selects it.
-  double median_body_size();
+  /// Median body size of the window: the element body_size()'s nth_element selects.
+  double median_body_size() const {return sorted_body_[sorted_body_.size() / 2];}
   /// Segment i's means (scaled) into @p mean and variances (not scaled) into @p variance,
   /// [values_per_segment_] each. @p first: positions of the window's first frame; @p head, @p tail: the
   /// one-sided velocities at the window's ends [3J].
@@ -93,12 +93,13 @@ private:
   std::vector<double> values_;      // [cap x width]
   std::vector<double> velocity_;    // [cap x 3J], central difference of each frame once its successor is in
   std::vector<double> body_;        // [cap] per-frame body size
+  std::vector<double> sorted_body_; // the window's body sizes in ascending order (its median in O(1))
   std::vector<double> stamp_;       // [cap]
   std::vector<Range> have_, have_core_;   // [segments] frames the statistics below describe
   std::vector<double> mean_, m2_;   // [segments x width] mean and sum of squared deviations (Welford)
   std::vector<double> vmean_, vm2_; // [segments x 3J], of the central-difference velocities inside the window
   int since_rebuild_{0};           // frames since the statistics were last computed from scratch
-  std::vector<double> row_, scratch_, ends_, unordered_;   // ends_: [head 3J | tail 3J]
+  std::vector<double> row_, ends_, unordered_;   // ends_: [head 3J | tail 3J]
 };
 
 }  // namespace detail
