@@ -16,6 +16,7 @@
 #include "fabl_core/baxter_reader.hpp"
 #include "fabl_core/histogram_features.hpp"
 #include "fabl_core/joint_layout.hpp"
+#include "fabl_core/pyramid_features.hpp"
 #include "fabl_core/streaming_recognizer.hpp"
 #include "fabl_core/training.hpp"
 
@@ -306,6 +307,21 @@ void BM_StreamingFramePyramidModel(benchmark::State & state)
   state.SetLabel(f.source);
 }
 
+/// The floor of a pyramid decision: the product of a dense model with the window's 2 800 features alone
+/// (8 classes, the weights as the recogniser holds them), nothing else. 22 400 multiply-adds in double.
+void BM_PyramidScoresProductOnly(benchmark::State & state)
+{
+  const int d = fabl_core::PyramidRecipe{}.dimension(20);
+  const Eigen::MatrixXd w = Eigen::MatrixXd::Random(d, 8);
+  Eigen::VectorXd x = Eigen::VectorXd::Random(d), scores(8);
+  for (auto _ : state) {
+    scores.noalias() = w.transpose() * x;
+    benchmark::DoNotOptimize(scores.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
 /// Baseline: the same window recomputed from scratch per frame (batch features, then W^T x + b).
 void BM_StreamingFrame_RecomputeBaseline(benchmark::State & state)
 {
@@ -336,6 +352,8 @@ int main(int argc, char ** argv)
   benchmark::RegisterBenchmark("Streaming/frame_20_joints_recording_ranges", BM_StreamingFrame, true)->Arg(1)
   ->Unit(benchmark::kNanosecond);
   benchmark::RegisterBenchmark("Streaming/frame_20_joints_pyramid_model", BM_StreamingFramePyramidModel)->Arg(1)->Arg(3)
+  ->Arg(1000000)->Unit(benchmark::kNanosecond);
+  benchmark::RegisterBenchmark("Streaming/pyramid_scores_product_only", BM_PyramidScoresProductOnly)
   ->Unit(benchmark::kNanosecond);
   benchmark::RegisterBenchmark("Streaming/recompute_window_baseline", BM_StreamingFrame_RecomputeBaseline)
   ->Unit(benchmark::kNanosecond);
