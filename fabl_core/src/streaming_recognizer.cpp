@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <string>
 
 #include "fabl_core/errors.hpp"
@@ -120,6 +121,9 @@ StreamingRecognizer::StreamingRecognizer(std::shared_ptr<const FablModel> model,
     }
     // Rows in the incremental window's own order, so that its values are scored where they are made.
     const auto order = detail::IncrementalPyramid::feature_order(L.joints, model_->pyramid);
+    if (static_cast<Eigen::Index>(order.size()) != w.rows()) {
+      throw std::logic_error("streaming recogniser: pyramid feature order does not match the model's dimension");
+    }
     L.folded_weights.resize(w.rows(), w.cols());
     for (std::size_t k = 0; k < order.size(); ++k) {L.folded_weights.row(static_cast<Eigen::Index>(k)) = w.row(order[k]);}
     L.folded_bias = b;

@@ -4,6 +4,7 @@
 
 #include <deque>
 #include <random>
+#include <string>
 
 #include "fabl_core/errors.hpp"
 #include "fabl_core/streaming_recognizer.hpp"
@@ -35,16 +36,20 @@ std::shared_ptr<const fabl_core::FablModel> model()
   return m;
 }
 
-/// The default recipe: temporal-pyramid statistics, standardised.
+/// The default recipe: temporal-pyramid statistics, standardised; @p levels as `fabl train --levels`.
+std::shared_ptr<const fabl_core::FablModel> make_pyramid_model(int levels)
+{
+  fabl_core::TrainingOptions o;
+  o.kind = fabl_core::FeatureKind::pyramid;
+  o.recipe.name = "pyramid";
+  o.pyramid.levels = levels;
+  o.standardize = true;
+  return std::make_shared<const fabl_core::FablModel>(fabl_core::testing::synthetic_model(o));
+}
+
 std::shared_ptr<const fabl_core::FablModel> pyramid_model()
 {
-  static const auto m = [] {
-      fabl_core::TrainingOptions o;
-      o.kind = fabl_core::FeatureKind::pyramid;
-      o.recipe.name = "pyramid";
-      o.standardize = true;
-      return std::make_shared<const fabl_core::FablModel>(fabl_core::testing::synthetic_model(o));
-    }();
+  static const auto m = make_pyramid_model(fabl_core::PyramidRecipe{}.levels);
   return m;
 }
 
@@ -261,6 +266,22 @@ TEST(StreamingRecognizer, pyramid_windows_of_every_short_length_equal_the_batch_
     StreamingRecognizer r(pyramid_model(), s);
     const auto seq = stream(2);
     expect_matches_batch(r, 1, seq, seq.timestamps, s);
+  }
+}
+
+TEST(StreamingRecognizer, pyramids_of_every_depth_equal_the_batch_features)
+{
+  // `fabl eval --select` chooses 2, 3 or 4 levels; 1 is the whole window alone. Windows shorter than the
+  // finest level's segment count repeat frames across segments.
+  for (int levels : {1, 2, 4}) {
+    SCOPED_TRACE("levels " + std::to_string(levels));
+    for (int window : {3, 20}) {
+      StreamingSettings s;
+      s.window_frames = window;
+      StreamingRecognizer r(make_pyramid_model(levels), s);
+      const auto seq = stream(2);
+      expect_matches_batch(r, 1, seq, seq.timestamps, s);
+    }
   }
 }
 
