@@ -45,11 +45,12 @@ public:
   /// Removes the oldest frame (size() > 0).
   void pop_oldest();
   /// pyramid_features() of the window (size() > 0), before any standardisation of the model:
-  /// [recipe.dimension(joints)].
+  /// [recipe.dimension(joints)]. For tests and diagnostics; decisions use unordered_features().
   void features(Eigen::Ref<Eigen::VectorXd> out);
   /// The same values in the window's own order, the order its statistics are kept in (so that every
-  /// loop that makes them runs over contiguous memory): @p out [dimension()] holds feature order()[k] of
-  /// pyramid_features() at k. A model whose weights are permuted by feature_order() scores them directly.
+  /// loop that makes them runs over contiguous memory): @p out [recipe.dimension(joints)] holds feature
+  /// feature_order()[k] of pyramid_features() at k. A model whose weights are permuted by feature_order()
+  /// scores them directly.
   void unordered_features(double * out);
   /// unordered_features() index -> pyramid_features() index, for @p joints joints and @p recipe.
   static std::vector<int> feature_order(int joints, const PyramidRecipe & recipe);

@@ -66,7 +66,8 @@ struct StreamingRecognizer::Person
   int since_decision{0};
   /// Histogram models: the incremental window.
   std::unique_ptr<detail::IncrementalHistograms> histograms;
-  /// Pyramid models: the incremental window, and its feature vectors.
+  /// Pyramid models: the incremental window, and its feature vectors (raw: at decisions in the window's
+  /// own order, in window_features() in the model's; standardized: window_features() only).
   std::unique_ptr<detail::IncrementalPyramid> pyramid;
   Eigen::VectorXd raw, standardized;
   /// Otherwise (recompute mode): the window's stamps and positions.
