@@ -207,14 +207,28 @@ void IncrementalPyramid::move_range(
   while (have.end > want.end) {remove(--have.end);}
 }
 
+bool IncrementalPyramid::finest_only() const
+{
+  // From this length on the segments of each level are exactly the unions of two of the next level's.
+  return recipe_.levels > 1 && size() >= (1 << (recipe_.levels - 1));
+}
+
 void IncrementalPyramid::follow_window()
 {
   const int T = size();
   const bool rebuild = since_rebuild_ >= rebuild_interval_;
   if (rebuild) {since_rebuild_ = 0;}
+  const bool finest = finest_only();
+  const int first_finest = (1 << (recipe_.levels - 1)) - 1;
   int i = 0;
   for (int level = 0; level < recipe_.levels; ++level) {
     for (int p = 0; p < (1 << level); ++p, ++i) {
+      if (finest && i < first_finest) {
+        // Combined from the finest segments when read (combine_coarse_segments()); an empty range here
+        // holds no frame in the ring and makes a later direct update start from scratch.
+        have_[static_cast<std::size_t>(i)] = have_core_[static_cast<std::size_t>(i)] = Range{};
+        continue;
+      }
       int b = 0, e = 0;
       segment_bounds(T, level, p, b, e);
       const auto k = static_cast<std::size_t>(i);
@@ -224,6 +238,58 @@ void IncrementalPyramid::follow_window()
       move_range(have_core_[k], {start_ + std::max(b, 1), start_ + std::min(e, T - 1)}, rebuild, j3_,
         [&](long t) {return velocity(t);}, &vmean_[k * j3_], &vm2_[k * j3_]);
     }
+  }
+}
+
+namespace
+{
+
+/// Chan et al.'s pairwise combination of the means and sums of squared deviations of two disjoint samples
+/// of na and nb values (na + nb > 0; a sample of no values has no meaningful mean).
+void combine_statistics(
+  long na, const double * __restrict mean_a, const double * __restrict m2_a,
+  long nb, const double * __restrict mean_b, const double * __restrict m2_b,
+  int columns, double * __restrict mean, double * __restrict m2)
+{
+  if (na == 0 || nb == 0) {
+    std::copy_n(na == 0 ? mean_b : mean_a, columns, mean);
+    std::copy_n(na == 0 ? m2_b : m2_a, columns, m2);
+    return;
+  }
+  const double n = static_cast<double>(na + nb);
+  const double wb = static_cast<double>(nb) / n, cross = static_cast<double>(na) * static_cast<double>(nb) / n;
+  for (int k = 0; k < columns; ++k) {
+    const double d = mean_b[k] - mean_a[k];
+    mean[k] = mean_a[k] + d * wb;
+    m2[k] = m2_a[k] + m2_b[k] + d * d * cross;
+  }
+}
+
+IncrementalPyramidRange join(const IncrementalPyramidRange & a, const IncrementalPyramidRange & b)
+{
+  if (a.end <= a.begin) {return b;}
+  if (b.end <= b.begin) {return a;}
+  return {a.begin, b.end};
+}
+
+}  // namespace
+
+void IncrementalPyramid::combine_coarse_segments()
+{
+  // Segment i's halves are segments 2i + 1 and 2i + 2 (level by level numbering); children first.
+  const int first_finest = (1 << (recipe_.levels - 1)) - 1;
+  for (int i = first_finest - 1; i >= 0; --i) {
+    const auto k = static_cast<std::size_t>(i), a = 2 * k + 1, b = 2 * k + 2;
+    const auto length = [](const Range & r) {return std::max(0L, r.end - r.begin);};
+    combine_statistics(length(have_[a]), &mean_[a * width_], &m2_[a * width_], length(have_[b]), &mean_[b * width_],
+      &m2_[b * width_], width_, &mean_[k * width_], &m2_[k * width_]);
+    have_[k] = join(have_[a], have_[b]);
+    const long ca = length(have_core_[a]), cb = length(have_core_[b]);
+    if (ca + cb > 0) {
+      combine_statistics(ca, &vmean_[a * j3_], &vm2_[a * j3_], cb, &vmean_[b * j3_], &vm2_[b * j3_], j3_,
+        &vmean_[k * j3_], &vm2_[k * j3_]);
+    }
+    have_core_[k] = join(have_core_[a], have_core_[b]);
   }
 }
 
@@ -274,6 +340,8 @@ void IncrementalPyramid::unordered_features(double * out)
     head[k] = T > 1 ? (second[k] - first[k]) / 1 : 0.0;
     tail[k] = T > 1 ? (last[k] - before_last[k]) / 1 : 0.0;
   }
+  // (The coarse ranges set here are let go at the next push(), before any slot of the ring is reused.)
+  if (finest_only()) {combine_coarse_segments();}
   const int F = values_per_segment_, all = segment_count_ * F;
   for (int i = 0; i < segment_count_; ++i) {read_segment(i, scale, first, head, tail, out + i * F, out + all + i * F);}
   // Deviations from the variances in one pass, so that the square roots vectorise (this file is compiled

@@ -13,11 +13,14 @@
 ///    deviation that of p, so the statistics are of positions and the first frame enters only at the end;
 ///  - velocity (central differences): a frame's value is known once the next frame is there; the two
 ///    one-sided values at the window's ends are joined when the features are read;
-///  - the body size is a median of the window's per-frame numbers, selected when the features are read;
+///  - the body size is a median of the window's per-frame numbers, kept sorted as frames enter and leave;
 ///  - each segment keeps the mean and the sum of squared deviations of its values, updated in Welford's
 ///    stable form (rounding relative to the deviations, so a coordinate far from zero that barely moves
 ///    keeps its digits); a segment of one frame reads its value directly (deviation exactly 0); all are
-///    rebuilt two-pass from the window every rebuild_interval frames, so rounding cannot accumulate.
+///    rebuilt two-pass from the window every rebuild_interval frames, so rounding cannot accumulate;
+///  - once the window has at least as many frames as the finest level has segments, every coarser segment
+///    is exactly the union of two finer ones: only the finest are followed frame by frame, and the others
+///    are combined from them (Chan et al.'s pairwise formula) when the features are read.
 /// The features equal pyramid_features() of the same frames up to rounding (see the tests' tolerance).
 
 #include <vector>
@@ -30,6 +33,12 @@ namespace fabl_core
 {
 namespace detail
 {
+
+/// The frames [begin, end) one set of running statistics describes.
+struct IncrementalPyramidRange
+{
+  long begin{0}, end{0};
+};
 
 class IncrementalPyramid
 {
@@ -56,11 +65,7 @@ public:
   static std::vector<int> feature_order(int joints, const PyramidRecipe & recipe);
 
 private:
-  /// The frames [begin, end) one set of running statistics describes, per coordinate.
-  struct Range
-  {
-    long begin{0}, end{0};
-  };
+  using Range = IncrementalPyramidRange;
 
   int slot(long frame) const {return static_cast<int>(frame % capacity_);}
   const double * values(long frame) const {return &values_[static_cast<std::size_t>(slot(frame)) * width_];}
@@ -70,8 +75,14 @@ private:
   long oldest_needed() const;
   /// Doubles the ring, keeping frames oldest_needed() (and frames_ - 2) to frames_.
   void grow();
-  /// Moves every segment's statistics onto the segments of the current window.
+  /// Moves every segment's statistics onto the segments of the current window (only the finest level's
+  /// when finest_only()).
   void follow_window();
+  /// Whether only the finest segments are followed, the coarser ones combined from them when read: each
+  /// frame then updates 2^(levels-1) segments rather than 2^levels - 1.
+  bool finest_only() const;
+  /// The coarser segments' statistics and ranges from their two halves each (finest_only() windows).
+  void combine_coarse_segments();
   /// Moves statistics @p mean, @p m2 [columns] of frames @p have onto frames @p want (from scratch when
   /// @p rebuild, when they do not overlap, or when that is less work).
   template<typename RowOf>
