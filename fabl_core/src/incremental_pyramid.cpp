@@ -207,10 +207,43 @@ void IncrementalPyramid::move_range(
   while (have.end > want.end) {remove(--have.end);}
 }
 
-bool IncrementalPyramid::finest_only() const
+bool IncrementalPyramid::combines(const PyramidRecipe & recipe, int frames)
 {
   // From this length on the segments of each level are exactly the unions of two of the next level's.
-  return recipe_.levels > 1 && size() >= (1 << (recipe_.levels - 1));
+  return recipe.levels > 1 && frames >= (1 << (recipe.levels - 1));
+}
+
+bool IncrementalPyramid::finest_only() const {return combines(recipe_, size());}
+
+int IncrementalPyramid::coarse_mean_count(int joints, const PyramidRecipe & recipe)
+{
+  return ((1 << (recipe.levels - 1)) - 1) * 10 * joints;
+}
+
+Eigen::MatrixXd IncrementalPyramid::fold_coarse_means(
+  const Eigen::MatrixXd & weights, int joints, const PyramidRecipe & recipe, int frames)
+{
+  const int F = 10 * joints, coarse = (1 << (recipe.levels - 1)) - 1, finest_level = recipe.levels - 1;
+  const int skip = coarse * F;
+  Eigen::MatrixXd folded = weights.bottomRows(weights.rows() - skip);
+  const auto bounds = [&](int i, int & b, int & e) {
+      int level = 0;
+      while ((2 << level) - 1 <= i) {++level;}
+      segment_bounds(frames, level, i - ((1 << level) - 1), b, e);
+    };
+  for (int i = 0; i < coarse; ++i) {
+    int b = 0, e = 0;
+    bounds(i, b, e);
+    for (int p = 0; p < (1 << finest_level); ++p) {
+      int fb = 0, fe = 0;
+      segment_bounds(frames, finest_level, p, fb, fe);
+      if (fb < b || fe > e) {continue;}
+      // Row block of finest segment p's means in the folded rows: it follows the coarse segments' means.
+      const double share = static_cast<double>(fe - fb) / static_cast<double>(e - b);
+      folded.middleRows(static_cast<Eigen::Index>(p) * F, F) += share * weights.middleRows(static_cast<Eigen::Index>(i) * F, F);
+    }
+  }
+  return folded;
 }
 
 void IncrementalPyramid::follow_window()

@@ -58,6 +58,11 @@ struct StreamingRecognizer::Layout
   /// in the order of IncrementalPyramid::unordered_features().
   Eigen::MatrixXd folded_weights;   // [d x classes]
   Eigen::VectorXd folded_bias;
+  /// Windows in frames, once full: folded_weights with the coarse segments' means folded onto the finest
+  /// ones' (IncrementalPyramid::fold_coarse_means()); they score the features from coarse_means on.
+  /// Empty when the window is in seconds or too short for it.
+  Eigen::MatrixXd full_window_weights;
+  Eigen::Index coarse_means{0};
 };
 
 struct StreamingRecognizer::Person
@@ -128,6 +133,11 @@ StreamingRecognizer::StreamingRecognizer(std::shared_ptr<const FablModel> model,
     L.folded_weights.resize(w.rows(), w.cols());
     for (std::size_t k = 0; k < order.size(); ++k) {L.folded_weights.row(static_cast<Eigen::Index>(k)) = w.row(order[k]);}
     L.folded_bias = b;
+    if (settings_.window_seconds <= 0.0 && detail::IncrementalPyramid::combines(model_->pyramid, settings_.window_frames)) {
+      L.full_window_weights = detail::IncrementalPyramid::fold_coarse_means(
+        L.folded_weights, L.joints, model_->pyramid, settings_.window_frames);
+      L.coarse_means = detail::IncrementalPyramid::coarse_mean_count(L.joints, model_->pyramid);
+    }
   }
 }
 
@@ -206,7 +216,11 @@ PushOutcome StreamingRecognizer::push(
       p.histograms->scores(decision.scores.data());
     } else if (p.pyramid) {
       p.pyramid->unordered_features(p.raw.data());
-      decision.scores.noalias() = L.folded_weights.transpose() * p.raw;
+      if (L.full_window_weights.size() > 0 && p.pyramid->size() == settings_.window_frames) {
+        decision.scores.noalias() = L.full_window_weights.transpose() * p.raw.tail(p.raw.size() - L.coarse_means);
+      } else {
+        decision.scores.noalias() = L.folded_weights.transpose() * p.raw;
+      }
       decision.scores += L.folded_bias;
     } else {
       decision.scores = model_->classify(window_sequence(p)).scores;

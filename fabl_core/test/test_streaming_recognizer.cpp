@@ -285,6 +285,18 @@ TEST(StreamingRecognizer, pyramids_of_every_depth_equal_the_batch_features)
   }
 }
 
+TEST(StreamingRecognizer, pyramid_decisions_while_the_window_fills_equal_the_batch)
+{
+  // Decisions from the second frame on: windows of every length up to the full one, before and after the
+  // finest segments alone are followed (4 frames with 3 levels), then full windows.
+  StreamingSettings s;
+  s.window_frames = 20;
+  s.min_frames = 2;
+  StreamingRecognizer r(pyramid_model(), s);
+  const auto seq = stream(1);
+  expect_matches_batch(r, 1, seq, seq.timestamps, s);
+}
+
 TEST(StreamingRecognizer, pyramid_windows_in_seconds_equal_the_batch_features)
 {
   expect_seconds_windows_match(pyramid_model());
