@@ -307,11 +307,13 @@ void BM_StreamingFramePyramidModel(benchmark::State & state)
   state.SetLabel(f.source);
 }
 
-/// The floor of a pyramid decision: the product of a dense model with the window's 2 800 features alone
-/// (8 classes, the weights as the recogniser holds them), nothing else. 22 400 multiply-adds in double.
+/// The floor of a pyramid decision in a full window: the product of a dense model (8 classes) with the
+/// features it multiplies, nothing else: of the 2 800 features, the 600 means of the coarse segments are
+/// folded onto the finest ones' weights, so 2 200 rows, 17 600 multiply-adds in double.
 void BM_PyramidScoresProductOnly(benchmark::State & state)
 {
-  const int d = fabl_core::PyramidRecipe{}.dimension(20);
+  const fabl_core::PyramidRecipe recipe;
+  const int d = recipe.dimension(20) - ((1 << (recipe.levels - 1)) - 1) * 10 * 20;
   const Eigen::MatrixXd w = Eigen::MatrixXd::Random(d, 8);
   Eigen::VectorXd x = Eigen::VectorXd::Random(d), scores(8);
   for (auto _ : state) {
