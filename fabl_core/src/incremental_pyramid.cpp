@@ -207,23 +207,32 @@ void IncrementalPyramid::move_range(
   while (have.end > want.end) {remove(--have.end);}
 }
 
+namespace
+{
+
+/// Segments above the finest level: they are numbered first, 0 .. coarse_segments() - 1.
+int coarse_segments(const PyramidRecipe & recipe) {return (1 << (recipe.levels - 1)) - 1;}
+
+}  // namespace
+
 bool IncrementalPyramid::combines(const PyramidRecipe & recipe, int frames)
 {
-  // From this length on the segments of each level are exactly the unions of two of the next level's.
-  return recipe.levels > 1 && frames >= (1 << (recipe.levels - 1));
+  // From this length (the finest level's segment count) on the segments of each level are exactly the
+  // unions of two of the next level's.
+  return recipe.levels > 1 && frames >= coarse_segments(recipe) + 1;
 }
 
 bool IncrementalPyramid::finest_only() const {return combines(recipe_, size());}
 
 int IncrementalPyramid::coarse_mean_count(int joints, const PyramidRecipe & recipe)
 {
-  return ((1 << (recipe.levels - 1)) - 1) * 10 * joints;
+  return coarse_segments(recipe) * 10 * joints;
 }
 
 Eigen::MatrixXd IncrementalPyramid::fold_coarse_means(
   const Eigen::MatrixXd & weights, int joints, const PyramidRecipe & recipe, int frames)
 {
-  const int F = 10 * joints, coarse = (1 << (recipe.levels - 1)) - 1, finest_level = recipe.levels - 1;
+  const int F = 10 * joints, coarse = coarse_segments(recipe), finest_level = recipe.levels - 1;
   const int skip = coarse * F;
   Eigen::MatrixXd folded = weights.bottomRows(weights.rows() - skip);
   const auto bounds = [&](int i, int & b, int & e) {
@@ -252,7 +261,7 @@ void IncrementalPyramid::follow_window()
   const bool rebuild = since_rebuild_ >= rebuild_interval_;
   if (rebuild) {since_rebuild_ = 0;}
   const bool finest = finest_only();
-  const int first_finest = (1 << (recipe_.levels - 1)) - 1;
+  const int first_finest = coarse_segments(recipe_);
   int i = 0;
   for (int level = 0; level < recipe_.levels; ++level) {
     for (int p = 0; p < (1 << level); ++p, ++i) {
@@ -310,7 +319,7 @@ IncrementalPyramidRange join(const IncrementalPyramidRange & a, const Incrementa
 void IncrementalPyramid::combine_coarse_segments()
 {
   // Segment i's halves are segments 2i + 1 and 2i + 2 (level by level numbering); children first.
-  const int first_finest = (1 << (recipe_.levels - 1)) - 1;
+  const int first_finest = coarse_segments(recipe_);
   for (int i = first_finest - 1; i >= 0; --i) {
     const auto k = static_cast<std::size_t>(i), a = 2 * k + 1, b = 2 * k + 2;
     const auto length = [](const Range & r) {return std::max(0L, r.end - r.begin);};
