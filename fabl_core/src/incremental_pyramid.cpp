@@ -224,11 +224,6 @@ bool IncrementalPyramid::combines(const PyramidRecipe & recipe, int frames)
 
 bool IncrementalPyramid::finest_only() const {return combines(recipe_, size());}
 
-int IncrementalPyramid::coarse_mean_count(int joints, const PyramidRecipe & recipe)
-{
-  return coarse_segments(recipe) * 10 * joints;
-}
-
 Eigen::MatrixXd IncrementalPyramid::fold_coarse_means(
   const Eigen::MatrixXd & weights, int joints, const PyramidRecipe & recipe, int frames)
 {
@@ -307,22 +302,16 @@ void combine_statistics(
   }
 }
 
-IncrementalPyramidRange join(const IncrementalPyramidRange & a, const IncrementalPyramidRange & b)
-{
-  if (a.end <= a.begin) {return b;}
-  if (b.end <= b.begin) {return a;}
-  return {a.begin, b.end};
-}
-
 }  // namespace
 
 void IncrementalPyramid::combine_coarse_segments()
 {
   // Segment i's halves are segments 2i + 1 and 2i + 2 (level by level numbering); children first.
-  const int first_finest = coarse_segments(recipe_);
-  for (int i = first_finest - 1; i >= 0; --i) {
+  const auto length = [](const Range & r) {return std::max(0L, r.end - r.begin);};
+  // The union of two adjacent ranges, either possibly empty.
+  const auto join = [&](const Range & x, const Range & y) {return length(x) == 0 ? y : length(y) == 0 ? x : Range{x.begin, y.end};};
+  for (int i = coarse_segments(recipe_) - 1; i >= 0; --i) {
     const auto k = static_cast<std::size_t>(i), a = 2 * k + 1, b = 2 * k + 2;
-    const auto length = [](const Range & r) {return std::max(0L, r.end - r.begin);};
     combine_statistics(length(have_[a]), &mean_[a * width_], &m2_[a * width_], length(have_[b]), &mean_[b * width_],
       &m2_[b * width_], width_, &mean_[k * width_], &m2_[k * width_]);
     have_[k] = join(have_[a], have_[b]);

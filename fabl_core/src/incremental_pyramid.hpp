@@ -34,12 +34,6 @@ namespace fabl_core
 namespace detail
 {
 
-/// The frames [begin, end) one set of running statistics describes.
-struct IncrementalPyramidRange
-{
-  long begin{0}, end{0};
-};
-
 class IncrementalPyramid
 {
 public:
@@ -66,18 +60,20 @@ public:
 
   /// Whether a window of @p frames frames follows only the finest segments (see finest_only()).
   static bool combines(const PyramidRecipe & recipe, int frames);
-  /// How many values unordered_features() starts with that are means of coarse segments.
-  static int coarse_mean_count(int joints, const PyramidRecipe & recipe);
   /// In a window of @p frames frames for which combines() holds, a coarse segment's mean is a fixed
   /// combination of the finest segments' means (each weighted by its share of the frames). So the product
   /// of @p weights [unordered_features() rows x classes] with unordered_features() equals that of the rows
-  /// returned here with the vector's values from coarse_mean_count() on: the coarse means' weights moved
-  /// onto the finest means, 3/7 fewer means to multiply with 3 levels.
+  /// returned here with the vector's last rows() values (all but the coarse segments' means, which come
+  /// first): the coarse means' weights moved onto the finest means, 3/7 fewer means to multiply with 3 levels.
   static Eigen::MatrixXd fold_coarse_means(
     const Eigen::MatrixXd & weights, int joints, const PyramidRecipe & recipe, int frames);
 
 private:
-  using Range = IncrementalPyramidRange;
+  /// The frames [begin, end) one set of running statistics describes.
+  struct Range
+  {
+    long begin{0}, end{0};
+  };
 
   int slot(long frame) const {return static_cast<int>(frame % capacity_);}
   const double * values(long frame) const {return &values_[static_cast<std::size_t>(slot(frame)) * width_];}

@@ -59,10 +59,9 @@ struct StreamingRecognizer::Layout
   Eigen::MatrixXd folded_weights;   // [d x classes]
   Eigen::VectorXd folded_bias;
   /// Windows in frames, once full: folded_weights with the coarse segments' means folded onto the finest
-  /// ones' (IncrementalPyramid::fold_coarse_means()); they score the features from coarse_means on.
+  /// ones' (IncrementalPyramid::fold_coarse_means()); they score the last rows() features.
   /// Empty when the window is in seconds or too short for it.
   Eigen::MatrixXd full_window_weights;
-  Eigen::Index coarse_means{0};
 };
 
 struct StreamingRecognizer::Person
@@ -136,7 +135,6 @@ StreamingRecognizer::StreamingRecognizer(std::shared_ptr<const FablModel> model,
     if (settings_.window_seconds <= 0.0 && detail::IncrementalPyramid::combines(model_->pyramid, settings_.window_frames)) {
       L.full_window_weights = detail::IncrementalPyramid::fold_coarse_means(
         L.folded_weights, L.joints, model_->pyramid, settings_.window_frames);
-      L.coarse_means = detail::IncrementalPyramid::coarse_mean_count(L.joints, model_->pyramid);
     }
   }
 }
@@ -217,7 +215,7 @@ PushOutcome StreamingRecognizer::push(
     } else if (p.pyramid) {
       p.pyramid->unordered_features(p.raw.data());
       if (L.full_window_weights.size() > 0 && p.pyramid->size() == settings_.window_frames) {
-        decision.scores.noalias() = L.full_window_weights.transpose() * p.raw.tail(p.raw.size() - L.coarse_means);
+        decision.scores.noalias() = L.full_window_weights.transpose() * p.raw.tail(L.full_window_weights.rows());
       } else {
         decision.scores.noalias() = L.folded_weights.transpose() * p.raw;
       }
