@@ -310,12 +310,16 @@ void BM_StreamingFramePyramidModel(benchmark::State & state)
 /// The floor of a pyramid decision in a full window: the product of a dense model (8 classes) with the
 /// features it multiplies, nothing else: of the 2 800 features, the 600 means of the coarse segments are
 /// folded onto the finest ones' weights, so 2 200 rows, 17 600 multiply-adds in double.
+/// T = float is what a decision computes; double beside it as the baseline.
+template<typename T>
 void BM_PyramidScoresProductOnly(benchmark::State & state)
 {
+  using Matrix = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic>;
+  using Vector = Eigen::Matrix<T, Eigen::Dynamic, 1>;
   const fabl_core::PyramidRecipe recipe;
   const int d = recipe.dimension(20) - ((1 << (recipe.levels - 1)) - 1) * 10 * 20;
-  const Eigen::MatrixXd w = Eigen::MatrixXd::Random(d, 8);
-  Eigen::VectorXd x = Eigen::VectorXd::Random(d), scores(8);
+  const Matrix w = Matrix::Random(d, 8);
+  Vector x = Vector::Random(d), scores(8);
   for (auto _ : state) {
     scores.noalias() = w.transpose() * x;
     benchmark::DoNotOptimize(scores.data());
@@ -355,7 +359,9 @@ int main(int argc, char ** argv)
   ->Unit(benchmark::kNanosecond);
   benchmark::RegisterBenchmark("Streaming/frame_20_joints_pyramid_model", BM_StreamingFramePyramidModel)->Arg(1)->Arg(3)
   ->Arg(1000000)->Unit(benchmark::kNanosecond);
-  benchmark::RegisterBenchmark("Streaming/pyramid_scores_product_only", BM_PyramidScoresProductOnly)
+  benchmark::RegisterBenchmark("Streaming/pyramid_scores_product_only/float", BM_PyramidScoresProductOnly<float>)
+  ->Unit(benchmark::kNanosecond);
+  benchmark::RegisterBenchmark("Streaming/pyramid_scores_product_only/double_baseline", BM_PyramidScoresProductOnly<double>)
   ->Unit(benchmark::kNanosecond);
   benchmark::RegisterBenchmark("Streaming/recompute_window_baseline", BM_StreamingFrame_RecomputeBaseline)
   ->Unit(benchmark::kNanosecond);

@@ -352,7 +352,8 @@ void IncrementalPyramid::features(Eigen::Ref<Eigen::VectorXd> out)
   for (std::size_t k = 0; k < order.size(); ++k) {out[order[k]] = unordered_[k];}
 }
 
-void IncrementalPyramid::unordered_features(double * out)
+template<typename Out>
+void IncrementalPyramid::unordered_features(Out * out)
 {
   follow_window();
   const int T = size();
@@ -377,18 +378,23 @@ void IncrementalPyramid::unordered_features(double * out)
   for (int i = 0; i < segment_count_; ++i) {read_segment(i, scale, first, head, tail, out + i * F, out + all + i * F);}
   // Deviations from the variances in one pass, so that the square roots vectorise (this file is compiled
   // without errno and FP-exception semantics for that).
-  double * __restrict deviation = out + all;
-  for (int k = 0; k < all; ++k) {deviation[k] = scale * std::sqrt(std::max(0.0, deviation[k]));}
+  Out * __restrict deviation = out + all;
+  const auto scale_out = static_cast<Out>(scale);
+  for (int k = 0; k < all; ++k) {deviation[k] = scale_out * std::sqrt(std::max(Out(0), deviation[k]));}
 }
 
+template void IncrementalPyramid::unordered_features<double>(double * out);
+template void IncrementalPyramid::unordered_features<float>(float * out);
+
+template<typename Out>
 void IncrementalPyramid::read_segment(int i, double scale, const double * first, const double * head,
-  const double * tail, double * __restrict mean, double * __restrict variance) const
+  const double * tail, Out * __restrict mean, Out * __restrict variance) const
 {
   const auto & r = have_[static_cast<std::size_t>(i)];
   const long n = r.end - r.begin;
   const int j3 = j3_, j6 = 2 * j3_, w = width_;
-  double * __restrict vmean = mean + w;   // the velocities follow the values kept per frame
-  double * __restrict vvariance = variance + w;
+  Out * __restrict vmean = mean + w;   // the velocities follow the values kept per frame
+  Out * __restrict vvariance = variance + w;
   const bool at_head = r.begin == start_, at_tail = r.end == frames_;
   if (n == 1) {   // one value: exactly it, deviation 0
     const double * v = values(r.begin);
@@ -397,7 +403,7 @@ void IncrementalPyramid::read_segment(int i, double scale, const double * first,
     for (int k = j6; k < w; ++k) {mean[k] = scale * v[k];}
     const double * one = at_head ? head : at_tail ? tail : velocity(r.begin);
     for (int k = 0; k < j3; ++k) {vmean[k] = scale * one[k];}
-    std::fill(variance, variance + w + j3, 0.0);
+    std::fill(variance, variance + w + j3, Out(0));
     return;
   }
   const double inv_n = 1.0 / static_cast<double>(n);

@@ -53,8 +53,10 @@ public:
   /// The same values in the window's own order, the order its statistics are kept in (so that every
   /// loop that makes them runs over contiguous memory): @p out [recipe.dimension(joints)] holds feature
   /// feature_order()[k] of pyramid_features() at k. A model whose weights are permuted by feature_order()
-  /// scores them directly.
-  void unordered_features(double * out);
+  /// scores them directly. Out: double (features()) or float (decisions: the statistics stay in double, only
+  /// the values read out are rounded to float, so that the square roots and the product take half the time).
+  template<typename Out>
+  void unordered_features(Out * out);
   /// unordered_features() index -> pyramid_features() index, for @p joints joints and @p recipe.
   static std::vector<int> feature_order(int joints, const PyramidRecipe & recipe);
 
@@ -100,8 +102,9 @@ private:
   /// Segment i's means (scaled) into @p mean and variances (not scaled) into @p variance,
   /// [values_per_segment_] each. @p first: positions of the window's first frame; @p head, @p tail: the
   /// one-sided velocities at the window's ends [3J].
+  template<typename Out>
   void read_segment(int i, double scale, const double * first, const double * head, const double * tail,
-    double * mean, double * variance) const;
+    Out * mean, Out * variance) const;
 
   int joints_, torso_, j3_, width_;   // width_: values kept per frame, [rel 3J | position 3J | distance J]
   int values_per_segment_;          // width_ + 3J: a segment's means, [rel | position - first | distance | velocity]

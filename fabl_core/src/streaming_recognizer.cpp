@@ -55,13 +55,16 @@ struct StreamingRecognizer::Layout
   std::unique_ptr<detail::HistogramTables> tables;
   /// Pyramid models: the standardisation folded into the weights, scores = W'^T x + b' on raw features
   /// (W' = W / scale row-wise, b' = b - W'^T mean), so that a decision needs no standardised copy; rows
-  /// in the order of IncrementalPyramid::unordered_features().
-  Eigen::MatrixXd folded_weights;   // [d x classes]
+  /// in the order of IncrementalPyramid::unordered_features(). In float, as the features a decision reads
+  /// out: the product is bound by the weights' bytes (2 200 x 8 of them for the default model) and takes
+  /// half the time; scores then differ from the batch scores by float rounding (~1e-6), far below any
+  /// threshold or margin that matters.
+  Eigen::MatrixXf folded_weights;   // [d x classes]
   Eigen::VectorXd folded_bias;
   /// Windows in frames, once full: folded_weights with the coarse segments' means folded onto the finest
-  /// ones' (IncrementalPyramid::fold_coarse_means()); they score the last rows() features.
-  /// Empty when the window is in seconds or too short for it.
-  Eigen::MatrixXd full_window_weights;
+  /// ones' (IncrementalPyramid::fold_coarse_means(), in double, then rounded); they score the last rows()
+  /// features. Empty when the window is in seconds or too short for it.
+  Eigen::MatrixXf full_window_weights;
 };
 
 struct StreamingRecognizer::Person
@@ -73,6 +76,8 @@ struct StreamingRecognizer::Person
   /// Pyramid models: the incremental window, and its feature vectors (raw: at decisions in the window's
   /// own order, in window_features() in the model's; standardized: window_features() only).
   std::unique_ptr<detail::IncrementalPyramid> pyramid;
+  Eigen::VectorXf decision_features;   // [d] what a decision scores, in the window's own order
+  Eigen::VectorXf scores;              // [classes] its product with the weights
   Eigen::VectorXd raw, standardized;
   /// Otherwise (recompute mode): the window's stamps and positions.
   detail::FrameRing ring;
@@ -129,12 +134,13 @@ StreamingRecognizer::StreamingRecognizer(std::shared_ptr<const FablModel> model,
     if (static_cast<Eigen::Index>(order.size()) != w.rows()) {
       throw std::logic_error("streaming recogniser: pyramid feature order does not match the model's dimension");
     }
-    L.folded_weights.resize(w.rows(), w.cols());
-    for (std::size_t k = 0; k < order.size(); ++k) {L.folded_weights.row(static_cast<Eigen::Index>(k)) = w.row(order[k]);}
+    Eigen::MatrixXd ordered(w.rows(), w.cols());
+    for (std::size_t k = 0; k < order.size(); ++k) {ordered.row(static_cast<Eigen::Index>(k)) = w.row(order[k]);}
+    L.folded_weights = ordered.cast<float>();
     L.folded_bias = b;
     if (settings_.window_seconds <= 0.0 && detail::IncrementalPyramid::combines(model_->pyramid, settings_.window_frames)) {
       L.full_window_weights = detail::IncrementalPyramid::fold_coarse_means(
-        L.folded_weights, L.joints, model_->pyramid, settings_.window_frames);
+        ordered, L.joints, model_->pyramid, settings_.window_frames).cast<float>();
     }
   }
 }
@@ -175,6 +181,8 @@ PushOutcome StreamingRecognizer::push(
     } else if (model_->kind == FeatureKind::pyramid) {
       slot->pyramid = std::make_unique<detail::IncrementalPyramid>(L.joints, model_->layout.torso, model_->pyramid,
         std::min(settings_.refresh_interval, kPyramidRebuildFrames));
+      slot->decision_features.resize(model_->feature_dimension());
+      slot->scores.resize(L.classes);
       slot->raw.resize(model_->feature_dimension());
       slot->standardized.resize(model_->feature_dimension());
     }
@@ -213,13 +221,12 @@ PushOutcome StreamingRecognizer::push(
     if (p.histograms) {
       p.histograms->scores(decision.scores.data());
     } else if (p.pyramid) {
-      p.pyramid->unordered_features(p.raw.data());
-      if (L.full_window_weights.size() > 0 && p.pyramid->size() == settings_.window_frames) {
-        decision.scores.noalias() = L.full_window_weights.transpose() * p.raw.tail(L.full_window_weights.rows());
-      } else {
-        decision.scores.noalias() = L.folded_weights.transpose() * p.raw;
-      }
-      decision.scores += L.folded_bias;
+      auto & x = p.decision_features;
+      p.pyramid->unordered_features(x.data());
+      const bool full = L.full_window_weights.size() > 0 && p.pyramid->size() == settings_.window_frames;
+      const auto & w = full ? L.full_window_weights : L.folded_weights;
+      p.scores.noalias() = w.transpose() * x.tail(w.rows());
+      decision.scores = p.scores.cast<double>() + L.folded_bias;
     } else {
       decision.scores = model_->classify(window_sequence(p)).scores;
     }

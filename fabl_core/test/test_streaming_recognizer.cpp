@@ -27,8 +27,10 @@ constexpr double kScoreTolerance = 1e-9;
 // between motions): up to ~1e-12 in feature units (values of order 1 after the body-size scaling) before
 // the next rebuild. Features are compared in those units (the standardised difference times the training
 // scale), scores with what that difference can make of them. A wrong frame or segment is off by 1e-3 or more.
+// Decisions read the features out in float and multiply them with float weights (the statistics stay in
+// double): their scores carry float rounding of every product, ~2e-6 here for scores of order 1.
 constexpr double kPyramidFeatureTolerance = 1e-10;
-constexpr double kPyramidScoreTolerance = 1e-6;
+constexpr double kPyramidScoreTolerance = 2e-5;
 
 std::shared_ptr<const fabl_core::FablModel> model()
 {
