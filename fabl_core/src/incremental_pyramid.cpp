@@ -353,7 +353,7 @@ void IncrementalPyramid::features(Eigen::Ref<Eigen::VectorXd> out)
 }
 
 template<typename Out>
-void IncrementalPyramid::unordered_features(Out * out)
+void IncrementalPyramid::unordered_features(Out * out, bool coarse_means)
 {
   follow_window();
   const int T = size();
@@ -375,35 +375,41 @@ void IncrementalPyramid::unordered_features(Out * out)
   // (The coarse ranges set here are let go at the next push(), before any slot of the ring is reused.)
   if (finest_only()) {combine_coarse_segments();}
   const int F = values_per_segment_, all = segment_count_ * F;
-  for (int i = 0; i < segment_count_; ++i) {read_segment(i, scale, first, head, tail, out + i * F, out + all + i * F);}
-  // Deviations from the variances in one pass, so that the square roots vectorise (this file is compiled
-  // without errno and FP-exception semantics for that).
-  Out * __restrict deviation = out + all;
-  const auto scale_out = static_cast<Out>(scale);
-  for (int k = 0; k < all; ++k) {deviation[k] = scale_out * std::sqrt(std::max(Out(0), deviation[k]));}
+  const int unread = coarse_means ? 0 : coarse_segments(recipe_);
+  for (int i = 0; i < segment_count_; ++i) {
+    read_segment(i, scale, first, head, tail, i < unread ? nullptr : out + i * F, out + all + i * F);
+  }
 }
 
-template void IncrementalPyramid::unordered_features<double>(double * out);
-template void IncrementalPyramid::unordered_features<float>(float * out);
+template void IncrementalPyramid::unordered_features<double>(double * out, bool coarse_means);
+template void IncrementalPyramid::unordered_features<float>(float * out, bool coarse_means);
 
 template<typename Out>
 void IncrementalPyramid::read_segment(int i, double scale, const double * first, const double * head,
-  const double * tail, Out * __restrict mean, Out * __restrict variance) const
+  const double * tail, Out * __restrict mean, Out * __restrict deviation) const
 {
   const auto & r = have_[static_cast<std::size_t>(i)];
   const long n = r.end - r.begin;
   const int j3 = j3_, j6 = 2 * j3_, w = width_;
-  Out * __restrict vmean = mean + w;   // the velocities follow the values kept per frame
-  Out * __restrict vvariance = variance + w;
+  const auto scale_out = static_cast<Out>(scale);
+  // The standard deviation of a variance, scaled; rounded to Out before the square root, so that float
+  // read-outs take float square roots (this file is compiled without errno and FP-exception semantics,
+  // so that these loops vectorise).
+  const auto spread = [scale_out](double variance) {
+      return scale_out * std::sqrt(std::max(Out(0), static_cast<Out>(variance)));
+    };
+  Out * __restrict vdeviation = deviation + w;   // the velocities follow the values kept per frame
   const bool at_head = r.begin == start_, at_tail = r.end == frames_;
   if (n == 1) {   // one value: exactly it, deviation 0
-    const double * v = values(r.begin);
-    for (int k = 0; k < j3; ++k) {mean[k] = scale * v[k];}
-    for (int k = j3; k < j6; ++k) {mean[k] = scale * (v[k] - first[k - j3]);}
-    for (int k = j6; k < w; ++k) {mean[k] = scale * v[k];}
-    const double * one = at_head ? head : at_tail ? tail : velocity(r.begin);
-    for (int k = 0; k < j3; ++k) {vmean[k] = scale * one[k];}
-    std::fill(variance, variance + w + j3, Out(0));
+    if (mean) {
+      const double * v = values(r.begin);
+      for (int k = 0; k < j3; ++k) {mean[k] = static_cast<Out>(scale * v[k]);}
+      for (int k = j3; k < j6; ++k) {mean[k] = static_cast<Out>(scale * (v[k] - first[k - j3]));}
+      for (int k = j6; k < w; ++k) {mean[k] = static_cast<Out>(scale * v[k]);}
+      const double * one = at_head ? head : at_tail ? tail : velocity(r.begin);
+      for (int k = 0; k < j3; ++k) {mean[w + k] = static_cast<Out>(scale * one[k]);}
+    }
+    std::fill(deviation, deviation + w + j3, Out(0));
     return;
   }
   const double inv_n = 1.0 / static_cast<double>(n);
@@ -411,10 +417,12 @@ void IncrementalPyramid::read_segment(int i, double scale, const double * first,
   const double * __restrict m2 = &m2_[static_cast<std::size_t>(i) * w];
   // Torso displacement and distance as they are; p(t) - p(first): the mean moves with the first frame,
   // the deviation stays.
-  for (int k = 0; k < j3; ++k) {mean[k] = scale * mu[k];}
-  for (int k = j3; k < j6; ++k) {mean[k] = scale * (mu[k] - first[k - j3]);}
-  for (int k = j6; k < w; ++k) {mean[k] = scale * mu[k];}
-  for (int k = 0; k < w; ++k) {variance[k] = m2[k] * inv_n;}
+  if (mean) {
+    for (int k = 0; k < j3; ++k) {mean[k] = static_cast<Out>(scale * mu[k]);}
+    for (int k = j3; k < j6; ++k) {mean[k] = static_cast<Out>(scale * (mu[k] - first[k - j3]));}
+    for (int k = j6; k < w; ++k) {mean[k] = static_cast<Out>(scale * mu[k]);}
+  }
+  for (int k = 0; k < w; ++k) {deviation[k] = spread(m2[k] * inv_n);}
   // Velocity: the central differences inside the segment (its core), joined with the one-sided value of
   // a window end the segment touches: mean = (n_c mean_c + sum x) / n, M2 = M2_c + n_c (mean_c - mean)^2 +
   // sum (x - mean)^2 (deviations from the final mean: stable).
@@ -423,8 +431,8 @@ void IncrementalPyramid::read_segment(int i, double scale, const double * first,
   const double * __restrict cmu = &vmean_[static_cast<std::size_t>(i) * j3];
   const double * __restrict cm2 = &vm2_[static_cast<std::size_t>(i) * j3];
   if (nc == n) {   // a segment inside the window: its core is all of it
-    for (int k = 0; k < j3; ++k) {vmean[k] = scale * cmu[k];}
-    for (int k = 0; k < j3; ++k) {vvariance[k] = cm2[k] * inv_n;}
+    if (mean) {for (int k = 0; k < j3; ++k) {mean[w + k] = static_cast<Out>(scale * cmu[k]);}}
+    for (int k = 0; k < j3; ++k) {vdeviation[k] = spread(cm2[k] * inv_n);}
     return;
   }
   const double dnc = static_cast<double>(nc);
@@ -434,8 +442,8 @@ void IncrementalPyramid::read_segment(int i, double scale, const double * first,
     const double x0 = use_head * head[k], x1 = use_tail * tail[k];
     const double average = (dnc * mean_c + x0 + x1) * inv_n;
     const double dc = mean_c - average, d0 = x0 - average, d1 = x1 - average;
-    vmean[k] = scale * average;
-    vvariance[k] = (m2_c + dnc * dc * dc + use_head * d0 * d0 + use_tail * d1 * d1) * inv_n;
+    if (mean) {mean[w + k] = static_cast<Out>(scale * average);}
+    vdeviation[k] = spread((m2_c + dnc * dc * dc + use_head * d0 * d0 + use_tail * d1 * d1) * inv_n);
   }
 }
 

@@ -55,8 +55,10 @@ public:
   /// feature_order()[k] of pyramid_features() at k. A model whose weights are permuted by feature_order()
   /// scores them directly. Out: double (features()) or float (decisions: the statistics stay in double, only
   /// the values read out are rounded to float, so that the square roots and the product take half the time).
+  /// @p coarse_means false leaves the coarse segments' means (the values before the rows of
+  /// fold_coarse_means()) unwritten: a product with folded weights does not read them.
   template<typename Out>
-  void unordered_features(Out * out);
+  void unordered_features(Out * out, bool coarse_means = true);
   /// unordered_features() index -> pyramid_features() index, for @p joints joints and @p recipe.
   static std::vector<int> feature_order(int joints, const PyramidRecipe & recipe);
 
@@ -99,12 +101,12 @@ private:
   void move_range(Range & have, Range want, bool rebuild, int columns, const RowOf & row_of, double * mean, double * m2);
   /// Median body size of the window: the element body_size()'s nth_element selects.
   double median_body_size() const {return sorted_body_[sorted_body_.size() / 2];}
-  /// Segment i's means (scaled) into @p mean and variances (not scaled) into @p variance,
-  /// [values_per_segment_] each. @p first: positions of the window's first frame; @p head, @p tail: the
-  /// one-sided velocities at the window's ends [3J].
+  /// Segment i's means into @p mean (none when null) and standard deviations into @p deviation, both
+  /// scaled, [values_per_segment_] each. @p first: positions of the window's first frame; @p head, @p tail:
+  /// the one-sided velocities at the window's ends [3J].
   template<typename Out>
   void read_segment(int i, double scale, const double * first, const double * head, const double * tail,
-    Out * mean, Out * variance) const;
+    Out * mean, Out * deviation) const;
 
   int joints_, torso_, j3_, width_;   // width_: values kept per frame, [rel 3J | position 3J | distance J]
   int values_per_segment_;          // width_ + 3J: a segment's means, [rel | position - first | distance | velocity]

@@ -222,8 +222,8 @@ PushOutcome StreamingRecognizer::push(
       p.histograms->scores(decision.scores.data());
     } else if (p.pyramid) {
       auto & x = p.decision_features;
-      p.pyramid->unordered_features(x.data());
       const bool full = L.full_window_weights.size() > 0 && p.pyramid->size() == settings_.window_frames;
+      p.pyramid->unordered_features(x.data(), !full);
       const auto & w = full ? L.full_window_weights : L.folded_weights;
       p.scores.noalias() = w.transpose() * x.tail(w.rows());
       decision.scores = p.scores.cast<double>() + L.folded_bias;
