@@ -103,7 +103,7 @@ TEST(PyramidFeatures, model_round_trips_with_its_standardisation)
   for (int c = 0; c < 3; ++c) {EXPECT_EQ(back.classify(fabl_core::testing::synthetic_skeleton(c, 4, 6)).label, c);}
 }
 
-TEST(PyramidFeatures, streaming_recomputes_the_window_and_matches_batch)
+TEST(PyramidFeatures, streaming_window_matches_batch)
 {
   const auto m = std::make_shared<const fabl_core::FablModel>(pyramid_model());
   fabl_core::StreamingSettings st;
@@ -123,7 +123,9 @@ TEST(PyramidFeatures, streaming_recomputes_the_window_and_matches_batch)
     w.positions = s.positions.middleRows(t - 14, 15);
     w.timestamps.assign(s.timestamps.begin() + t - 14, s.timestamps.begin() + t + 1);
     EXPECT_LT((r.window_features(1) - m->features(w)).cwiseAbs().maxCoeff(), kTight);
-    EXPECT_LT((d.scores - m->classify(w).scores).cwiseAbs().maxCoeff(), kTight);
+    // Decisions multiply float read-outs with float weights (StreamingRecognizer): float rounding.
+    EXPECT_LT((d.scores - m->classify(w).scores).cwiseAbs().maxCoeff(), 2e-5);
+    EXPECT_EQ(d.best_class, m->classify(w).label);
   }
 }
 

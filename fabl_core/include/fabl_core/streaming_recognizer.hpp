@@ -11,7 +11,10 @@
 ///
 /// For pyramid models (the default recipe) each pyramid segment's running mean and sum of squared
 /// deviations follow the window frame by frame, in frames or in seconds (src/incremental_pyramid.hpp); the
-/// features equal pyramid_features() of the same frames up to rounding (~1e-12).
+/// features equal pyramid_features() of the same frames up to rounding (~1e-12). A decision reads them out
+/// in float and multiplies them with the model's weights in float (half the time of double; the statistics
+/// stay in double), so its scores differ from FablModel::classify() of the same frames by float rounding
+/// (~1e-6 for scores of order 1).
 
 #include <cstdint>
 #include <limits>
