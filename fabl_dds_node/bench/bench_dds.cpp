@@ -51,6 +51,7 @@
 #include "fabl_core/training.hpp"
 #include "fabl_dds_node/conversions.hpp"
 #include "fabl_dds_node/participant_setup.hpp"
+#include "fabl_dds_node/recognizer_node.hpp"
 #include "fabl_idl/msg/BehaviorPubSubTypes.h"
 #include "fabl_idl/msg/SkeletonArrayPubSubTypes.h"
 
@@ -303,6 +304,119 @@ int run_echo(const fabl_dds_node::TopicQos & raw_qos, int socket_peer_port)
   return 0;
 }
 
+// ---------------------------------------------------------------------------------------------- host
+/// Records the one-way latency of every sample: its arrival on the shared monotonic clock minus the
+/// header stamp, which the writer set to its send time (a behaviour carries its skeleton's stamp).
+template<typename Msg>
+class OneWay : public fdds::DataReaderListener
+{
+public:
+  void on_data_available(fdds::DataReader * r) override
+  {
+    fdds::SampleInfo info;
+    while (r->take_next_sample(&m_, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) {continue;}
+      const double latency = mono_now() - fabl_dds_node::to_seconds(m_.header().stamp());
+      std::lock_guard<std::mutex> l(mutex_);
+      samples_.push_back(latency);
+    }
+  }
+  std::vector<double> samples()
+  {
+    std::lock_guard<std::mutex> l(mutex_);
+    return samples_;
+  }
+
+private:
+  Msg m_;
+  std::mutex mutex_;
+  std::vector<double> samples_;
+};
+
+/// The composed path: the recogniser (RecognizerNode, as a library) runs in the process that consumes its
+/// behaviours, which reach that process's reader by Fast DDS's intra-process delivery: one transport hop
+/// from the skeleton writer. Beside it, in the same process, the raw one-way hop of the same message.
+/// The recogniser as a library, on the composed path's topics, configured as the fabl path's node.
+std::unique_ptr<fabl_dds_node::RecognizerNode> composed_node(const std::string & model_path, const std::string & reliability)
+{
+  fabl_dds_node::NodeConfig config;
+  config.model = model_path;
+  config.skeleton_topic = "/bench/composed/skeletons";
+  config.behavior_topic = "/bench/composed/behaviors";
+  config.statistics_topic = "/bench/composed/statistics";
+  config.log_behaviors = "none";
+  config.streaming.window_frames = 20;
+  config.streaming.min_score = -1e9;
+  config.behavior_qos.reliability = reliability;
+  config.validate();
+  auto participant = fabl_dds_node::participant_options_from_environment("bench_dds_composed_node");
+  participant.localhost_only = true;
+  return std::make_unique<fabl_dds_node::RecognizerNode>(config,
+    std::make_shared<const fabl_core::FablModel>(fabl_core::load_model(model_path)), participant);
+}
+
+int run_host(const std::string & model_path, const std::string & reliability)
+{
+  sigset_t s;
+  sigemptyset(&s);
+  sigaddset(&s, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &s, nullptr);   // before Fast DDS's threads exist: only sigwait() sees it
+  const auto node = composed_node(model_path, reliability);
+  const fabl_dds_node::TopicQos behavior_qos{reliability, "volatile", 10};
+  Endpoints e("bench_dds_host");
+  OneWay<fabl_idl::msg::Behavior> composed;
+  OneWay<fabl_idl::msg::SkeletonArray> floor;
+  e.reader("rt/bench/composed/behaviors", e.behaviors, behavior_qos, &composed);
+  e.reader("rt/bench/floor", e.skeletons, kSensorData, &floor);
+  int sig = 0;
+  sigwait(&s, &sig);
+  const auto c = composed.samples(), f = floor.samples();
+  std::printf("composed  skeleton written -> behaviour received in the recogniser's process (1 hop + recognition\n"
+    "          + intra-process delivery):                              p50 %7.1f us  p99 %7.1f us  (%zu samples)\n",
+    1e6 * percentile(c, 0.5), 1e6 * percentile(c, 0.99), c.size());
+  std::printf("floor     raw one-way of the same message into the same process:  p50 %7.1f us  p99 %7.1f us  (%zu samples)\n",
+    1e6 * percentile(f, 0.5), 1e6 * percentile(f, 0.99), f.size());
+  std::printf("ratio     composed / floor: p50 %.2f  p99 %.2f\n", percentile(c, 0.5) / percentile(f, 0.5),
+    percentile(c, 0.99) / percentile(f, 0.99));
+  std::fflush(stdout);
+  return 0;
+}
+
+/// The node's own cost: skeleton writer, recogniser and behaviour reader all in this process, every hop by
+/// intra-process delivery (no transport).
+int run_in_process(const Data & d, int frames, double rate, const std::string & reliability)
+{
+  const std::string domain = std::to_string(150 + ::getpid() % 40);
+  setenv("ROS_DOMAIN_ID", domain.c_str(), 1);
+  setenv("ROS_LOCALHOST_ONLY", "1", 1);
+  const auto node = composed_node(d.model_path, reliability);
+  Endpoints e("bench_dds_in_process");
+  OneWay<fabl_idl::msg::Behavior> behaviors;
+  auto * w = e.writer("rt/bench/composed/skeletons", e.skeletons, kSensorData);
+  e.reader("rt/bench/composed/behaviors", e.behaviors, {reliability, "volatile", 10}, &behaviors);
+  if (!wait_matched(w, 1, 20s)) {
+    std::fprintf(stderr, "bench_dds: endpoints did not match\n");
+    return 1;
+  }
+  std::this_thread::sleep_for(500ms);
+  const auto & seq = d.sequences.front();
+  const auto start = Clock::now();
+  for (int f = 0; f < frames; ++f) {
+    std::this_thread::sleep_until(start + std::chrono::duration<double>(f / rate));
+    fabl_idl::msg::SkeletonArray m;
+    const double t = mono_now();
+    m.header().stamp(fabl_dds_node::to_time(t));
+    m.skeletons().push_back(skeleton(1, t, seq.positions.row(f % seq.frames())));
+    w->write(&m);
+  }
+  std::this_thread::sleep_for(500ms);
+  const auto b = behaviors.samples();
+  std::printf("in-process  skeleton written -> behaviour received, one process (intra-process delivery both ways,\n"
+    "            behaviours %s):                                 p50 %7.1f us  p99 %7.1f us  (%zu samples)\n",
+    reliability.c_str(), 1e6 * percentile(b, 0.5), 1e6 * percentile(b, 0.99), b.size());
+  return 0;
+}
+
 // ------------------------------------------------------------------------------------------- latency
 template<typename Msg>
 class Stamps : public fdds::DataReaderListener
@@ -372,42 +486,58 @@ int run_latency(const Data & d, int frames, double rate, const std::string & rel
   sockaddr_in socket_address{};
   const int socket_fd = loopback_socket(socket_address);
   const pid_t echo = spawn({self, "echo", reliability, std::to_string(ntohs(socket_address.sin_port))});
+  const pid_t host = spawn({self, "host", d.model_path, reliability});
   {
     Endpoints e("bench_dds_latency");
     auto * sk = e.writer("rt/fabl/skeletons", e.skeletons, kSensorData);
     auto * ping = e.writer("rt/bench/ping", e.skeletons, kSensorData);
+    auto * composed = e.writer("rt/bench/composed/skeletons", e.skeletons, kSensorData);
+    auto * floor = e.writer("rt/bench/floor", e.skeletons, kSensorData);
     Stamps<fabl_idl::msg::Behavior> behaviors;
     Stamps<fabl_idl::msg::SkeletonArray> pongs;
     auto * br = e.reader("rt/fabl/behaviors", e.behaviors, raw_qos, &behaviors);
     auto * pr = e.reader("rt/bench/pong", e.skeletons, raw_qos, &pongs);
     if (!wait_matched(sk, 1, 20s) || !wait_matched(ping, 1, 20s) || !wait_matched(br, 1, 20s) ||
-      !wait_matched(pr, 1, 20s))
+      !wait_matched(pr, 1, 20s) || !wait_matched(composed, 1, 20s) || !wait_matched(floor, 1, 20s))
     {
       std::fprintf(stderr, "bench_dds: endpoints did not match\n");
       stop(node);
       stop(echo);
+      stop(host);
       return 1;
     }
     std::this_thread::sleep_for(500ms);   // let discovery settle on both sides
     std::unordered_map<long, double> sent_fabl, sent_raw;
     const auto & seq = d.sequences.front();
     const auto start = Clock::now();
+    // Each frame period is cut in four: each path sends in its own quarter, so that no path's hops
+    // compete with another's for the two cores (written back to back, each inflated the other's figures).
+    const auto at = [&](int f, int quarter) {return start + std::chrono::duration<double>((f + quarter / 4.0) / rate);};
     for (int f = 0; f < frames; ++f) {
-      std::this_thread::sleep_until(start + std::chrono::duration<double>(f / rate));
-      // The same message on both paths; the raw one carries its send time for the one-way figure.
+      // The same message on every path; all but the fabl path carry their send time as the stamp.
       fabl_idl::msg::SkeletonArray m;
       const double stamp = 1000.0 + f / 30.0;
       m.header().stamp(fabl_dds_node::to_time(stamp));
       m.skeletons().push_back(skeleton(1, stamp, seq.positions.row(f % seq.frames())));
+      std::this_thread::sleep_until(at(f, 0));
       const double t_fabl = mono_now();
       sk->write(&m);
       sent_fabl[stamp_key(stamp)] = t_fabl;
+      std::this_thread::sleep_until(at(f, 1));
       const double t_raw = mono_now();
       m.header().stamp(fabl_dds_node::to_time(t_raw));
       m.skeletons()[0].header().stamp(fabl_dds_node::to_time(t_raw));
       ping->write(&m);
       sent_raw[stamp_key(t_raw)] = t_raw;
-      std::this_thread::sleep_for(std::chrono::duration<double>(0.5 / rate));   // keep the two paths apart
+      // The composed path and its floor (the host measures one-way).
+      int quarter = 2;
+      for (auto * w : {composed, floor}) {
+        std::this_thread::sleep_until(at(f, quarter++));
+        const double t = mono_now();
+        m.header().stamp(fabl_dds_node::to_time(t));
+        m.skeletons()[0].header().stamp(fabl_dds_node::to_time(t));
+        w->write(&m);
+      }
     }
     std::this_thread::sleep_for(1s);
     std::vector<double> fabl, raw;
@@ -436,6 +566,7 @@ int run_latency(const Data & d, int frames, double rate, const std::string & rel
   }
   std::fflush(stdout);
   stop(echo);   // prints the one-way figures it recorded
+  stop(host);   // prints the composed path and its floor
   return 0;
 }
 
@@ -533,10 +664,20 @@ int main(int argc, char ** argv)
     if (argc < 4) {return 1;}
     return run_echo({argv[2], "volatile", 10}, std::atoi(argv[3]));
   }
-  if (role != "latency" && role != "soak") {
+  if (role == "host") {
+    if (argc < 4) {return 1;}
+    try {
+      return run_host(argv[2], argv[3]);
+    } catch (const std::exception & e) {
+      std::fprintf(stderr, "bench_dds host: %s\n", e.what());
+      return 1;
+    }
+  }
+  if (role != "latency" && role != "soak" && role != "in-process") {
     std::fprintf(stderr,
       "usage: bench_dds latency [--frames N] [--rate HZ] [--reliability reliable|best_effort] [--recipe default|paper]\n"
-      "       bench_dds soak [--persons P] [--seconds S] [--recipe default|paper]\n");
+      "       bench_dds soak [--persons P] [--seconds S] [--recipe default|paper]\n"
+      "       bench_dds in-process [--frames N] [--rate HZ] [--reliability reliable|best_effort] [--recipe default|paper]\n");
     return 1;
   }
   const std::string reliability = text("--reliability", "reliable");
@@ -555,7 +696,9 @@ int main(int argc, char ** argv)
   char self[4096];
   const ssize_t n = readlink("/proc/self/exe", self, sizeof(self) - 1);
   self[n > 0 ? n : 0] = '\0';
-  const int rc = role == "latency" ? run_latency(d, static_cast<int>(arg("--frames", 2000)), arg("--rate", 100), reliability, self) :
+  const int frames = static_cast<int>(arg("--frames", 2000));
+  const int rc = role == "latency" ? run_latency(d, frames, arg("--rate", 100), reliability, self) :
+    role == "in-process" ? run_in_process(d, frames, arg("--rate", 100), reliability) :
     run_soak(d, static_cast<int>(arg("--persons", 100)), static_cast<int>(arg("--seconds", 60)));
   std::remove(d.model_path.c_str());
   return rc;
