@@ -78,6 +78,20 @@ double percentile(std::vector<double> v, double p)
   return v[static_cast<std::size_t>(p * (v.size() - 1))];
 }
 
+/// One latency line: "<what>  p50 ... us  p99 ... us  (n samples)".
+void print_latency(const std::string & what, const std::vector<double> & v)
+{
+  std::printf("%s p50 %7.1f us  p99 %7.1f us  (%zu samples)\n", what.c_str(), 1e6 * percentile(v, 0.5),
+    1e6 * percentile(v, 0.99), v.size());
+}
+
+/// The ratio line of two latency samples, at p50 and p99.
+void print_ratio(const char * what, const std::vector<double> & a, const std::vector<double> & b)
+{
+  std::printf("%s p50 %.2f  p99 %.2f\n", what, percentile(a, 0.5) / percentile(b, 0.5),
+    percentile(a, 0.99) / percentile(b, 0.99));
+}
+
 /// A participant with the writers and readers a benchmark role needs.
 struct Endpoints
 {
@@ -296,10 +310,9 @@ int run_echo(const fabl_dds_node::TopicQos & raw_qos, int socket_peer_port)
   sigwait(&s, &sig);
   running = false;
   udp.join();
-  std::printf("raw    one-way (echo process, shared monotonic clock):                 p50 %7.1f us  p99 %7.1f us  (%zu samples)\n",
-    1e6 * percentile(echo.one_way, 0.5), 1e6 * percentile(echo.one_way, 0.99), echo.one_way.size());
-  std::printf("socket UDP datagram of %zu bytes, one-way (no DDS):                     p50 %7.1f us  p99 %7.1f us  (%zu samples)\n",
-    kDatagramBytes, 1e6 * percentile(socket_one_way, 0.5), 1e6 * percentile(socket_one_way, 0.99), socket_one_way.size());
+  print_latency("raw    one-way (echo process, shared monotonic clock):                ", echo.one_way);
+  print_latency("socket UDP datagram of " + std::to_string(kDatagramBytes) + " bytes, one-way (no DDS):                    ",
+    socket_one_way);
   std::fflush(stdout);
   return 0;
 }
@@ -371,13 +384,10 @@ int run_host(const std::string & model_path, const std::string & reliability)
   int sig = 0;
   sigwait(&s, &sig);
   const auto c = composed.samples(), f = floor.samples();
-  std::printf("composed  skeleton written -> behaviour received in the recogniser's process (1 hop + recognition\n"
-    "          + intra-process delivery):                              p50 %7.1f us  p99 %7.1f us  (%zu samples)\n",
-    1e6 * percentile(c, 0.5), 1e6 * percentile(c, 0.99), c.size());
-  std::printf("floor     raw one-way of the same message into the same process:  p50 %7.1f us  p99 %7.1f us  (%zu samples)\n",
-    1e6 * percentile(f, 0.5), 1e6 * percentile(f, 0.99), f.size());
-  std::printf("ratio     composed / floor: p50 %.2f  p99 %.2f\n", percentile(c, 0.5) / percentile(f, 0.5),
-    percentile(c, 0.99) / percentile(f, 0.99));
+  print_latency("composed  skeleton written -> behaviour received in the recogniser's process (1 hop + recognition\n"
+    "          + intra-process delivery):                             ", c);
+  print_latency("floor     raw one-way of the same message into the same process: ", f);
+  print_ratio("ratio     composed / floor:", c, f);
   std::fflush(stdout);
   return 0;
 }
@@ -411,9 +421,8 @@ int run_in_process(const Data & d, int frames, double rate, const std::string & 
   }
   std::this_thread::sleep_for(500ms);
   const auto b = behaviors.samples();
-  std::printf("in-process  skeleton written -> behaviour received, one process (intra-process delivery both ways,\n"
-    "            behaviours %s):                                 p50 %7.1f us  p99 %7.1f us  (%zu samples)\n",
-    reliability.c_str(), 1e6 * percentile(b, 0.5), 1e6 * percentile(b, 0.99), b.size());
+  print_latency("in-process  skeleton written -> behaviour received, one process (intra-process delivery both ways,\n"
+    "            behaviours " + reliability + "):                                ", b);
   return 0;
 }
 
@@ -549,19 +558,16 @@ int run_latency(const Data & d, int frames, double rate, const std::string & rel
     }
     std::printf("frames %d at %.0f Hz, 15 joints, one person; behaviours and raw path %s\n", frames, rate,
       reliability.c_str());
-    std::printf("fabl   skeleton written -> behaviour received (2 hops + recognition): p50 %7.1f us  p99 %7.1f us  (%zu samples)\n",
-      1e6 * percentile(fabl, 0.5), 1e6 * percentile(fabl, 0.99), fabl.size());
-    std::printf("raw    same message, echo round trip (2 hops):                         p50 %7.1f us  p99 %7.1f us  (%zu samples)\n",
-      1e6 * percentile(raw, 0.5), 1e6 * percentile(raw, 0.99), raw.size());
-    std::printf("ratio  fabl / raw round trip: p50 %.2f  p99 %.2f\n", percentile(fabl, 0.5) / percentile(raw, 0.5),
-      percentile(fabl, 0.99) / percentile(raw, 0.99));
+    print_latency("fabl   skeleton written -> behaviour received (2 hops + recognition):", fabl);
+    print_latency("raw    same message, echo round trip (2 hops):                        ", raw);
+    print_ratio("ratio  fabl / raw round trip:", fabl, raw);
     std::fflush(stdout);
   }
   stop(node);
   if (socket_fd >= 0) {
     const auto rtt = socket_round_trips(socket_fd, frames, rate);
-    std::printf("socket UDP datagram of %zu bytes, echo round trip (no DDS):              p50 %7.1f us  p99 %7.1f us  (%zu samples)\n",
-      kDatagramBytes, 1e6 * percentile(rtt, 0.5), 1e6 * percentile(rtt, 0.99), rtt.size());
+    print_latency("socket UDP datagram of " + std::to_string(kDatagramBytes) + " bytes, echo round trip (no DDS):             ",
+      rtt);
     ::close(socket_fd);
   }
   std::fflush(stdout);
