@@ -6,7 +6,8 @@
 # then a summary. Exit 0 only if the task completed in order. All traffic stays on 127.0.0.1.
 # Usage: scripts/run_demo.sh [--baxter-data [DATASETS_DIR]]
 #   --baxter-data: the same chain on the real recordings in ../shared/datasets/baxter_fabl instead
-#   (FABL_DEMO_SPEED=2 replays twice as fast; FABL_DEMO_NO_BUILD=1 skips the build)
+#   (FABL_DEMO_SPEED=2 replays twice as fast; FABL_DEMO_NO_BUILD=1 skips the build; FABL_DEMO_COMPOSED=1
+#   runs the recogniser inside fabl_baxter_bridge, `--recognizer`, instead of as a fabl_dds_node process)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 if [ "${1:-}" = "--baxter-data" ]; then shift; exec scripts/run_bridge_demo.sh "$@"; fi
@@ -21,17 +22,25 @@ echo "[demo] generating 4 synthetic people x (8 gestures + idle) x 10 repetition
 $bin/fabl_core/bin/fabl -q synth --out "$work/train" --subjects 1,2,3,4 --repetitions 10 --idle-class
 $bin/fabl_core/bin/fabl -q train --data "$work/train" -o "$work/model.yaml"
 $bin/fabl_core/bin/fabl -q synth --session "$work/session.txt" --session-subject 9 > "$work/schedule.json"
-$bin/fabl_dds_node/bin/fabl_dds_node --config config/fabl_dds_node.yaml -p model:="$work/model.yaml" \
-  2> >(grep --line-buffered -v ': none' | tee "$work/node.log" >&2) &
-node_pid=$!
-$bin/fabl_baxter_bridge/bin/fabl_baxter_bridge --task config/serving_drinks.yaml 2> >(tee "$work/bridge.log" >&2) &
-bridge_pid=$!
+if [ "${FABL_DEMO_COMPOSED:-0}" = 1 ]; then
+  echo "[demo] composed: the recogniser runs inside fabl_baxter_bridge (one DDS hop less)"
+  $bin/fabl_baxter_bridge/bin/fabl_baxter_bridge --task config/serving_drinks.yaml \
+    --recognizer config/fabl_dds_node.yaml --recognizer-param model:="$work/model.yaml" \
+    2> >(tee "$work/bridge.log" | grep --line-buffered -v ': none' >&2) &
+  bridge_pid=$!
+else
+  $bin/fabl_dds_node/bin/fabl_dds_node --config config/fabl_dds_node.yaml -p model:="$work/model.yaml" \
+    2> >(grep --line-buffered -v ': none' | tee "$work/node.log" >&2) &
+  node_pid=$!
+  $bin/fabl_baxter_bridge/bin/fabl_baxter_bridge --task config/serving_drinks.yaml 2> >(tee "$work/bridge.log" >&2) &
+  bridge_pid=$!
+fi
 echo "[demo] replaying person 9: $(/usr/bin/python3 -c "import json,sys; print(', '.join(g['gesture'] for g in json.load(open(sys.argv[1]))))" "$work/schedule.json")"
 $bin/fabl_dds_node/bin/fabl_replay --format baxter --speed "$speed" --wait-for-subscribers 1 "$work/session.txt" \
   2> >(tee "$work/replay.log" >&2)
 sleep 3
 kill -INT $bridge_pid; wait $bridge_pid || true
-kill -INT $node_pid; wait $node_pid || true
+if [ -n "$node_pid" ]; then kill -INT $node_pid; wait $node_pid || true; fi
 sleep 0.5
 # Summary: steps done, wrong triggers, and for each step how long after the gesture's last frame the
 # triggering decision came (stamp time: the replay stamps frames 1/30 s apart from its first stamp).

@@ -6,6 +6,8 @@
 
 #include "fabl_baxter_bridge/bridge_node.hpp"
 #include "fabl_core/errors.hpp"
+#include "fabl_core/model_io.hpp"
+#include "fabl_dds_node/recognizer_node.hpp"
 #include "fabl_dds_node/shutdown_signals.hpp"
 
 int main(int argc, char ** argv)
@@ -20,16 +22,41 @@ int main(int argc, char ** argv)
   app.add_option("--status-topic", o.status_topic, "Status out (fabl_idl/msg/BridgeStatus)")->capture_default_str();
   app.add_option("--person-id", o.person_id, "Follow only this person; 0: any")->capture_default_str();
   app.add_option("--gripper-id", o.gripper_id, "Baxter gripper hardware id in EndEffectorCommand")->capture_default_str();
+  std::string recognizer_file;
+  std::vector<std::string> recognizer_params;
+  auto * recognizer_opt = app.add_option("--recognizer", recognizer_file,
+    "Run the recogniser in this process, from a fabl_dds_node parameter file (e.g. config/fabl_dds_node.yaml):\n"
+    "its behaviours reach the bridge by Fast DDS's intra-process delivery, one DDS hop less than a separate\n"
+    "fabl_dds_node; they are still published on its behavior_topic, which the bridge then follows")
+    ->check(CLI::ExistingFile);
+  app.add_option("--recognizer-param", recognizer_params, "Override a recogniser parameter: key:=value (repeatable)")
+    ->needs(recognizer_opt);
+  app.get_option("--behavior-topic")->excludes(recognizer_opt);
   CLI11_PARSE(app, argc, argv);
 
   const fabl_dds_node::ShutdownSignals shutdown;   // before Fast DDS starts its threads
   try {
     auto task = fabl_baxter_bridge::load_task(task_file);
     const double rate = task.settings.command_rate_hz;
+    // Composed: the recogniser first, so that the bridge's reader meets its writer in this process.
+    std::unique_ptr<fabl_dds_node::RecognizerNode> recognizer;
+    if (!recognizer_file.empty()) {
+      const auto config = fabl_dds_node::resolve_node_config(recognizer_file, recognizer_params);
+      auto model = std::make_shared<const fabl_core::FablModel>(fabl_core::load_model(config.model));
+      recognizer = std::make_unique<fabl_dds_node::RecognizerNode>(config, model,
+        fabl_dds_node::participant_options_from_environment("fabl_baxter_bridge_recognizer"));
+      o.behavior_topic = config.behavior_topic;
+      std::cerr << "[fabl_baxter_bridge] recogniser in this process: " << config.skeleton_topic << " -> "
+                << config.behavior_topic << ", model " << config.model << std::endl;
+    }
     fabl_baxter_bridge::BridgeNode node(std::move(task), o,
       fabl_dds_node::participant_options_from_environment("fabl_baxter_bridge"));
     std::cerr << "[fabl_baxter_bridge] task " << task_file << ", following " << o.behavior_topic << std::endl;
-    while (!shutdown.wait(1.0 / rate)) {node.tick();}
+    while (!shutdown.wait(1.0 / rate)) {
+      node.tick();
+      if (recognizer) {recognizer->tick();}
+    }
+    if (recognizer) {std::cerr << "[fabl_baxter_bridge] recogniser: " << recognizer->counters().summary() << std::endl;}
     const auto s = node.status();
     std::cerr << "[fabl_baxter_bridge] shutting down at step " << s.step << "/" << s.steps << " ("
               << fabl_baxter_bridge::to_string(s.phase) << "), wrong triggers " << s.wrong_triggers << std::endl;

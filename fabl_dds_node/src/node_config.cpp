@@ -208,6 +208,16 @@ void apply_override(NodeConfig & c, const std::string & assignment)
   set_key(c, key, value);
 }
 
+NodeConfig resolve_node_config(
+  const std::string & config_file, const std::vector<std::string> & overrides, const std::string & model)
+{
+  NodeConfig config = config_file.empty() ? NodeConfig{} : load_node_config(config_file);
+  for (const auto & o : overrides) {apply_override(config, o);}
+  if (!model.empty()) {config.model = model;}
+  config.validate();
+  return config;
+}
+
 std::vector<std::pair<std::string, std::string>> node_config_keys()
 {
   std::vector<std::pair<std::string, std::string>> out;

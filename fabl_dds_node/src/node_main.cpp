@@ -30,11 +30,7 @@ int main(int argc, char ** argv)
   const fabl_dds_node::ShutdownSignals shutdown;   // before Fast DDS starts its threads
 
   try {
-    fabl_dds_node::NodeConfig config = config_file.empty() ? fabl_dds_node::NodeConfig{} :
-      fabl_dds_node::load_node_config(config_file);
-    for (const auto & o : overrides) {fabl_dds_node::apply_override(config, o);}
-    if (!model.empty()) {config.model = model;}
-    config.validate();
+    const auto config = fabl_dds_node::resolve_node_config(config_file, overrides, model);
     auto m = std::make_shared<const fabl_core::FablModel>(fabl_core::load_model(config.model));
     const auto participant = fabl_dds_node::participant_options_from_environment("fabl_dds_node");
     fabl_dds_node::RecognizerNode node(config, m, participant);

@@ -91,6 +91,10 @@ int main(int argc, char ** argv)
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
+    // The writer has matched the readers, but a reader may not have matched the writer yet (each side
+    // learns of the other on its own), and a best-effort reader drops the samples of a writer it has not
+    // matched: without this pause a composed demo run lost its first 2 of 838 frames.
+    if (wait_for > 0) {std::this_thread::sleep_for(std::chrono::milliseconds(250));}
 
     std::size_t longest = 0;
     for (const auto & p : persons) {longest = std::max<std::size_t>(longest, static_cast<std::size_t>(p.frames()));}

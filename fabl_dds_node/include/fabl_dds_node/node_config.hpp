@@ -48,6 +48,14 @@ NodeConfig load_node_config(const std::string & path, const std::string & node_n
 /// @throws fabl_core::ConfigError naming the key.
 void apply_override(NodeConfig & config, const std::string & assignment);
 
+/// What a command line gives: the parameter file @p config_file (empty: the defaults), then each of
+/// @p overrides (key:=value) in order, then @p model (a path taken as it is, not parsed) when not empty;
+/// validated. Shared by fabl_dds_node and the processes that host the recogniser themselves
+/// (fabl_baxter_bridge --recognizer).
+/// @throws fabl_core::ConfigError naming the file, line or key.
+NodeConfig resolve_node_config(
+  const std::string & config_file, const std::vector<std::string> & overrides, const std::string & model = "");
+
 /// Every key the node understands, with a one-line description, for --help and the README.
 std::vector<std::pair<std::string, std::string>> node_config_keys();
 
