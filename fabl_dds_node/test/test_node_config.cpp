@@ -104,6 +104,20 @@ TEST(NodeConfig, relative_model_path_is_relative_to_the_file)
   EXPECT_EQ(c.model, path.substr(0, path.find_last_of('/') + 1) + "models/m.yaml");
 }
 
+TEST(NodeConfig, command_line_resolution_applies_file_then_overrides_then_model)
+{
+  const auto path = write("fabl_dds_node:\n  ros__parameters:\n    model: a.yaml\n    stride: 2\n");
+  auto c = fabl_dds_node::resolve_node_config(path, {"stride:=3", "window_frames:=30"});
+  EXPECT_EQ(c.streaming.stride, 3);
+  EXPECT_EQ(c.streaming.window_frames, 30);
+  EXPECT_NE(c.model.find("a.yaml"), std::string::npos);
+  c = fabl_dds_node::resolve_node_config(path, {"model:=b.yaml"}, "/models/c: d.yaml");   // taken as it is
+  EXPECT_EQ(c.model, "/models/c: d.yaml");
+  // Validated: no model at all, or an override out of range, names the key.
+  expect_config_error([] {fabl_dds_node::resolve_node_config("", {});}, "model");
+  expect_config_error([&] {fabl_dds_node::resolve_node_config(path, {"stride:=0"});}, "stride");
+}
+
 TEST(NodeConfig, ros_topics_map_to_dds_topics_with_rt_prefix)
 {
   EXPECT_EQ(fabl_dds_node::dds_topic_name("/fabl/skeletons"), "rt/fabl/skeletons");
