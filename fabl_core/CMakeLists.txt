@@ -127,6 +127,7 @@ if(BUILD_TESTING)
     test_pyramid_features
     test_msr_reader
     test_dataset_readers
+    test_body_part_selection
   )
   foreach(t ${FABL_TESTS})
     add_executable(${t} test/${t}.cpp)

@@ -51,6 +51,10 @@ void add_model_options(CLI::App & app, ModelOptions & o)
   ->check(CLI::IsMember({"paper", "pyramid", "default"}))->capture_default_str();
   app.add_option("--levels", o.levels, "Temporal pyramid levels of the pyramid recipe (3: 1 + 2 + 4 segments)")
   ->check(CLI::Range(1, 6))->capture_default_str();
+  app.add_option("--keep-joints", o.keep_joints,
+    "Body-part selection (pyramid recipe): keep the torso and the K-1 joints FABL's joint norms rank highest, "
+    "retrain on them; the model then ignores the others (faster streaming). 0: all joints")
+  ->check(CLI::NonNegativeNumber)->capture_default_str();
   app.add_option("--ranges", o.ranges_csv,
     "Histogram ranges from a CSV in the authors' format; default: fitted on the training subjects only")
   ->check(CLI::ExistingFile);
@@ -145,6 +149,7 @@ fabl_core::TrainingOptions make_training_options(const ModelOptions & o, const f
     t.pyramid.levels = o.levels;
     t.standardize = true;
   }
+  t.keep_joints = o.keep_joints;
   t.solver.gamma_modality = o.gamma_modality;
   t.solver.gamma_joint = o.gamma_joint;
   t.solver.intercept = o.intercept == "paper" ? fabl_core::InterceptMode::paper : fabl_core::InterceptMode::fitted;

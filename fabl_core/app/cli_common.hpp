@@ -28,6 +28,7 @@ struct ModelOptions
 {
   std::string recipe{"default"};
   int levels{3};
+  int keep_joints{0};
   std::string ranges_csv;
   double gamma_modality{1.0};
   double gamma_joint{0.1};

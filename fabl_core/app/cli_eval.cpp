@@ -157,6 +157,7 @@ void run_eval(const EvalArgs & a)
           ro.solver.gamma_modality = r.folds.front().selection->gamma_modality;
           ro.solver.gamma_joint = r.folds.front().selection->gamma_joint;
           ro.pyramid.levels = r.folds.front().selection->levels;
+          ro.keep_joints = r.folds.front().selection->keep_joints;
         }
         std::vector<const fabl_core::LabeledSequence *> all;
         for (const auto & sq : run.dataset.sequences) {all.push_back(&sq);}

@@ -34,6 +34,11 @@ void run_train(const TrainArgs & a)
   fmt::print("trained on {} sequences: {} features x {} classes, {} iterations{}, objective {:.6g}; saved {}\n",
     train.size(), model.feature_dimension(), model.class_count(), fit.iterations,
     fit.converged ? "" : " (iteration limit reached)", fit.objective.empty() ? 0.0 : fit.objective.back(), a.output);
+  if (!model.feature_joints.empty()) {
+    std::string names;
+    for (int j : model.feature_joints) {names += (names.empty() ? "" : ", ") + model.layout.joints[static_cast<std::size_t>(j)].name;}
+    fmt::print("body-part selection: {} of {} joints: {}\n", model.feature_joint_count(), model.layout.size(), names);
+  }
 }
 
 }  // namespace

@@ -39,7 +39,8 @@ nlohmann::json evaluation_to_json(const fabl_core::EvaluationResult & r, const f
     nlohmann::json sel = nullptr;
     if (f.selection) {
       sel = {{"gamma_modality", f.selection->gamma_modality}, {"gamma_joint", f.selection->gamma_joint},
-        {"levels", f.selection->levels}, {"inner_mean_class_accuracy", f.selection->inner_accuracy},
+        {"levels", f.selection->levels}, {"keep_joints", f.selection->keep_joints},
+        {"inner_mean_class_accuracy", f.selection->inner_accuracy},
         {"candidates", f.selection->candidates}};
     }
     folds.push_back({
@@ -70,8 +71,10 @@ std::string evaluation_to_text(const fabl_core::EvaluationResult & r)
         fold.confusion.mean_class_accuracy(), fold.confusion.overall_accuracy());
     if (fold.selection) {
       out += fmt::format("        selected by inner cross-validation ({} candidates): gamma_modality {}, gamma_joint {}, "
-          "levels {} (inner mean class accuracy {:.2f} %)\n", fold.selection->candidates, fold.selection->gamma_modality,
-          fold.selection->gamma_joint, fold.selection->levels, fold.selection->inner_accuracy);
+          "levels {}, joints {} (inner mean class accuracy {:.2f} %)\n", fold.selection->candidates,
+          fold.selection->gamma_modality, fold.selection->gamma_joint, fold.selection->levels,
+          fold.selection->keep_joints == 0 ? std::string("all") : std::to_string(fold.selection->keep_joints),
+          fold.selection->inner_accuracy);
     }
   }
   out += fmt::format("pooled: mean class accuracy {:.2f} %, overall accuracy {:.2f} %\n",

@@ -44,13 +44,18 @@ void write_report(const std::string & dir, const std::string & heading, const st
       md += fmt::format("- fold {}: test subjects {}, {} training / {} test sequences, mean class {:.2f} %",
           f + 1, subjects, fold.training_samples, fold.test_samples, fold.confusion.mean_class_accuracy());
       if (fold.selection) {
-        md += fmt::format("; selected gamma_modality {}, gamma_joint {}, levels {} (inner {:.2f} %)",
-            fold.selection->gamma_modality, fold.selection->gamma_joint, fold.selection->levels, fold.selection->inner_accuracy);
+        md += fmt::format("; selected gamma_modality {}, gamma_joint {}, levels {}, joints {} (inner {:.2f} %)",
+            fold.selection->gamma_modality, fold.selection->gamma_joint, fold.selection->levels,
+            fold.selection->keep_joints == 0 ? std::string("all") : std::to_string(fold.selection->keep_joints),
+            fold.selection->inner_accuracy);
       }
       md += "\n";
     }
     const auto groups = r.model.feature_groups();
-    const Eigen::MatrixXd jn = fabl_core::joint_norms(r.model.weights, groups);
+    // Per layout joint; the joints a body-part selection left out have no weights (zero importance).
+    const Eigen::MatrixXd feature_jn = fabl_core::joint_norms(r.model.weights, groups);
+    Eigen::MatrixXd jn = Eigen::MatrixXd::Zero(r.model.layout.size(), feature_jn.cols());
+    for (int k = 0; k < r.model.feature_joint_count(); ++k) {jn.row(r.model.layout_joint(k)) = feature_jn.row(k);}
     const Eigen::MatrixXd mn = fabl_core::modality_norms(r.model.weights, groups);
     std::vector<std::string> modalities;
     for (int m = 0; m < fabl_core::kModalityCount; ++m) {modalities.push_back(fabl_core::modality_name(m));}

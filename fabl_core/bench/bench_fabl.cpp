@@ -277,15 +277,16 @@ void BM_StreamingFrame(benchmark::State & state, bool recording_ranges)
   state.SetLabel(f.source);
 }
 
-/// The default recipe (temporal pyramid, standardised) has no incremental form: the recogniser keeps the
-/// window and computes its features at each decision. Same stream and window; random weights.
-void BM_StreamingFramePyramidModel(benchmark::State & state)
+/// The default recipe (temporal pyramid, standardised), kept incrementally per segment. Same stream and
+/// window; random weights. @p selection: the model's body-part selection (layout joints), empty: all 20.
+void BM_StreamingFramePyramidModel(benchmark::State & state, std::vector<int> selection)
 {
   const auto & f = stream_fixture();
   auto model = std::make_shared<fabl_core::FablModel>(*f.model);
   model->kind = fabl_core::FeatureKind::pyramid;
   model->recipe.name = "pyramid";
-  const int d = model->pyramid.dimension(model->layout.size());
+  model->feature_joints = selection;
+  const int d = model->pyramid.dimension(model->feature_joint_count());
   model->weights = Eigen::MatrixXd::Random(d, 8);
   model->feature_mean = Eigen::VectorXd::Zero(d);
   model->feature_scale = Eigen::VectorXd::Ones(d);
@@ -357,8 +358,12 @@ int main(int argc, char ** argv)
   ->Unit(benchmark::kNanosecond);
   benchmark::RegisterBenchmark("Streaming/frame_20_joints_recording_ranges", BM_StreamingFrame, true)->Arg(1)
   ->Unit(benchmark::kNanosecond);
-  benchmark::RegisterBenchmark("Streaming/frame_20_joints_pyramid_model", BM_StreamingFramePyramidModel)->Arg(1)->Arg(3)
-  ->Arg(1000000)->Unit(benchmark::kNanosecond);
+  benchmark::RegisterBenchmark("Streaming/frame_20_joints_pyramid_model", BM_StreamingFramePyramidModel,
+    std::vector<int>{})->Arg(1)->Arg(3)->Arg(1000000)->Unit(benchmark::kNanosecond);
+  // The 10 joints (of 20) that `fabl train --dataset msr --subjects 1,3,5,7,9 --gamma-joint 10 --keep-joints 10`
+  // keeps: right shoulder, spine (the torso), hip centre, both elbows, wrists and hands, head.
+  benchmark::RegisterBenchmark("Streaming/frame_20_joints_pyramid_model_10_joints", BM_StreamingFramePyramidModel,
+    std::vector<int>{1, 3, 6, 7, 8, 9, 10, 11, 12, 19})->Arg(1)->Arg(3)->Unit(benchmark::kNanosecond);
   benchmark::RegisterBenchmark("Streaming/pyramid_scores_product_only/float", BM_PyramidScoresProductOnly<float>)
   ->Unit(benchmark::kNanosecond);
   benchmark::RegisterBenchmark("Streaming/pyramid_scores_product_only/double_baseline", BM_PyramidScoresProductOnly<double>)

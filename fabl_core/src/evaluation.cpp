@@ -68,8 +68,23 @@ Selection select_hyperparameters(
     for (std::size_t i = 0; i < sorted.size(); ++i) {fold_test[i % fold_test.size()].push_back(sorted[i]);}
   }
   const std::vector<int> levels = options.kind == FeatureKind::pyramid ? grid.levels : std::vector<int>{options.pyramid.levels};
+  // Mean class accuracy of @p o over the inner folds.
+  const auto inner_accuracy = [&](const TrainingOptions & o) {
+      ConfusionMatrix c(static_cast<int>(class_names.size()));
+      for (const auto & test : fold_test) {
+        std::vector<const LabeledSequence *> train;
+        for (const auto * s : training) {
+          if (std::find(test.begin(), test.end(), s) == test.end()) {train.push_back(s);}
+        }
+        if (train.empty() || test.empty()) {continue;}
+        const FablModel m = train_model(train, layout, class_names, o);
+        for (const auto * s : test) {c.add(s->label, m.classify(s->skeleton).label);}
+      }
+      return c.mean_class_accuracy();
+    };
   Selection best;
   best.inner_accuracy = -1.0;
+  best.keep_joints = options.keep_joints;
   for (int lv : levels) {
     for (double gm : grid.gamma_modality) {
       for (double gj : grid.gamma_joint) {
@@ -77,24 +92,33 @@ Selection select_hyperparameters(
         o.pyramid.levels = lv;
         o.solver.gamma_modality = gm;
         o.solver.gamma_joint = gj;
-        ConfusionMatrix c(static_cast<int>(class_names.size()));
-        for (const auto & test : fold_test) {
-          std::vector<const LabeledSequence *> train;
-          for (const auto * s : training) {
-            if (std::find(test.begin(), test.end(), s) == test.end()) {train.push_back(s);}
-          }
-          if (train.empty() || test.empty()) {continue;}
-          const FablModel m = train_model(train, layout, class_names, o);
-          for (const auto * s : test) {c.add(s->label, m.classify(s->skeleton).label);}
-        }
+        const double accuracy = inner_accuracy(o);
         ++best.candidates;
         // Ties go to the larger gammas (the sparser, simpler model): candidates are tried in ascending order.
-        if (c.mean_class_accuracy() >= best.inner_accuracy) {
-          best.inner_accuracy = c.mean_class_accuracy();
+        if (accuracy >= best.inner_accuracy) {
+          best.inner_accuracy = accuracy;
           best.gamma_modality = gm;
           best.gamma_joint = gj;
           best.levels = lv;
         }
+      }
+    }
+  }
+  // Then the body-part selection with those fixed (unless the caller fixed it): one more inner
+  // cross-validation per count rather than a grid that many times larger.
+  if (options.kind == FeatureKind::pyramid && options.keep_joints == 0) {
+    for (int k : grid.keep_joints) {
+      if (k <= 0 || k >= layout.size()) {continue;}
+      TrainingOptions o = options;
+      o.pyramid.levels = best.levels;
+      o.solver.gamma_modality = best.gamma_modality;
+      o.solver.gamma_joint = best.gamma_joint;
+      o.keep_joints = k;
+      const double accuracy = inner_accuracy(o);
+      ++best.candidates;
+      if (accuracy >= best.inner_accuracy) {   // ties: the smaller selection, the cheaper model
+        best.inner_accuracy = accuracy;
+        best.keep_joints = k;
       }
     }
   }
@@ -128,6 +152,7 @@ EvaluationResult cross_validate(
       chosen.solver.gamma_modality = selection->gamma_modality;
       chosen.solver.gamma_joint = selection->gamma_joint;
       chosen.pyramid.levels = selection->levels;
+      chosen.keep_joints = selection->keep_joints;
     }
     if (progress) {progress(f, folds, "training on " + std::to_string(train.size()) + " sequences");}
     FablFit fit;

@@ -1,5 +1,6 @@
 #include "fabl_core/fabl_model.hpp"
 
+#include <algorithm>
 #include <string>
 
 #include "fabl_core/errors.hpp"
@@ -9,15 +10,41 @@ namespace fabl_core
 
 const char * to_string(FeatureKind kind) {return kind == FeatureKind::pyramid ? "pyramid" : "histogram";}
 
+int FablModel::feature_joint_count() const
+{
+  return feature_joints.empty() ? layout.size() : static_cast<int>(feature_joints.size());
+}
+
+int FablModel::feature_torso() const
+{
+  if (feature_joints.empty()) {return layout.torso;}
+  const auto it = std::find(feature_joints.begin(), feature_joints.end(), layout.torso);
+  return it == feature_joints.end() ? -1 : static_cast<int>(it - feature_joints.begin());
+}
+
+SkeletonSequence FablModel::feature_sequence(const SkeletonSequence & sequence) const
+{
+  if (feature_joints.empty()) {return sequence;}
+  SkeletonSequence out;
+  out.joint_count = feature_joint_count();
+  out.timestamps = sequence.timestamps;
+  out.positions.resize(sequence.positions.rows(), 3 * out.joint_count);
+  for (int k = 0; k < out.joint_count; ++k) {
+    out.positions.middleCols(3 * k, 3) = sequence.positions.middleCols(3 * layout_joint(k), 3);
+  }
+  return out;
+}
+
 int FablModel::expected_dimension() const
 {
-  return kind == FeatureKind::pyramid ? pyramid.dimension(layout.size()) : recipe.dimension(layout.size());
+  const int J = feature_joint_count();
+  return kind == FeatureKind::pyramid ? pyramid.dimension(J) : recipe.dimension(J);
 }
 
 GroupStructure FablModel::feature_groups() const
 {
-  return kind == FeatureKind::pyramid ? pyramid_feature_groups(pyramid, layout.size()) :
-         histogram_feature_groups(recipe, layout.size());
+  const int J = feature_joint_count();
+  return kind == FeatureKind::pyramid ? pyramid_feature_groups(pyramid, J) : histogram_feature_groups(recipe, J);
 }
 
 void FablModel::validate() const
@@ -33,6 +60,17 @@ void FablModel::validate() const
     ranges.validate();
   } else {
     pyramid.validate();
+  }
+  if (!feature_joints.empty()) {
+    if (kind != FeatureKind::pyramid) {throw InvalidInput("model: a joint selection needs the pyramid recipe");}
+    for (std::size_t k = 0; k < feature_joints.size(); ++k) {
+      const int j = feature_joints[k];
+      if (j < 0 || j >= layout.size() || (k > 0 && j <= feature_joints[k - 1])) {
+        throw InvalidInput("model: feature joints must be distinct joints of layout '" + layout.name + "' in layout order");
+      }
+    }
+    if (feature_torso() < 0) {throw InvalidInput("model: the feature joints must include the torso '" +
+              layout.joints[static_cast<std::size_t>(layout.torso)].name + "'");}
   }
   if (class_names.size() < 2) {throw InvalidInput("model: needs at least 2 classes");}
   const int d = expected_dimension();
@@ -60,7 +98,9 @@ Eigen::VectorXd FablModel::features(const SkeletonSequence & sequence) const
     throw InvalidInput("sequence has " + std::to_string(sequence.joint_count) + " joints, layout '" + layout.name +
             "' has " + std::to_string(layout.size()));
   }
-  Eigen::VectorXd x = kind == FeatureKind::pyramid ? pyramid_features(sequence, layout.torso, pyramid) :
+  Eigen::VectorXd x = kind == FeatureKind::pyramid ?
+    (feature_joints.empty() ? pyramid_features(sequence, layout.torso, pyramid) :
+    pyramid_features(feature_sequence(sequence), feature_torso(), pyramid)) :
     histogram_features(sequence, layout.torso, recipe, ranges);
   if (feature_mean.size() > 0) {x = ((x - feature_mean).array() / feature_scale.array()).matrix();}
   return x;

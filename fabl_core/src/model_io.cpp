@@ -66,6 +66,11 @@ std::string model_to_yaml(const FablModel & m)
     out << YAML::Key << "levels" << YAML::Value << m.pyramid.levels;
   }
   out << YAML::EndMap;
+  if (!m.feature_joints.empty()) {
+    out << YAML::Key << "feature_joints" << YAML::Value << YAML::Flow << YAML::BeginSeq;   // body-part selection
+    for (int j : m.feature_joints) {out << m.layout.joints[static_cast<std::size_t>(j)].name;}
+    out << YAML::EndSeq;
+  }
 
   if (m.feature_mean.size() > 0) {
     out << YAML::Key << "standardization" << YAML::Value << YAML::BeginMap;
@@ -131,8 +136,8 @@ FablModel parse_model(const std::string & text, const std::string & src)
       " is not supported (this build reads versions 1 and " + std::to_string(kModelFormatVersion) + ")");
   }
   reject_unknown_keys(src, root,
-    {"format", "format_version", "layout", "recipe", "ranges", "standardization", "solver", "classes", "bias",
-      "weights"}, "model");
+    {"format", "format_version", "layout", "recipe", "feature_joints", "ranges", "standardization", "solver",
+      "classes", "bias", "weights"}, "model");
 
   FablModel m;
   m.layout = joint_layout_from_yaml(require(src, root, "layout"), src);
@@ -182,6 +187,16 @@ FablModel parse_model(const std::string & text, const std::string & src)
       (std::string(which) == "lo" ? m.ranges.lo : m.ranges.hi)[static_cast<std::size_t>(mod)] = M;
     }
   }
+  }
+  if (const YAML::Node fj = root["feature_joints"]) {
+    if (!fj.IsSequence() || fj.size() == 0) {fail(src, fj, "key 'feature_joints': expected a list of joint names");}
+    for (std::size_t k = 0; k < fj.size(); ++k) {
+      const auto name = as<std::string>(src, fj[k], "feature_joints[" + std::to_string(k) + "]", "a joint name");
+      const int j = m.layout.index_of(name);
+      if (j < 0) {fail(src, fj[k], "key 'feature_joints': '" + name + "' is not a joint of layout '" + m.layout.name + "'");}
+      m.feature_joints.push_back(j);
+    }
+    if (m.kind != FeatureKind::pyramid) {fail(src, fj, "key 'feature_joints': a joint selection needs the pyramid recipe");}
   }
   if (const YAML::Node st = root["standardization"]) {
     reject_unknown_keys(src, st, {"mean", "scale"}, "standardization");

@@ -48,7 +48,11 @@ void StreamingSettings::validate() const
 /// What all persons share: the histogram tables of a histogram model, the folded weights of a pyramid model.
 struct StreamingRecognizer::Layout
 {
-  int joints{0}, classes{0};
+  int joints{0}, classes{0};   // joints: of the model's layout, what a frame has
+  /// Pyramid models: the joints their features use (all, or the model's body-part selection) and, for a
+  /// selection, where each one's coordinates are in a frame.
+  int feature_joints{0};
+  std::vector<int> gather;
   /// Histogram models without standardisation only. Pyramid models have incremental windows of their own
   /// (see Person); standardised histogram models (no tool makes them; the library can) keep their frames,
   /// turned into features at each decision (~33 us for 45 frames of 20 joints, fine at 30 Hz per person).
@@ -76,6 +80,7 @@ struct StreamingRecognizer::Person
   /// Pyramid models: the incremental window, and its feature vectors (raw: at decisions in the window's
   /// own order, in window_features() in the model's; standardized: window_features() only).
   std::unique_ptr<detail::IncrementalPyramid> pyramid;
+  Eigen::VectorXd selected;            // [3 x feature joints] a frame's coordinates of the selected joints
   Eigen::VectorXf decision_features;   // [d] what a decision scores, in the window's own order
   Eigen::VectorXf scores;              // [classes] its product with the weights
   Eigen::VectorXd raw, standardized;
@@ -118,6 +123,10 @@ StreamingRecognizer::StreamingRecognizer(std::shared_ptr<const FablModel> model,
   if (settings_.min_frames == 0) {settings_.min_frames = settings_.window_seconds > 0.0 ? 2 : settings_.window_frames;}
   auto & L = *layout_;
   L.joints = model_->layout.size();
+  L.feature_joints = model_->feature_joint_count();
+  for (int k = 0; k < static_cast<int>(model_->feature_joints.size()); ++k) {
+    for (int a = 0; a < 3; ++a) {L.gather.push_back(3 * model_->layout_joint(k) + a);}
+  }
   L.classes = model_->class_count();
   if (model_->kind == FeatureKind::histogram && model_->feature_mean.size() == 0) {
     L.tables = std::make_unique<detail::HistogramTables>(*model_);
@@ -130,7 +139,7 @@ StreamingRecognizer::StreamingRecognizer(std::shared_ptr<const FablModel> model,
       b -= w.transpose() * model_->feature_mean;
     }
     // Rows in the incremental window's own order, so that its values are scored where they are made.
-    const auto order = detail::IncrementalPyramid::feature_order(L.joints, model_->pyramid);
+    const auto order = detail::IncrementalPyramid::feature_order(L.feature_joints, model_->pyramid);
     if (static_cast<Eigen::Index>(order.size()) != w.rows()) {
       throw std::logic_error("streaming recogniser: pyramid feature order does not match the model's dimension");
     }
@@ -140,7 +149,7 @@ StreamingRecognizer::StreamingRecognizer(std::shared_ptr<const FablModel> model,
     L.folded_bias = b;
     if (settings_.window_seconds <= 0.0 && detail::IncrementalPyramid::combines(model_->pyramid, settings_.window_frames)) {
       L.full_window_weights = detail::IncrementalPyramid::fold_coarse_means(
-        ordered, L.joints, model_->pyramid, settings_.window_frames).cast<float>();
+        ordered, L.feature_joints, model_->pyramid, settings_.window_frames).cast<float>();
     }
   }
 }
@@ -179,8 +188,9 @@ PushOutcome StreamingRecognizer::push(
       slot->histograms = std::make_unique<detail::IncrementalHistograms>(
         *L.tables, settings_.window_seconds > 0.0 ? 0 : settings_.window_frames, settings_.refresh_interval);
     } else if (model_->kind == FeatureKind::pyramid) {
-      slot->pyramid = std::make_unique<detail::IncrementalPyramid>(L.joints, model_->layout.torso, model_->pyramid,
+      slot->pyramid = std::make_unique<detail::IncrementalPyramid>(L.feature_joints, model_->feature_torso(), model_->pyramid,
         std::min(settings_.refresh_interval, kPyramidRebuildFrames));
+      slot->selected.resize(static_cast<Eigen::Index>(L.gather.size()));
       slot->decision_features.resize(model_->feature_dimension());
       slot->scores.resize(L.classes);
       slot->raw.resize(model_->feature_dimension());
@@ -206,6 +216,10 @@ PushOutcome StreamingRecognizer::push(
     x = contiguous.data();
   }
   if (p.pyramid) {
+    if (!L.gather.empty()) {   // a body-part selection: only the selected joints enter the window
+      for (std::size_t k = 0; k < L.gather.size(); ++k) {p.selected[static_cast<Eigen::Index>(k)] = x[L.gather[k]];}
+      x = p.selected.data();
+    }
     p.pyramid->push(stamp, x);
     trim(settings_, stamp, *p.pyramid);
   } else if (p.histograms) {

@@ -1,6 +1,8 @@
 #include "fabl_core/training.hpp"
 
+#include <algorithm>
 #include <string>
+#include <utility>
 
 #include "fabl_core/errors.hpp"
 
@@ -23,11 +25,42 @@ Eigen::MatrixXd feature_matrix(const FablModel & model, const std::vector<const 
   return X;
 }
 
+std::vector<int> most_important_joints(const FablModel & model, int count)
+{
+  if (count < 2) {throw InvalidInput("a body-part selection keeps at least 2 joints (the torso and one more)");}
+  const Eigen::MatrixXd norms = joint_norms(model.weights, model.feature_groups());   // [feature joints x classes]
+  std::vector<std::pair<double, int>> ranked;
+  for (int k = 0; k < model.feature_joint_count(); ++k) {
+    const int j = model.layout_joint(k);
+    if (j != model.layout.torso) {ranked.emplace_back(norms.row(k).norm(), j);}
+  }
+  // Largest norm first; equal norms by layout order, so that the choice does not depend on the sort.
+  std::sort(ranked.begin(), ranked.end(), [](const auto & a, const auto & b) {
+      return a.first != b.first ? a.first > b.first : a.second < b.second;
+    });
+  std::vector<int> keep{model.layout.torso};
+  for (std::size_t i = 0; i < ranked.size() && static_cast<int>(keep.size()) < count; ++i) {keep.push_back(ranked[i].second);}
+  std::sort(keep.begin(), keep.end());
+  return keep;
+}
+
 FablModel train_model(
   const std::vector<const LabeledSequence *> & training, const JointLayout & layout,
   const std::vector<std::string> & class_names, const TrainingOptions & options, FablFit * fit_out)
 {
   if (training.empty()) {throw InvalidInput("no training sequences");}
+  if (options.keep_joints < 0) {throw InvalidInput("keep_joints must be >= 0 (0: all joints)");}
+  if (options.keep_joints > 0 && options.keep_joints < layout.size()) {
+    if (options.kind != FeatureKind::pyramid) {throw InvalidInput("a body-part selection (keep_joints) needs the pyramid recipe");}
+    // FABL's joint norms of the model on all joints rank the body parts; the selected ones are trained
+    // on again alone, so that their weights (and standardisation) are fitted without the others.
+    TrainingOptions all = options;
+    all.keep_joints = 0;
+    const FablModel full = train_model(training, layout, class_names, all);
+    TrainingOptions selected = all;
+    selected.selected_joints = most_important_joints(full, options.keep_joints);
+    return train_model(training, layout, class_names, selected, fit_out);
+  }
   options.recipe.validate();
   options.pyramid.validate();
   options.solver.validate();
@@ -40,6 +73,16 @@ FablModel train_model(
   model.pyramid = options.pyramid;
   model.solver = options.solver;
   model.class_names = class_names;
+  model.feature_joints = options.selected_joints;
+  if (!model.feature_joints.empty()) {
+    if (options.kind != FeatureKind::pyramid) {throw InvalidInput("a body-part selection needs the pyramid recipe");}
+    const auto & fj = model.feature_joints;
+    const bool ascending = std::adjacent_find(fj.begin(), fj.end(), [](int a, int b) {return a >= b;}) == fj.end();
+    if (!ascending || fj.front() < 0 || fj.back() >= layout.size() || model.feature_torso() < 0) {
+      throw InvalidInput("selected joints must be distinct joints of layout '" + layout.name +
+              "' in layout order, the torso among them");
+    }
+  }
   if (options.kind == FeatureKind::pyramid) {
     model.ranges.joint_count = layout.size();   // unused by this kind
   } else if (options.fixed_ranges) {

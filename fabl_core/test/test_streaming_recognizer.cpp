@@ -299,6 +299,39 @@ TEST(StreamingRecognizer, pyramid_decisions_while_the_window_fills_equal_the_bat
   expect_matches_batch(r, 1, seq, seq.timestamps, s);
 }
 
+TEST(StreamingRecognizer, body_part_selection_windows_equal_the_batch_features)
+{
+  // A 5-joint layout of which the model keeps 3: frames carry all 5, the window follows the 3.
+  const auto ds = fabl_core::testing::synthetic_dataset_with_distractors(2, 3);
+  std::vector<const fabl_core::LabeledSequence *> train;
+  for (const auto & q : ds.sequences) {train.push_back(&q);}
+  fabl_core::TrainingOptions o;
+  o.kind = fabl_core::FeatureKind::pyramid;
+  o.recipe.name = "pyramid";
+  o.standardize = true;
+  o.keep_joints = 3;
+  const auto m = std::make_shared<const fabl_core::FablModel>(fabl_core::train_model(train, ds.layout, ds.class_names, o));
+  ASSERT_EQ(m->feature_joint_count(), 3);
+  fabl_core::SkeletonSequence seq;
+  seq.joint_count = 5;
+  for (const auto & q : ds.sequences) {
+    const auto & k = q.skeleton;
+    seq.positions.conservativeResize(seq.positions.rows() + k.frames(), 15);
+    seq.positions.bottomRows(k.frames()) = k.positions;
+  }
+  for (int t = 0; t < seq.positions.rows(); ++t) {seq.timestamps.push_back(t / 30.0);}
+  for (int window : {20, 45}) {
+    StreamingSettings s;
+    s.window_frames = window;
+    StreamingRecognizer r(m, s);
+    expect_matches_batch(r, 9, seq, seq.timestamps, s);
+  }
+  StreamingSettings s;
+  s.window_seconds = 1.0;
+  StreamingRecognizer r(m, s);
+  expect_matches_batch(r, 10, seq, seq.timestamps, s);
+}
+
 TEST(StreamingRecognizer, pyramid_windows_in_seconds_equal_the_batch_features)
 {
   expect_seconds_windows_match(pyramid_model());

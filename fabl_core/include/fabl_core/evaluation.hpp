@@ -37,6 +37,10 @@ struct HyperparameterGrid
   std::vector<double> gamma_modality{0.01, 0.1, 1.0, 10.0};
   std::vector<double> gamma_joint{0.01, 0.1, 1.0, 10.0};
   std::vector<int> levels{2, 3, 4};   ///< pyramid recipe only
+  /// Body-part selections tried once the others are chosen, with those fixed (pyramid recipe only;
+  /// 0: all joints; counts at or above the layout's joint count are skipped). Ties go to the later,
+  /// smaller selection: the cheaper model.
+  std::vector<int> keep_joints{0, 12, 10, 8};
   /// Inner folds when the training data hold a single subject (then split by sequence).
   int single_subject_folds{4};
 };
@@ -47,6 +51,7 @@ struct Selection
   double gamma_modality{0.0};
   double gamma_joint{0.0};
   int levels{0};
+  int keep_joints{0};           ///< body-part selection, 0: all joints
   double inner_accuracy{0.0};   ///< mean class accuracy of the choice in the inner folds, percent
   int candidates{0};
 };

@@ -37,6 +37,9 @@ struct FablModel
   HistogramRecipe recipe;             ///< histogram kind; recipe.name also names the recipe of either kind
   HistogramRanges ranges;             ///< histogram kind: raw [lo, hi] the features were computed with
   PyramidRecipe pyramid;              ///< pyramid kind
+  /// Body-part selection (pyramid kind): the layout joints the features use, ascending, the torso among
+  /// them; empty: all. Input sequences still have every joint of the layout; the others are ignored.
+  std::vector<int> feature_joints;
   /// Standardisation fitted on the training features, x <- (x - mean) / scale; empty: none.
   Eigen::VectorXd feature_mean, feature_scale;
   SolverSettings solver;              ///< the settings it was trained with (gammas, intercept, ...)
@@ -51,8 +54,16 @@ struct FablModel
   /// @throws InvalidInput naming the part at fault.
   void validate() const;
 
-  /// Length of the feature vector that layout and recipe give.
+  /// Length of the feature vector that layout, joint selection and recipe give.
   int expected_dimension() const;
+  /// Joints the features use (feature_joints.size(), or the layout's when all) and the torso's position
+  /// among them.
+  int feature_joint_count() const;
+  int feature_torso() const;
+  /// Layout joint of feature joint @p k.
+  int layout_joint(int k) const {return feature_joints.empty() ? k : feature_joints[static_cast<std::size_t>(k)];}
+  /// @p sequence reduced to the feature joints (a copy; @p sequence itself when all are used).
+  SkeletonSequence feature_sequence(const SkeletonSequence & sequence) const;
   /// The modality and joint of every feature.
   GroupStructure feature_groups() const;
 

@@ -26,7 +26,19 @@ struct TrainingOptions
   /// Ranges to use as they are (the authors published theirs); when empty they are fitted on the
   /// training sequences only, so that nothing is learned from test subjects.
   std::optional<HistogramRanges> fixed_ranges;
+  /// Body-part selection (pyramid kind): > 0 keeps this many joints, the torso and the most important
+  /// others (FABL's joint norms of a model trained on all joints, summed over the classes), and trains
+  /// the model again on them alone. 0, or at least the layout's joint count: all joints.
+  int keep_joints{0};
+  /// The joints to train on as they are (layout indices, ascending, with the torso); what keep_joints
+  /// chooses. Empty: all (or keep_joints' choice).
+  std::vector<int> selected_joints;
 };
+
+/// The joints a body-part selection keeps: the torso and the @p count - 1 joints whose weights in
+/// @p model (trained on all joints) have the largest norm over all classes and modalities; ascending.
+/// @throws InvalidInput for a count below 2.
+std::vector<int> most_important_joints(const FablModel & model, int count);
 
 /// Feature matrix [d x n] of @p sequences, one column each.
 Eigen::MatrixXd feature_matrix(const FablModel & model, const std::vector<const LabeledSequence *> & sequences);

@@ -113,6 +113,38 @@ inline fabl_core::Dataset synthetic_dataset(int subjects, int repetitions)
   return ds;
 }
 
+/// synthetic_dataset() with two more joints that carry no class information: "head", still above the
+/// torso with tracker noise, and "elbow", swinging at a pace of its own whatever the class. For body-part
+/// selection: the hand and the foot are the joints that matter.
+inline fabl_core::Dataset synthetic_dataset_with_distractors(int subjects, int repetitions)
+{
+  auto ds = synthetic_dataset(subjects, repetitions);
+  ds.layout.name = "five_joints";
+  ds.layout.joints.push_back({"head", 0, fabl_core::BodySide::center, -1});
+  ds.layout.joints.push_back({"elbow", 0, fabl_core::BodySide::center, -1});
+  for (std::size_t i = 0; i < ds.sequences.size(); ++i) {
+    auto & k = ds.sequences[i].skeleton;
+    std::mt19937 rng(static_cast<unsigned>(7 + i));
+    std::normal_distribution<double> noise(0.0, 0.004);
+    std::uniform_real_distribution<double> pace(0.5, 2.0);
+    const double f = pace(rng);
+    Eigen::MatrixXd p(k.frames(), 15);
+    p.leftCols(9) = k.positions;
+    for (int t = 0; t < k.frames(); ++t) {
+      const Eigen::Vector3d torso = k.positions.row(t).head<3>().transpose();
+      const Eigen::Vector3d head = torso + Eigen::Vector3d(0.0, 0.0, 0.5);
+      const Eigen::Vector3d elbow = torso + Eigen::Vector3d(0.2, 0.0, 0.1 * std::sin(f * t / 10.0));
+      for (int a = 0; a < 3; ++a) {
+        p(t, 9 + a) = head(a) + noise(rng);
+        p(t, 12 + a) = elbow(a) + noise(rng);
+      }
+    }
+    k.positions = p;
+    k.joint_count = 5;
+  }
+  return ds;
+}
+
 /// A model trained on synthetic_dataset(subjects, repetitions) with @p options.
 inline fabl_core::FablModel synthetic_model(const fabl_core::TrainingOptions & options = {}, int subjects = 2,
   int repetitions = 4)
