@@ -47,6 +47,22 @@ GroupStructure FablModel::feature_groups() const
   return kind == FeatureKind::pyramid ? pyramid_feature_groups(pyramid, J) : histogram_feature_groups(recipe, J);
 }
 
+void FablModel::validate_feature_joints() const
+{
+  if (feature_joints.empty()) {return;}
+  if (kind != FeatureKind::pyramid) {throw InvalidInput("model: a body-part selection needs the pyramid recipe");}
+  for (std::size_t k = 0; k < feature_joints.size(); ++k) {
+    const int j = feature_joints[k];
+    if (j < 0 || j >= layout.size() || (k > 0 && j <= feature_joints[k - 1])) {
+      throw InvalidInput("model: feature joints must be distinct joints of layout '" + layout.name + "' in layout order");
+    }
+  }
+  if (feature_torso() < 0) {
+    throw InvalidInput("model: the feature joints must include the torso '" +
+            layout.joints[static_cast<std::size_t>(layout.torso)].name + "'");
+  }
+}
+
 void FablModel::validate() const
 {
   layout.validate();
@@ -61,17 +77,7 @@ void FablModel::validate() const
   } else {
     pyramid.validate();
   }
-  if (!feature_joints.empty()) {
-    if (kind != FeatureKind::pyramid) {throw InvalidInput("model: a joint selection needs the pyramid recipe");}
-    for (std::size_t k = 0; k < feature_joints.size(); ++k) {
-      const int j = feature_joints[k];
-      if (j < 0 || j >= layout.size() || (k > 0 && j <= feature_joints[k - 1])) {
-        throw InvalidInput("model: feature joints must be distinct joints of layout '" + layout.name + "' in layout order");
-      }
-    }
-    if (feature_torso() < 0) {throw InvalidInput("model: the feature joints must include the torso '" +
-              layout.joints[static_cast<std::size_t>(layout.torso)].name + "'");}
-  }
+  validate_feature_joints();
   if (class_names.size() < 2) {throw InvalidInput("model: needs at least 2 classes");}
   const int d = expected_dimension();
   if (feature_mean.size() != feature_scale.size() || (feature_mean.size() != 0 && feature_mean.size() != d)) {

@@ -74,15 +74,7 @@ FablModel train_model(
   model.solver = options.solver;
   model.class_names = class_names;
   model.feature_joints = options.selected_joints;
-  if (!model.feature_joints.empty()) {
-    if (options.kind != FeatureKind::pyramid) {throw InvalidInput("a body-part selection needs the pyramid recipe");}
-    const auto & fj = model.feature_joints;
-    const bool ascending = std::adjacent_find(fj.begin(), fj.end(), [](int a, int b) {return a >= b;}) == fj.end();
-    if (!ascending || fj.front() < 0 || fj.back() >= layout.size() || model.feature_torso() < 0) {
-      throw InvalidInput("selected joints must be distinct joints of layout '" + layout.name +
-              "' in layout order, the torso among them");
-    }
-  }
+  model.validate_feature_joints();
   if (options.kind == FeatureKind::pyramid) {
     model.ranges.joint_count = layout.size();   // unused by this kind
   } else if (options.fixed_ranges) {

@@ -53,6 +53,10 @@ struct FablModel
   /// Checks that all parts agree in shape and are finite.
   /// @throws InvalidInput naming the part at fault.
   void validate() const;
+  /// The part of validate() about feature_joints: pyramid kind, distinct layout joints in layout order, the
+  /// torso among them (training checks it before it computes features).
+  /// @throws InvalidInput naming what is wrong.
+  void validate_feature_joints() const;
 
   /// Length of the feature vector that layout, joint selection and recipe give.
   int expected_dimension() const;
