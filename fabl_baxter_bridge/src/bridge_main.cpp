@@ -38,7 +38,7 @@ int main(int argc, char ** argv)
   try {
     auto task = fabl_baxter_bridge::load_task(task_file);
     const double rate = task.settings.command_rate_hz;
-    // Composed: the recogniser first, so that the bridge's reader meets its writer in this process.
+    // Composed: the recogniser in this process; its behaviours reach the bridge by intra-process delivery.
     std::unique_ptr<fabl_dds_node::RecognizerNode> recognizer;
     if (!recognizer_file.empty()) {
       const auto config = fabl_dds_node::resolve_node_config(recognizer_file, recognizer_params);

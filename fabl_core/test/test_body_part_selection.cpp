@@ -7,6 +7,7 @@
 #include <string>
 
 #include "fabl_core/errors.hpp"
+#include "fabl_core/evaluation.hpp"
 #include "fabl_core/model_io.hpp"
 #include "fabl_core/pyramid_features.hpp"
 #include "fabl_core/testing/synthetic_data.hpp"
@@ -95,6 +96,26 @@ TEST(BodyPartSelection, model_files_carry_the_selection)
   expect_error("feature_joints: [torso, hand, foot]", "feature_joints: [torso, hand, knee]", "'knee' is not a joint");
   expect_error("feature_joints: [torso, hand, foot]", "feature_joints: [hand, foot, head]", "torso");
   expect_error("feature_joints: [torso, hand, foot]", "feature_joints: [torso, foot, hand]", "layout order");
+}
+
+TEST(BodyPartSelection, inner_cross_validation_chooses_the_count_after_the_gammas)
+{
+  const auto ds = fabl_core::testing::synthetic_dataset_with_distractors(3, 3);
+  std::vector<const fabl_core::LabeledSequence *> train;
+  for (const auto & s : ds.sequences) {if (s.subject != 3) {train.push_back(&s);}}
+  fabl_core::HyperparameterGrid grid;
+  grid.gamma_modality = {1.0};
+  grid.gamma_joint = {0.1, 1.0};
+  grid.levels = {2};
+  grid.keep_joints = {0, 4, 3, 8};   // 8 >= the layout's 5 joints: skipped
+  const auto sel = fabl_core::select_hyperparameters(train, ds.layout, ds.class_names, pyramid_options(0), grid);
+  EXPECT_EQ(sel.candidates, 2 + 2);
+  // The distractors carry nothing: dropping them costs no inner accuracy, and ties go to fewer joints.
+  EXPECT_EQ(sel.keep_joints, 3);
+  // A count fixed by the caller is kept, and no counts are tried.
+  const auto fixed = fabl_core::select_hyperparameters(train, ds.layout, ds.class_names, pyramid_options(4), grid);
+  EXPECT_EQ(fixed.candidates, 2);
+  EXPECT_EQ(fixed.keep_joints, 4);
 }
 
 }  // namespace
