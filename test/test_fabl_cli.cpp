@@ -153,6 +153,24 @@ TEST_F(FablCli, train_then_predict_recognises_a_new_recording)
   EXPECT_EQ(j[0]["scores"].size(), 8u);
 }
 
+TEST_F(FablCli, train_select_chooses_on_the_training_data_and_the_model_recognises)
+{
+  const auto model = (scratch_ / "selected.yaml").string();
+  const auto t = run("train --data " + data_.string() + " --select -o " + model);
+  ASSERT_EQ(t.exit_code, 0) << t.err;
+  EXPECT_NE(t.out.find("selected by cross-validation (51 candidates)"), std::string::npos) << t.out;
+  // Only the right and left hands move in these recordings: a selection keeps them.
+  if (t.out.find("body-part selection") != std::string::npos) {
+    EXPECT_NE(t.out.find("right_hand"), std::string::npos) << t.out;
+    EXPECT_NE(t.out.find("left_hand"), std::string::npos) << t.out;
+  }
+  const auto probe = scratch_ / "probe.txt";
+  std::ofstream(probe) << recording(3, 3, 9);   // another person, action 3
+  const auto p = run("predict --model " + model + " " + probe.string() + " --json");
+  ASSERT_EQ(p.exit_code, 0) << p.err;
+  EXPECT_EQ(nlohmann::json::parse(p.out)[0]["label"].get<std::string>(), "right pour");
+}
+
 TEST_F(FablCli, report_svgs_are_well_formed_with_a_row_and_column_per_class)
 {
   const auto dir = scratch_ / "report";

@@ -6,6 +6,7 @@
 #include "cli_common.hpp"
 #include "commands.hpp"
 #include "fabl_core/errors.hpp"
+#include "fabl_core/evaluation.hpp"
 #include "fabl_core/model_io.hpp"
 
 namespace fabl_cli
@@ -19,14 +20,29 @@ struct TrainArgs
   DataOptions data;
   ModelOptions model;
   std::string output;
+  bool select{false};
 };
 
 void run_train(const TrainArgs & a)
 {
   const auto ds = load_dataset(a.data);
-  const auto options = make_training_options(a.model, ds.layout);
+  auto options = make_training_options(a.model, ds.layout);
   std::vector<const fabl_core::LabeledSequence *> train;
   for (const auto & s : ds.sequences) {train.push_back(&s);}
+  if (a.select) {
+    // The same choice `fabl eval --select` makes per fold, here on all the given sequences.
+    progress("selecting hyperparameters on the " + std::to_string(train.size()) + " sequences");
+    const fabl_core::HyperparameterGrid grid;
+    const auto sel = fabl_core::select_hyperparameters(train, ds.layout, ds.class_names, options, grid);
+    options.solver.gamma_modality = sel.gamma_modality;
+    options.solver.gamma_joint = sel.gamma_joint;
+    if (options.kind == fabl_core::FeatureKind::pyramid) {options.pyramid.levels = sel.levels;}
+    options.keep_joints = sel.keep_joints;
+    fmt::print("selected by cross-validation ({} candidates): gamma_modality {}, gamma_joint {}{}, joints {} "
+      "(mean class accuracy {:.2f} %)\n", sel.candidates, sel.gamma_modality, sel.gamma_joint,
+      options.kind == fabl_core::FeatureKind::pyramid ? fmt::format(", levels {}", sel.levels) : std::string(),
+      sel.keep_joints == 0 ? std::string("all") : std::to_string(sel.keep_joints), sel.inner_accuracy);
+  }
   progress("training on " + std::to_string(train.size()) + " sequences");
   fabl_core::FablFit fit;
   const auto model = fabl_core::train_model(train, ds.layout, ds.class_names, options, &fit);
@@ -50,6 +66,9 @@ void add_train_command(CLI::App & app)
   add_data_options(*cmd, args->data);
   add_model_options(*cmd, args->model);
   cmd->add_option("-o,--output", args->output, "Model file to write")->required();
+  cmd->add_flag("--select", args->select,
+    "Choose gamma_modality, gamma_joint, the pyramid levels and the body-part selection by cross-validation on "
+    "these sequences (leave one subject out; one subject: 4 folds of its sequences), as eval --select does per fold");
   cmd->callback([args]() {run_train(*args);});
 }
 
