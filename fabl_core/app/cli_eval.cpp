@@ -152,13 +152,8 @@ void run_eval(const EvalArgs & a)
       progress(std::string("variant: ") + v.title + ", run " + run.name);
       const auto r = evaluate(run, o, a.select);
       if (!a.report.empty() && std::string(v.key) == "fabl") {
-        auto ro = o;
-        if (!r.folds.empty() && r.folds.front().selection) {
-          ro.solver.gamma_modality = r.folds.front().selection->gamma_modality;
-          ro.solver.gamma_joint = r.folds.front().selection->gamma_joint;
-          ro.pyramid.levels = r.folds.front().selection->levels;
-          ro.keep_joints = r.folds.front().selection->keep_joints;
-        }
+        const bool selected = !r.folds.empty() && r.folds.front().selection;
+        const auto ro = selected ? r.folds.front().selection->applied_to(o) : o;
         std::vector<const fabl_core::LabeledSequence *> all;
         for (const auto & sq : run.dataset.sequences) {all.push_back(&sq);}
         progress("report: training on all " + std::to_string(all.size()) + " sequences of " + run.name + " for the pictures");

@@ -34,10 +34,7 @@ void run_train(const TrainArgs & a)
     progress("selecting hyperparameters on the " + std::to_string(train.size()) + " sequences");
     const fabl_core::HyperparameterGrid grid;
     const auto sel = fabl_core::select_hyperparameters(train, ds.layout, ds.class_names, options, grid);
-    options.solver.gamma_modality = sel.gamma_modality;
-    options.solver.gamma_joint = sel.gamma_joint;
-    if (options.kind == fabl_core::FeatureKind::pyramid) {options.pyramid.levels = sel.levels;}
-    options.keep_joints = sel.keep_joints;
+    options = sel.applied_to(options);
     fmt::print("selected by cross-validation ({} candidates): gamma_modality {}, gamma_joint {}{}, joints {} "
       "(mean class accuracy {:.2f} %)\n", sel.candidates, sel.gamma_modality, sel.gamma_joint,
       options.kind == fabl_core::FeatureKind::pyramid ? fmt::format(", levels {}", sel.levels) : std::string(),

@@ -149,10 +149,7 @@ EvaluationResult cross_validate(
     if (grid) {
       if (progress) {progress(f, folds, "selecting hyperparameters on the " + std::to_string(train.size()) + " training sequences");}
       selection = select_hyperparameters(train, dataset.layout, dataset.class_names, options, *grid);
-      chosen.solver.gamma_modality = selection->gamma_modality;
-      chosen.solver.gamma_joint = selection->gamma_joint;
-      chosen.pyramid.levels = selection->levels;
-      chosen.keep_joints = selection->keep_joints;
+      chosen = selection->applied_to(options);
     }
     if (progress) {progress(f, folds, "training on " + std::to_string(train.size()) + " sequences");}
     FablFit fit;

@@ -54,6 +54,16 @@ struct Selection
   int keep_joints{0};           ///< body-part selection, 0: all joints
   double inner_accuracy{0.0};   ///< mean class accuracy of the choice in the inner folds, percent
   int candidates{0};
+
+  /// @p options with this choice: the gammas, the pyramid levels and the body-part selection.
+  TrainingOptions applied_to(TrainingOptions options) const
+  {
+    options.solver.gamma_modality = gamma_modality;
+    options.solver.gamma_joint = gamma_joint;
+    options.pyramid.levels = levels;
+    options.keep_joints = keep_joints;
+    return options;
+  }
 };
 
 struct FoldResult
