@@ -159,11 +159,12 @@ TEST_F(FablCli, train_select_chooses_on_the_training_data_and_the_model_recognis
   const auto t = run("train --data " + data_.string() + " --select -o " + model);
   ASSERT_EQ(t.exit_code, 0) << t.err;
   EXPECT_NE(t.out.find("selected by cross-validation (51 candidates)"), std::string::npos) << t.out;
-  // Only the right and left hands move in these recordings: a selection keeps them.
-  if (t.out.find("body-part selection") != std::string::npos) {
-    EXPECT_NE(t.out.find("right_hand"), std::string::npos) << t.out;
-    EXPECT_NE(t.out.find("left_hand"), std::string::npos) << t.out;
-  }
+  // Only the right and left hands move in these recordings: the fewest joints tried (8) do as well as all
+  // (ties go to fewer joints), and they include both hands.
+  EXPECT_NE(t.out.find("joints 8 "), std::string::npos) << t.out;
+  EXPECT_NE(t.out.find("body-part selection: 8 of 15 joints"), std::string::npos) << t.out;
+  EXPECT_NE(t.out.find("right_hand"), std::string::npos) << t.out;
+  EXPECT_NE(t.out.find("left_hand"), std::string::npos) << t.out;
   const auto probe = scratch_ / "probe.txt";
   std::ofstream(probe) << recording(3, 3, 9);   // another person, action 3
   const auto p = run("predict --model " + model + " " + probe.string() + " --json");
