@@ -5,6 +5,7 @@
 
 #include "cli_common.hpp"
 #include "commands.hpp"
+#include "selection_text.hpp"
 #include "fabl_core/errors.hpp"
 #include "fabl_core/evaluation.hpp"
 #include "fabl_core/model_io.hpp"
@@ -35,10 +36,8 @@ void run_train(const TrainArgs & a)
     const fabl_core::HyperparameterGrid grid;
     const auto sel = fabl_core::select_hyperparameters(train, ds.layout, ds.class_names, options, grid);
     options = sel.applied_to(options);
-    fmt::print("selected by cross-validation ({} candidates): gamma_modality {}, gamma_joint {}{}, joints {} "
-      "(mean class accuracy {:.2f} %)\n", sel.candidates, sel.gamma_modality, sel.gamma_joint,
-      options.kind == fabl_core::FeatureKind::pyramid ? fmt::format(", levels {}", sel.levels) : std::string(),
-      sel.keep_joints == 0 ? std::string("all") : std::to_string(sel.keep_joints), sel.inner_accuracy);
+    fmt::print("selected by cross-validation ({} candidates): {} (mean class accuracy {:.2f} %)\n", sel.candidates,
+      selection_text(sel), sel.inner_accuracy);
   }
   progress("training on " + std::to_string(train.size()) + " sequences");
   fabl_core::FablFit fit;

@@ -1,4 +1,5 @@
 #include "json_report.hpp"
+#include "selection_text.hpp"
 
 #include <algorithm>
 
@@ -70,11 +71,8 @@ std::string evaluation_to_text(const fabl_core::EvaluationResult & r)
         f + 1, subjects, fold.training_samples, fold.test_samples, fold.iterations, fold.converged ? "" : " (limit)",
         fold.confusion.mean_class_accuracy(), fold.confusion.overall_accuracy());
     if (fold.selection) {
-      out += fmt::format("        selected by inner cross-validation ({} candidates): gamma_modality {}, gamma_joint {}, "
-          "levels {}, joints {} (inner mean class accuracy {:.2f} %)\n", fold.selection->candidates,
-          fold.selection->gamma_modality, fold.selection->gamma_joint, fold.selection->levels,
-          fold.selection->keep_joints == 0 ? std::string("all") : std::to_string(fold.selection->keep_joints),
-          fold.selection->inner_accuracy);
+      out += fmt::format("        selected by inner cross-validation ({} candidates): {} (inner mean class accuracy {:.2f} %)\n",
+          fold.selection->candidates, selection_text(*fold.selection), fold.selection->inner_accuracy);
     }
   }
   out += fmt::format("pooled: mean class accuracy {:.2f} %, overall accuracy {:.2f} %\n",

@@ -1,4 +1,5 @@
 #include "report.hpp"
+#include "selection_text.hpp"
 
 #include <filesystem>
 #include <fstream>
@@ -44,10 +45,7 @@ void write_report(const std::string & dir, const std::string & heading, const st
       md += fmt::format("- fold {}: test subjects {}, {} training / {} test sequences, mean class {:.2f} %",
           f + 1, subjects, fold.training_samples, fold.test_samples, fold.confusion.mean_class_accuracy());
       if (fold.selection) {
-        md += fmt::format("; selected gamma_modality {}, gamma_joint {}, levels {}, joints {} (inner {:.2f} %)",
-            fold.selection->gamma_modality, fold.selection->gamma_joint, fold.selection->levels,
-            fold.selection->keep_joints == 0 ? std::string("all") : std::to_string(fold.selection->keep_joints),
-            fold.selection->inner_accuracy);
+        md += fmt::format("; selected {} (inner {:.2f} %)", selection_text(*fold.selection), fold.selection->inner_accuracy);
       }
       md += "\n";
     }

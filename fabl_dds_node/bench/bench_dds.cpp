@@ -78,6 +78,13 @@ double percentile(std::vector<double> v, double p)
   return v[static_cast<std::size_t>(p * (v.size() - 1))];
 }
 
+/// A domain of this run's own (@p base + pid % 40; children inherit it) on 127.0.0.1 only.
+void use_private_domain(int base)
+{
+  setenv("ROS_DOMAIN_ID", std::to_string(base + ::getpid() % 40).c_str(), 1);
+  setenv("ROS_LOCALHOST_ONLY", "1", 1);
+}
+
 /// One latency line: "<what>  p50 ... us  p99 ... us  (n samples)".
 void print_latency(const std::string & what, const std::vector<double> & v)
 {
@@ -346,9 +353,6 @@ private:
   std::vector<double> samples_;
 };
 
-/// The composed path: the recogniser (RecognizerNode, as a library) runs in the process that consumes its
-/// behaviours, which reach that process's reader by Fast DDS's intra-process delivery: one transport hop
-/// from the skeleton writer. Beside it, in the same process, the raw one-way hop of the same message.
 /// The recogniser as a library, on the composed path's topics, configured as the fabl path's node.
 std::unique_ptr<fabl_dds_node::RecognizerNode> composed_node(const std::string & model_path, const std::string & reliability)
 {
@@ -368,6 +372,9 @@ std::unique_ptr<fabl_dds_node::RecognizerNode> composed_node(const std::string &
     std::make_shared<const fabl_core::FablModel>(fabl_core::load_model(model_path)), participant);
 }
 
+/// The composed path: the recogniser (RecognizerNode, as a library) runs in the process that consumes its
+/// behaviours, which reach that process's reader by Fast DDS's intra-process delivery: one transport hop
+/// from the skeleton writer. Beside it, in the same process, the raw one-way hop of the same message.
 int run_host(const std::string & model_path, const std::string & reliability)
 {
   sigset_t s;
@@ -396,9 +403,7 @@ int run_host(const std::string & model_path, const std::string & reliability)
 /// intra-process delivery (no transport).
 int run_in_process(const Data & d, int frames, double rate, const std::string & reliability)
 {
-  const std::string domain = std::to_string(150 + ::getpid() % 40);
-  setenv("ROS_DOMAIN_ID", domain.c_str(), 1);
-  setenv("ROS_LOCALHOST_ONLY", "1", 1);
+  use_private_domain(150);
   const auto node = composed_node(d.model_path, reliability);
   Endpoints e("bench_dds_in_process");
   OneWay<fabl_idl::msg::Behavior> behaviors;
@@ -487,9 +492,7 @@ std::vector<double> socket_round_trips(int fd, int frames, double rate)
 int run_latency(const Data & d, int frames, double rate, const std::string & reliability, const char * self)
 {
   const fabl_dds_node::TopicQos raw_qos{reliability, "volatile", 10};
-  const std::string domain = std::to_string(150 + ::getpid() % 40);
-  setenv("ROS_DOMAIN_ID", domain.c_str(), 1);
-  setenv("ROS_LOCALHOST_ONLY", "1", 1);
+  use_private_domain(150);
   const pid_t node = spawn({FABL_DDS_NODE_EXECUTABLE, "--model", d.model_path, "-p", "window_frames:=20",
       "-p", "log_behaviors:=none", "-p", "min_score:=-1e9", "-p", "qos.behaviors.reliability:=" + reliability});
   sockaddr_in socket_address{};
@@ -599,9 +602,7 @@ double cpu_seconds(pid_t pid)
 
 int run_soak(const Data & d, int persons, int seconds)
 {
-  const std::string domain = std::to_string(190 + ::getpid() % 40);
-  setenv("ROS_DOMAIN_ID", domain.c_str(), 1);
-  setenv("ROS_LOCALHOST_ONLY", "1", 1);
+  use_private_domain(190);
   const int window = 45;
   const pid_t node = spawn({FABL_DDS_NODE_EXECUTABLE, "--model", d.model_path, "-p", "log_behaviors:=none",
       "-p", "min_score:=-1e9", "-p", "window_frames:=" + std::to_string(window), "-p", "person_timeout:=5"});
