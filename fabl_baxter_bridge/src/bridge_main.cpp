@@ -1,6 +1,7 @@
 // fabl_baxter_bridge: turns recognised behaviours into Baxter commands, step by step through a task.
 
 #include <iostream>
+#include <optional>
 
 #include <CLI/CLI.hpp>
 
@@ -26,8 +27,8 @@ int main(int argc, char ** argv)
   std::vector<std::string> recognizer_params;
   auto * recognizer_opt = app.add_option("--recognizer", recognizer_file,
     "Run the recogniser in this process, from a fabl_dds_node parameter file (e.g. config/fabl_dds_node.yaml):\n"
-    "its behaviours reach the bridge by Fast DDS's intra-process delivery, one DDS hop less than a separate\n"
-    "fabl_dds_node; they are still published on its behavior_topic, which the bridge then follows")
+    "its behaviours reach the bridge by a function call (as ROS 2's intra-process communication), one DDS hop\n"
+    "less than a separate fabl_dds_node; they are still published on its behavior_topic for others")
     ->check(CLI::ExistingFile);
   app.add_option("--recognizer-param", recognizer_params, "Override a recogniser parameter: key:=value (repeatable)")
     ->needs(recognizer_opt);
@@ -38,20 +39,27 @@ int main(int argc, char ** argv)
   try {
     auto task = fabl_baxter_bridge::load_task(task_file);
     const double rate = task.settings.command_rate_hz;
-    // Composed: the recogniser in this process; its behaviours reach the bridge by intra-process delivery.
-    std::unique_ptr<fabl_dds_node::RecognizerNode> recognizer;
+    // Composed: the recogniser in this process hands its behaviours to the bridge by a call. Declared after
+    // the bridge, so that it (and its calls into the bridge) stops first.
+    std::optional<fabl_dds_node::NodeConfig> composed;
     if (!recognizer_file.empty()) {
-      const auto config = fabl_dds_node::resolve_node_config(recognizer_file, recognizer_params);
-      auto model = std::make_shared<const fabl_core::FablModel>(fabl_core::load_model(config.model));
-      recognizer = std::make_unique<fabl_dds_node::RecognizerNode>(config, model,
-        fabl_dds_node::participant_options_from_environment("fabl_baxter_bridge_recognizer"));
-      o.behavior_topic = config.behavior_topic;
-      std::cerr << "[fabl_baxter_bridge] recogniser in this process: " << config.skeleton_topic << " -> "
-                << config.behavior_topic << ", model " << config.model << std::endl;
+      composed = fabl_dds_node::resolve_node_config(recognizer_file, recognizer_params);
+      o.behavior_topic = composed->behavior_topic;
+      o.subscribe_behaviors = false;
     }
     fabl_baxter_bridge::BridgeNode node(std::move(task), o,
       fabl_dds_node::participant_options_from_environment("fabl_baxter_bridge"));
-    std::cerr << "[fabl_baxter_bridge] task " << task_file << ", following " << o.behavior_topic << std::endl;
+    std::unique_ptr<fabl_dds_node::RecognizerNode> recognizer;
+    if (composed) {
+      auto model = std::make_shared<const fabl_core::FablModel>(fabl_core::load_model(composed->model));
+      recognizer = std::make_unique<fabl_dds_node::RecognizerNode>(*composed, model,
+        fabl_dds_node::participant_options_from_environment("fabl_baxter_bridge_recognizer"));
+      recognizer->set_behavior_sink([&node](const fabl_idl::msg::Behavior & b) {node.deliver(b);});
+      std::cerr << "[fabl_baxter_bridge] recogniser in this process: " << composed->skeleton_topic << " -> "
+                << composed->behavior_topic << " (and to the bridge directly), model " << composed->model << std::endl;
+    }
+    std::cerr << "[fabl_baxter_bridge] task " << task_file << ", following "
+              << (composed ? "the recogniser in this process" : o.behavior_topic) << std::endl;
     while (!shutdown.wait(1.0 / rate)) {
       node.tick();
       if (recognizer) {recognizer->tick();}

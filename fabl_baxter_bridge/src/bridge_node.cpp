@@ -30,10 +30,7 @@ struct BridgeNode::Listener : public dds::DataReaderListener
     dds::SampleInfo info;
     if (r == node.behavior_reader_) {
       while (r->take_next_sample(&behavior, &info) == ReturnCode_t::RETCODE_OK) {
-        if (info.valid_data) {
-          node.on_behavior(behavior.label(), behavior.score(), behavior.person_id(),
-            fabl_dds_node::to_seconds(behavior.header().stamp()));
-        }
+        if (info.valid_data) {node.deliver(behavior);}
       }
     } else {
       while (r->take_next_sample(&command, &info) == ReturnCode_t::RETCODE_OK) {
@@ -97,9 +94,11 @@ BridgeNode::BridgeNode(Task task, const BridgeOptions & options, const fabl_dds_
     command_reader_ = check(sub->create_datareader(topic(participant_, options_.command_topic,
       dds::TypeSupport(new fabl_idl::msg::BridgeCommandPubSubType())), fabl_dds_node::reader_qos(*sub, ros_default),
       listener_.get()), "command reader");
-    behavior_reader_ = check(sub->create_datareader(topic(participant_, options_.behavior_topic,
-      dds::TypeSupport(new fabl_idl::msg::BehaviorPubSubType())), fabl_dds_node::reader_qos(*sub, ros_default),
-      listener_.get()), "behaviour reader");
+    if (options_.subscribe_behaviors) {
+      behavior_reader_ = check(sub->create_datareader(topic(participant_, options_.behavior_topic,
+        dds::TypeSupport(new fabl_idl::msg::BehaviorPubSubType())), fabl_dds_node::reader_qos(*sub, ros_default),
+        listener_.get()), "behaviour reader");
+    }
   } catch (...) {
     participant_->delete_contained_entities();
     dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
@@ -116,6 +115,11 @@ BridgeNode::~BridgeNode()
 }
 
 double BridgeNode::now() const {return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();}
+
+void BridgeNode::deliver(const fabl_idl::msg::Behavior & b)
+{
+  on_behavior(b.label(), b.score(), b.person_id(), fabl_dds_node::to_seconds(b.header().stamp()));
+}
 
 void BridgeNode::on_behavior(const std::string & label, double score, std::uint32_t person, double stamp)
 {

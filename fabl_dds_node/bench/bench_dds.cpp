@@ -335,11 +335,15 @@ public:
   {
     fdds::SampleInfo info;
     while (r->take_next_sample(&m_, &info) == ReturnCode_t::RETCODE_OK) {
-      if (!info.valid_data) {continue;}
-      const double latency = mono_now() - fabl_dds_node::to_seconds(m_.header().stamp());
-      std::lock_guard<std::mutex> l(mutex_);
-      samples_.push_back(latency);
+      if (info.valid_data) {record(m_);}
     }
+  }
+  /// Also the behaviour sink of a recogniser in this process.
+  void record(const Msg & m)
+  {
+    const double latency = mono_now() - fabl_dds_node::to_seconds(m.header().stamp());
+    std::lock_guard<std::mutex> l(mutex_);
+    samples_.push_back(latency);
   }
   std::vector<double> samples()
   {
@@ -373,26 +377,31 @@ std::unique_ptr<fabl_dds_node::RecognizerNode> composed_node(const std::string &
 }
 
 /// The composed path: the recogniser (RecognizerNode, as a library) runs in the process that consumes its
-/// behaviours, which reach that process's reader by Fast DDS's intra-process delivery: one transport hop
-/// from the skeleton writer. Beside it, in the same process, the raw one-way hop of the same message.
+/// behaviours, one transport hop from the skeleton writer. The consumer takes them from the recogniser's
+/// behaviour sink, as fabl_baxter_bridge --recognizer does; beside it, a reader of the published behaviours
+/// in the same process (Fast DDS's intra-process delivery), and the raw one-way hop of the same message.
 int run_host(const std::string & model_path, const std::string & reliability)
 {
   sigset_t s;
   sigemptyset(&s);
   sigaddset(&s, SIGTERM);
   pthread_sigmask(SIG_BLOCK, &s, nullptr);   // before Fast DDS's threads exist: only sigwait() sees it
+  OneWay<fabl_idl::msg::Behavior> composed, by_dds;
+  OneWay<fabl_idl::msg::SkeletonArray> floor;
   const auto node = composed_node(model_path, reliability);
+  node->set_behavior_sink([&composed](const fabl_idl::msg::Behavior & b) {composed.record(b);});
   const fabl_dds_node::TopicQos behavior_qos{reliability, "volatile", 10};
   Endpoints e("bench_dds_host");
-  OneWay<fabl_idl::msg::Behavior> composed;
-  OneWay<fabl_idl::msg::SkeletonArray> floor;
-  e.reader("rt/bench/composed/behaviors", e.behaviors, behavior_qos, &composed);
+  e.reader("rt/bench/composed/behaviors", e.behaviors, behavior_qos, &by_dds);
   e.reader("rt/bench/floor", e.skeletons, kSensorData, &floor);
   int sig = 0;
   sigwait(&s, &sig);
-  const auto c = composed.samples(), f = floor.samples();
+  node->set_behavior_sink(nullptr);
+  const auto c = composed.samples(), d = by_dds.samples(), f = floor.samples();
   print_latency("composed  skeleton written -> behaviour received in the recogniser's process (1 hop + recognition\n"
-    "          + intra-process delivery):                             ", c);
+    "          + behaviour sink, as fabl_baxter_bridge --recognizer): ", c);
+  print_latency("          the same behaviours by a DDS reader in that process (intra-process delivery, " + reliability +
+    "):\n                                                                 ", d);
   print_latency("floor     raw one-way of the same message into the same process: ", f);
   print_ratio("ratio     composed / floor:", c, f);
   std::fflush(stdout);
@@ -404,9 +413,10 @@ int run_host(const std::string & model_path, const std::string & reliability)
 int run_in_process(const Data & d, int frames, double rate, const std::string & reliability)
 {
   use_private_domain(150);
+  OneWay<fabl_idl::msg::Behavior> behaviors, sunk;
   const auto node = composed_node(d.model_path, reliability);
+  node->set_behavior_sink([&sunk](const fabl_idl::msg::Behavior & b) {sunk.record(b);});
   Endpoints e("bench_dds_in_process");
-  OneWay<fabl_idl::msg::Behavior> behaviors;
   auto * w = e.writer("rt/bench/composed/skeletons", e.skeletons, kSensorData);
   e.reader("rt/bench/composed/behaviors", e.behaviors, {reliability, "volatile", 10}, &behaviors);
   if (!wait_matched(w, 1, 20s)) {
@@ -425,9 +435,10 @@ int run_in_process(const Data & d, int frames, double rate, const std::string & 
     w->write(&m);
   }
   std::this_thread::sleep_for(500ms);
-  const auto b = behaviors.samples();
+  node->set_behavior_sink(nullptr);
   print_latency("in-process  skeleton written -> behaviour received, one process (intra-process delivery both ways,\n"
-    "            behaviours " + reliability + "):                                ", b);
+    "            behaviours " + reliability + "):                                ", behaviors.samples());
+  print_latency("            skeleton written -> behaviour sink called:           ", sunk.samples());
   return 0;
 }
 

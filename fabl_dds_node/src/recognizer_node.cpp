@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <iostream>
+#include <utility>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
@@ -126,6 +127,7 @@ void RecognizerNode::handle(const fabl_idl::msg::SkeletonArray & frame)
     seen_stamp_ = true;
     if (outcome.decided && (config_.publish_rejected || !decision_.rejected())) {
       to_behavior(decision_, model_->class_names, s.header().frame_id(), behavior_msg_);
+      if (sink_) {sink_(behavior_msg_);}
       if (behavior_writer_->write(&behavior_msg_)) {++counters_.published;}
       log_decision(decision_);
     }
@@ -177,6 +179,12 @@ void RecognizerNode::publish_statistics(double stamp)
   fabl_idl::msg::RecognizerStatistics msg;
   to_statistics(counters_, model_->class_names, recognizer_.person_count(), stamp, msg);
   statistics_writer_->write(&msg);
+}
+
+void RecognizerNode::set_behavior_sink(BehaviorSink sink)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  sink_ = std::move(sink);
 }
 
 InputCounters RecognizerNode::counters() const

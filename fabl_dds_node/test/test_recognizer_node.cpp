@@ -190,6 +190,31 @@ TEST_F(RecognizerNodeTest, known_sequence_in_expected_behaviour_out)
   EXPECT_EQ(c.published, expected);
 }
 
+TEST_F(RecognizerNodeTest, behavior_sink_sees_what_is_published)
+{
+  // A consumer in the node's process gets every behaviour by a call, the DDS peer the same ones.
+  std::mutex m;
+  std::vector<fabl_idl::msg::Behavior> sunk;
+  node_->set_behavior_sink([&](const fabl_idl::msg::Behavior & b) {
+      std::lock_guard<std::mutex> l(m);
+      sunk.push_back(b);
+    });
+  stream({{5, 2}}, 3);
+  const int frames = fabl_core::testing::synthetic_skeleton(2, 3, 3).frames();
+  const std::size_t expected = static_cast<std::size_t>(frames - 20 + 1);
+  ASSERT_TRUE(peer_->behaviors.wait_for_count(expected, kMessageTimeout));
+  node_->set_behavior_sink(nullptr);   // what it calls goes away at the end of this test
+  const auto published = peer_->behaviors.messages();
+  std::lock_guard<std::mutex> l(m);
+  ASSERT_EQ(sunk.size(), published.size());
+  for (std::size_t i = 0; i < sunk.size(); ++i) {
+    EXPECT_EQ(sunk[i].label(), published[i].label()) << i;
+    EXPECT_EQ(sunk[i].scores(), published[i].scores()) << i;
+    EXPECT_EQ(sunk[i].header().stamp().nanosec(), published[i].header().stamp().nanosec()) << i;
+  }
+  EXPECT_EQ(sunk.back().label(), "foot swing");
+}
+
 TEST_F(RecognizerNodeTest, bad_input_is_counted_dropped_and_reported)
 {
   const Eigen::VectorXd good = fabl_core::testing::synthetic_skeleton(0, 1, 1).positions.row(0).transpose();

@@ -18,6 +18,7 @@
 #include "fabl_baxter_bridge/arm_trajectory.hpp"
 #include "fabl_baxter_bridge/task_state_machine.hpp"
 #include "fabl_dds_node/participant_setup.hpp"
+#include "fabl_idl/msg/Behavior.h"
 
 namespace fabl_baxter_bridge
 {
@@ -25,6 +26,9 @@ namespace fabl_baxter_bridge
 struct BridgeOptions
 {
   std::string behavior_topic{"/fabl/behaviors"};
+  /// false: no reader on behavior_topic; behaviours come from a recogniser in this process through
+  /// BridgeNode::deliver() (RecognizerNode::set_behavior_sink()).
+  bool subscribe_behaviors{true};
   std::string command_topic{"/fabl/bridge/command"};   ///< fabl_idl/msg/BridgeCommand: stop | reset
   std::string status_topic{"/fabl/bridge/status"};
   std::uint32_t person_id{0};                          ///< follow this person; 0: any
@@ -46,6 +50,8 @@ public:
   /// publishes the status. Call at the task's command_rate_hz.
   void tick();
   BridgeStatus status() const;
+  /// One behaviour, as the behaviour reader hands it over; for a recogniser in this process. Thread-safe.
+  void deliver(const fabl_idl::msg::Behavior & behavior);
 
 private:
   struct Listener;

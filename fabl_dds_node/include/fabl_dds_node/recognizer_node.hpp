@@ -45,6 +45,14 @@ public:
   /// all), publishes statistics when they are due.
   void tick();
 
+  /// A consumer in this process (ROS 2's intra-process communication, by hand): @p sink receives every
+  /// behaviour this node publishes, on the thread that received its skeleton and before the DDS write, so
+  /// that it costs a function call rather than a reliable DDS delivery (on this 2-vCPU VM about a dozen
+  /// system calls inside Fast DDS's reliable reader). The behaviours are still published. The sink runs
+  /// under the node's lock: it must not call back into this node. An empty sink removes it; remove it (or
+  /// destroy this node) before what it calls goes away.
+  using BehaviorSink = std::function<void(const fabl_idl::msg::Behavior & behavior)>;
+  void set_behavior_sink(BehaviorSink sink);
   InputCounters counters() const;
   std::size_t person_count() const;
 
@@ -59,6 +67,7 @@ private:
   NodeConfig config_;
   std::shared_ptr<const fabl_core::FablModel> model_;
   Log log_;
+  BehaviorSink sink_;
   fabl_core::StreamingRecognizer recognizer_;
   InputCounters counters_;
   WarningLimiter warnings_;
