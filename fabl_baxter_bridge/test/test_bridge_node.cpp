@@ -39,7 +39,7 @@ protected:
     options_.localhost_only = true;
     auto task = load_task(std::string(FABL_CONFIG_DIR) + "/serving_drinks.yaml");
     task.settings.speed_fraction = 1.0;   // short motions for the test
-    node_ = std::make_unique<BridgeNode>(task, BridgeOptions{}, options_, [](const std::string &) {});
+    node_ = std::make_unique<BridgeNode>(task, bridge_options(), options_, [](const std::string &) {});
     ticker_ = std::thread([this] {
         while (!done_) {
           node_->tick();
@@ -58,13 +58,26 @@ protected:
     commands_ = pub->create_datawriter(topic("rt/fabl/bridge/command", co), fabl_dds_node::writer_qos(*pub, q));
     sub->create_datareader(topic("rt/robot/limb/right/joint_command", jc), fabl_dds_node::reader_qos(*sub, q), &right_);
     sub->create_datareader(topic("rt/robot/end_effector/right_gripper/command", ee), fabl_dds_node::reader_qos(*sub, q), &gripper_);
+    // The bridge always reads commands; behaviours only when it subscribes to them.
+    auto * probe = bridge_options().subscribe_behaviors ? behaviors_ : commands_;
     dds::PublicationMatchedStatus s;
     const auto deadline = std::chrono::steady_clock::now() + 10s;
     do {
-      behaviors_->get_publication_matched_status(s);
+      probe->get_publication_matched_status(s);
       std::this_thread::sleep_for(10ms);
     } while (s.current_count < 1 && std::chrono::steady_clock::now() < deadline);
     ASSERT_GE(s.current_count, 1);
+  }
+
+  virtual BridgeOptions bridge_options() const {return {};}
+
+  static fabl_idl::msg::Behavior behavior(const std::string & label)
+  {
+    fabl_idl::msg::Behavior b;
+    b.person_id(1);
+    b.label(label);
+    b.score(0.9);
+    return b;
   }
 
   void TearDown() override
@@ -78,10 +91,7 @@ protected:
   void behave(const std::string & label, int times)
   {
     for (int i = 0; i < times; ++i) {
-      fabl_idl::msg::Behavior b;
-      b.person_id(1);
-      b.label(label);
-      b.score(0.9);
+      auto b = behavior(label);
       behaviors_->write(&b);
       std::this_thread::sleep_for(5ms);
     }
@@ -127,6 +137,30 @@ TEST_F(BridgeNodeTest, held_gesture_streams_the_right_arm_then_grips)
   }
   // The last command is the action's last waypoint (at_bottle).
   EXPECT_NEAR(commands.back().command()[3], 1.45, 1e-12);
+}
+
+/// The bridge as fabl_baxter_bridge --recognizer runs it: behaviours by BridgeNode::deliver(), none read.
+class BridgeNodeComposedTest : public BridgeNodeTest
+{
+protected:
+  BridgeOptions bridge_options() const override
+  {
+    BridgeOptions o;
+    o.subscribe_behaviors = false;
+    return o;
+  }
+};
+
+TEST_F(BridgeNodeComposedTest, behaviours_by_call_drive_the_task_and_the_topic_is_not_read)
+{
+  behave("right arm up", 5);   // on the topic: not read
+  std::this_thread::sleep_for(300ms);
+  EXPECT_EQ(gripper_.size(), 0u);
+  EXPECT_EQ(node_->status().step, 0);
+  for (int i = 0; i < 5; ++i) {node_->deliver(behavior("right arm up"));}
+  ASSERT_TRUE(gripper_.wait_for_count(1, 10s)) << "no gripper command";
+  EXPECT_EQ(gripper_.messages().front().command(), "grip");
+  EXPECT_TRUE(wait_step(1));
 }
 
 TEST_F(BridgeNodeTest, gesture_out_of_order_moves_nothing)
