@@ -127,7 +127,7 @@ void RecognizerNode::handle(const fabl_idl::msg::SkeletonArray & frame)
     seen_stamp_ = true;
     if (outcome.decided && (config_.publish_rejected || !decision_.rejected())) {
       to_behavior(decision_, model_->class_names, s.header().frame_id(), behavior_msg_);
-      if (sink_) {sink_(behavior_msg_);}
+      if (sink_) {call_sink();}
       if (behavior_writer_->write(&behavior_msg_)) {++counters_.published;}
       log_decision(decision_);
     }
@@ -179,6 +179,19 @@ void RecognizerNode::publish_statistics(double stamp)
   fabl_idl::msg::RecognizerStatistics msg;
   to_statistics(counters_, model_->class_names, recognizer_.person_count(), stamp, msg);
   statistics_writer_->write(&msg);
+}
+
+void RecognizerNode::call_sink()
+{
+  // The sink is the host's code on Fast DDS's thread: an exception must not end the process. Reported at
+  // the 1st, 2nd, 4th, 8th ... failure, so that a sink failing on every frame cannot flood the log.
+  try {
+    sink_(behavior_msg_);
+  } catch (const std::exception & e) {
+    if ((++sink_failures_ & (sink_failures_ - 1)) == 0) {
+      log_("[fabl_dds_node] warning: the behaviour sink failed (" + std::to_string(sink_failures_) + " so far): " + e.what());
+    }
+  }
 }
 
 void RecognizerNode::set_behavior_sink(BehaviorSink sink)

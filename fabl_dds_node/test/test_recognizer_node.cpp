@@ -7,6 +7,7 @@
 #include <chrono>
 #include <functional>
 #include <mutex>
+#include <stdexcept>
 #include <thread>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -213,6 +214,34 @@ TEST_F(RecognizerNodeTest, behavior_sink_sees_what_is_published)
     EXPECT_EQ(sunk[i].header().stamp().nanosec(), published[i].header().stamp().nanosec()) << i;
   }
   EXPECT_EQ(sunk.back().label(), "foot swing");
+}
+
+TEST_F(RecognizerNodeTest, failing_behavior_sink_is_reported_and_publishing_goes_on)
+{
+  std::atomic<int> calls{0};
+  node_->set_behavior_sink([&](const fabl_idl::msg::Behavior &) {
+      ++calls;
+      throw std::runtime_error("consumer broke");
+    });
+  stream({{5, 2}}, 3);
+  const int frames = fabl_core::testing::synthetic_skeleton(2, 3, 3).frames();
+  const std::size_t expected = static_cast<std::size_t>(frames - 20 + 1);
+  ASSERT_TRUE(peer_->behaviors.wait_for_count(expected, kMessageTimeout));
+  node_->set_behavior_sink(nullptr);
+  EXPECT_EQ(calls.load(), static_cast<int>(expected));
+  EXPECT_EQ(node_->counters().published, expected);
+  std::lock_guard<std::mutex> l(log_mutex_);
+  int reports = 0;
+  for (const auto & line : log_) {
+    if (line.find("behaviour sink failed") != std::string::npos) {
+      ++reports;
+      EXPECT_NE(line.find("consumer broke"), std::string::npos) << line;
+    }
+  }
+  // Rate-limited: the 1st, 2nd, 4th, 8th ... failure.
+  int powers = 0;
+  for (std::size_t n = 1; n <= expected; n *= 2) {++powers;}
+  EXPECT_EQ(reports, powers);
 }
 
 TEST_F(RecognizerNodeTest, bad_input_is_counted_dropped_and_reported)

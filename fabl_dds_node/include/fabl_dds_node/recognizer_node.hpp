@@ -48,9 +48,10 @@ public:
   /// A consumer in this process (ROS 2's intra-process communication, by hand): @p sink receives every
   /// behaviour this node publishes, on the thread that received its skeleton and before the DDS write, so
   /// that it costs a function call rather than a reliable DDS delivery (on this 2-vCPU VM about a dozen
-  /// system calls inside Fast DDS's reliable reader). The behaviours are still published. The sink runs
-  /// under the node's lock: it must not call back into this node. An empty sink removes it; remove it (or
-  /// destroy this node) before what it calls goes away.
+  /// system calls inside Fast DDS's reliable reader). The behaviours are still published, also when the
+  /// sink throws (reported in the log, not passed on). The sink runs under the node's lock: it must not call
+  /// back into this node. An empty sink removes it; remove it (or destroy this node) before what it calls
+  /// goes away.
   using BehaviorSink = std::function<void(const fabl_idl::msg::Behavior & behavior)>;
   void set_behavior_sink(BehaviorSink sink);
   InputCounters counters() const;
@@ -62,12 +63,14 @@ private:
   void drop(DropReason reason, std::uint32_t person, double now);
   void publish_statistics(double stamp);
   void log_decision(const fabl_core::Decision & d);
+  void call_sink();
   double steady_now() const;
 
   NodeConfig config_;
   std::shared_ptr<const fabl_core::FablModel> model_;
   Log log_;
   BehaviorSink sink_;
+  std::uint64_t sink_failures_{0};
   fabl_core::StreamingRecognizer recognizer_;
   InputCounters counters_;
   WarningLimiter warnings_;
