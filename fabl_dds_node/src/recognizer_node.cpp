@@ -1,7 +1,9 @@
 #include "fabl_dds_node/recognizer_node.hpp"
 
 #include <cstdio>
+#include <exception>
 #include <iostream>
+#include <string>
 #include <utility>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
