@@ -6,8 +6,10 @@
 # then a summary. Exit 0 only if the task completed in order. All traffic stays on 127.0.0.1.
 # Usage: scripts/run_demo.sh [--baxter-data [DATASETS_DIR]]
 #   --baxter-data: the same chain on the real recordings in ../shared/datasets/baxter_fabl instead
-#   (FABL_DEMO_SPEED=2 replays twice as fast; FABL_DEMO_NO_BUILD=1 skips the build; FABL_DEMO_COMPOSED=1
-#   runs the recogniser inside fabl_baxter_bridge, `--recognizer`, instead of as a fabl_dds_node process)
+#   (FABL_DEMO_SPEED=2 replays twice as fast, but the robot's motions keep their own speed, so the person
+#   then gestures while the arm still moves and the task falls behind: the bridge ignores those triggers
+#   and pauses at step 3 of 6, exit 1; FABL_DEMO_NO_BUILD=1 skips the build; FABL_DEMO_COMPOSED=1 runs the
+#   recogniser inside fabl_baxter_bridge, `--recognizer`, instead of as a fabl_dds_node process)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 if [ "${1:-}" = "--baxter-data" ]; then shift; exec scripts/run_bridge_demo.sh "$@"; fi
