@@ -23,6 +23,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -552,9 +553,11 @@ int run_latency(const Data & d, int frames, double rate, const std::string & rel
       m.skeletons()[0].header().stamp(fabl_dds_node::to_time(t_raw));
       ping->write(&m);
       sent_raw[stamp_key(t_raw)] = t_raw;
-      // The composed path and its floor (the host measures one-way).
+      // The composed path and its floor (the host measures one-way), in turn first and second: whichever
+      // comes second finds the host process woken 2.5 ms (at 100 Hz) before by the other, so a fixed order
+      // would favour one of them.
       int quarter = 2;
-      for (auto * w : {composed, floor}) {
+      for (auto * w : f % 2 == 0 ? std::array<fdds::DataWriter *, 2>{composed, floor} : std::array<fdds::DataWriter *, 2>{floor, composed}) {
         std::this_thread::sleep_until(at(f, quarter++));
         const double t = mono_now();
         m.header().stamp(fabl_dds_node::to_time(t));
