@@ -6,7 +6,11 @@
 //       plain UDP datagram of the same size through the same echo process (the operating system's floor),
 //       all in the same run. Each raw hop has the QoS of the fabl hop it mirrors: skeletons best effort
 //       (ROS 2's sensor-data profile), so the one-way figure is the floor of the first hop; behaviours and
-//       the echo's reply --reliability (default reliable, ROS 2's default).
+//       the echo's reply --reliability (default reliable, ROS 2's default). In the same run the composed
+//       path: a host process runs the recogniser and takes its behaviours by its behaviour sink (one hop),
+//       beside the raw one-way hop of the same message into that process (they take turns).
+//   bench_dds in-process [--frames N] [--rate HZ] [--reliability ...]   writer, recogniser and reader in one
+//       process, no transport.
 //   bench_dds soak [--persons P] [--seconds S]   P persons x 30 Hz through fabl_dds_node: behaviours
 //       lost, the node's memory over time and its CPU use.
 //   --recipe default|paper (both roles): the model's recipe, default as `fabl train` (temporal pyramid).
@@ -557,7 +561,8 @@ int run_latency(const Data & d, int frames, double rate, const std::string & rel
       // comes second finds the host process woken 2.5 ms (at 100 Hz) before by the other, so a fixed order
       // would favour one of them.
       int quarter = 2;
-      for (auto * w : f % 2 == 0 ? std::array<fdds::DataWriter *, 2>{composed, floor} : std::array<fdds::DataWriter *, 2>{floor, composed}) {
+      const auto turn = f % 2 == 0 ? std::array<fdds::DataWriter *, 2>{composed, floor} : std::array<fdds::DataWriter *, 2>{floor, composed};
+      for (auto * w : turn) {
         std::this_thread::sleep_until(at(f, quarter++));
         const double t = mono_now();
         m.header().stamp(fabl_dds_node::to_time(t));
