@@ -32,6 +32,7 @@ add_library(fabl_core
   src/model_io.cpp
   src/msr_reader.cpp
   src/pyramid_features.cpp
+  src/pyramid_step.cpp
   src/report_svg.cpp
   src/skeleton_sequence.cpp
   src/streaming_recognizer.cpp

@@ -54,20 +54,24 @@ inline void replace_value(double x_in, double x_out, double inv_count, double & 
 
 IncrementalPyramid::IncrementalPyramid(int joints, int torso, const PyramidRecipe & recipe, int rebuild_interval)
 : joints_(joints), torso_(torso), j3_(3 * joints), width_(7 * joints), values_per_segment_(width_ + j3_),
+  value_stride_(padded_columns(width_)), velocity_stride_(padded_columns(j3_)),
   recipe_(recipe), rebuild_interval_(rebuild_interval), segment_count_(recipe.segments()), capacity_(kInitialCapacity)
 {
   const auto S = static_cast<std::size_t>(segment_count_);
-  values_.assign(static_cast<std::size_t>(capacity_) * width_, 0.0);
-  velocity_.assign(static_cast<std::size_t>(capacity_) * j3_, 0.0);
+  values_.assign(static_cast<std::size_t>(capacity_) * value_stride_, 0.0);
+  velocity_.assign(static_cast<std::size_t>(capacity_) * velocity_stride_, 0.0);
   body_.assign(static_cast<std::size_t>(capacity_), 0.0);
   stamp_.assign(static_cast<std::size_t>(capacity_), 0.0);
   have_.resize(S);
   have_core_.resize(S);
-  mean_.assign(S * width_, 0.0);
-  m2_.assign(S * width_, 0.0);
-  vmean_.assign(S * j3_, 0.0);
-  vm2_.assign(S * j3_, 0.0);
+  mean_.assign(S * value_stride_, 0.0);
+  m2_.assign(S * value_stride_, 0.0);
+  vmean_.assign(S * velocity_stride_, 0.0);
+  vm2_.assign(S * velocity_stride_, 0.0);
   row_.resize(static_cast<std::size_t>(width_));
+  step_origin_.assign(static_cast<std::size_t>(value_stride_), 0.0);
+  step_head_.assign(static_cast<std::size_t>(velocity_stride_), 0.0);
+  step_tail_.assign(static_cast<std::size_t>(velocity_stride_), 0.0);
 }
 
 void IncrementalPyramid::frame_values(const double * x, double * row, double & body) const
@@ -101,12 +105,13 @@ void IncrementalPyramid::grow()
 {
   const long oldest = std::min(oldest_needed(), std::max(0L, frames_ - 2));
   const int cap = 2 * capacity_;
-  std::vector<double> values(static_cast<std::size_t>(cap) * width_), velocity(static_cast<std::size_t>(cap) * j3_);
+  std::vector<double> values(static_cast<std::size_t>(cap) * value_stride_);
+  std::vector<double> velocity(static_cast<std::size_t>(cap) * velocity_stride_);
   std::vector<double> body(static_cast<std::size_t>(cap)), stamp(static_cast<std::size_t>(cap));
   for (long f = oldest; f < frames_; ++f) {
     const auto from = static_cast<std::size_t>(slot(f)), to = static_cast<std::size_t>(f % cap);
-    std::copy_n(&values_[from * width_], width_, &values[to * width_]);
-    std::copy_n(&velocity_[from * j3_], j3_, &velocity[to * j3_]);
+    std::copy_n(&values_[from * value_stride_], width_, &values[to * value_stride_]);
+    std::copy_n(&velocity_[from * velocity_stride_], j3_, &velocity[to * velocity_stride_]);
     body[to] = body_[from];
     stamp[to] = stamp_[from];
   }
@@ -132,11 +137,11 @@ void IncrementalPyramid::push(double stamp, const double * x)
   // (p(t + 1) - p(t - 1)) / 2 inside the window).
   if (f >= 2) {
     const double * before = values(f - 2) + j3_;
-    double * v = &velocity_[static_cast<std::size_t>(slot(f - 1)) * j3_];
+    double * v = &velocity_[static_cast<std::size_t>(slot(f - 1)) * velocity_stride_];
     for (int k = 0; k < j3_; ++k) {v[k] = (x[k] - before[k]) / 2;}
   }
   const auto s = static_cast<std::size_t>(slot(f));
-  std::copy(row_.begin(), row_.end(), values_.begin() + static_cast<std::ptrdiff_t>(s * width_));
+  std::copy(row_.begin(), row_.end(), values_.begin() + static_cast<std::ptrdiff_t>(s * value_stride_));
   body_[s] = body;
   stamp_[s] = stamp;
   sorted_body_.insert(std::upper_bound(sorted_body_.begin(), sorted_body_.end(), body), body);
@@ -270,10 +275,10 @@ void IncrementalPyramid::follow_window()
       segment_bounds(T, level, p, b, e);
       const auto k = static_cast<std::size_t>(i);
       move_range(have_[k], {start_ + b, start_ + e}, rebuild, width_, [&](long t) {return values(t);},
-        &mean_[k * width_], &m2_[k * width_]);
+        &mean_[k * value_stride_], &m2_[k * value_stride_]);
       // Central differences exist for window positions 1 .. T-2.
       move_range(have_core_[k], {start_ + std::max(b, 1), start_ + std::min(e, T - 1)}, rebuild, j3_,
-        [&](long t) {return velocity(t);}, &vmean_[k * j3_], &vm2_[k * j3_]);
+        [&](long t) {return velocity(t);}, &vmean_[k * velocity_stride_], &vm2_[k * velocity_stride_]);
     }
   }
 }
@@ -312,16 +317,73 @@ void IncrementalPyramid::combine_coarse_segments()
   const auto join = [&](const Range & x, const Range & y) {return length(x) == 0 ? y : length(y) == 0 ? x : Range{x.begin, y.end};};
   for (int i = coarse_segments(recipe_) - 1; i >= 0; --i) {
     const auto k = static_cast<std::size_t>(i), a = 2 * k + 1, b = 2 * k + 2;
-    combine_statistics(length(have_[a]), &mean_[a * width_], &m2_[a * width_], length(have_[b]), &mean_[b * width_],
-      &m2_[b * width_], width_, &mean_[k * width_], &m2_[k * width_]);
+    const std::size_t vs = value_stride_, cs = velocity_stride_;
+    combine_statistics(length(have_[a]), &mean_[a * vs], &m2_[a * vs], length(have_[b]), &mean_[b * vs],
+      &m2_[b * vs], width_, &mean_[k * vs], &m2_[k * vs]);
     have_[k] = join(have_[a], have_[b]);
     const long ca = length(have_core_[a]), cb = length(have_core_[b]);
     if (ca + cb > 0) {
-      combine_statistics(ca, &vmean_[a * j3_], &vm2_[a * j3_], cb, &vmean_[b * j3_], &vm2_[b * j3_], j3_,
-        &vmean_[k * j3_], &vm2_[k * j3_]);
+      combine_statistics(ca, &vmean_[a * cs], &vm2_[a * cs], cb, &vmean_[b * cs], &vm2_[b * cs], j3_,
+        &vmean_[k * cs], &vm2_[k * cs]);
     }
     have_core_[k] = join(have_core_[a], have_core_[b]);
   }
+}
+
+bool IncrementalPyramid::score_full_window(const PyramidStepWeights & weights, float * scores)
+{
+  const int T = size();
+  if (recipe_.levels != 3 || T < 8 || since_rebuild_ >= rebuild_interval_ || !pyramid_step_supported()) {return false;}
+  // Each finest segment and its core must be where the window's segments are, one frame back.
+  PyramidStepInput in;
+  Range want[4], want_core[4];
+  for (int p = 0; p < 4; ++p) {
+    int b = 0, e = 0;
+    segment_bounds(T, 2, p, b, e);
+    want[p] = {start_ + b, start_ + e};
+    want_core[p] = {start_ + std::max(b, 1), start_ + std::min(e, T - 1)};
+    const auto & have = have_[static_cast<std::size_t>(3 + p)];
+    const auto & core = have_core_[static_cast<std::size_t>(3 + p)];
+    if (have.begin != want[p].begin - 1 || have.end != want[p].end - 1 ||
+      core.begin != want_core[p].begin - 1 || core.end != want_core[p].end - 1)
+    {
+      return false;
+    }
+    in.count[p] = e - b;
+    in.value_in[p] = values(have.end);
+    in.value_out[p] = values(have.begin);
+    in.core_in[p] = velocity(core.end);
+    in.core_out[p] = velocity(core.begin);
+    const auto k = static_cast<std::size_t>(3 + p);
+    in.mean[p] = &mean_[k * value_stride_];
+    in.m2[p] = &m2_[k * value_stride_];
+    in.vmean[p] = &vmean_[k * velocity_stride_];
+    in.vm2[p] = &vm2_[k * velocity_stride_];
+  }
+  // As unordered_features(): the first frame's positions, the one-sided velocities at both ends.
+  const double * first = values(start_) + j3_;
+  const double * second = values(start_ + 1) + j3_;
+  const double * last = values(frames_ - 1) + j3_;
+  const double * before_last = values(frames_ - 2) + j3_;
+  std::copy_n(first, j3_, step_origin_.begin() + j3_);
+  for (int k = 0; k < j3_; ++k) {
+    step_head_[static_cast<std::size_t>(k)] = (second[k] - first[k]) / 1;
+    step_tail_[static_cast<std::size_t>(k)] = (last[k] - before_last[k]) / 1;
+  }
+  in.origin = step_origin_.data();
+  in.head = step_head_.data();
+  in.tail = step_tail_.data();
+  const double m = median_body_size();
+  in.scale = 1.0 / (m > kPyramidMinBodySize ? m : 1.0);
+  in.backwards = (step_parity_ = !step_parity_);
+  pyramid_step(in, weights, scores);
+  for (int p = 0; p < 4; ++p) {
+    have_[static_cast<std::size_t>(3 + p)] = want[p];
+    have_core_[static_cast<std::size_t>(3 + p)] = want_core[p];
+  }
+  // The coarse segments are combined when read (finest_only() holds for T >= 8): they hold no frames.
+  for (int i = 0; i < 3; ++i) {have_[static_cast<std::size_t>(i)] = have_core_[static_cast<std::size_t>(i)] = Range{};}
+  return true;
 }
 
 std::vector<int> IncrementalPyramid::feature_order(int joints, const PyramidRecipe & recipe)
@@ -413,8 +475,8 @@ void IncrementalPyramid::read_segment(int i, double scale, const double * first,
     return;
   }
   const double inv_n = 1.0 / static_cast<double>(n);
-  const double * __restrict mu = &mean_[static_cast<std::size_t>(i) * w];
-  const double * __restrict m2 = &m2_[static_cast<std::size_t>(i) * w];
+  const double * __restrict mu = &mean_[static_cast<std::size_t>(i) * value_stride_];
+  const double * __restrict m2 = &m2_[static_cast<std::size_t>(i) * value_stride_];
   // Torso displacement and distance as they are; p(t) - p(first): the mean moves with the first frame,
   // the deviation stays.
   if (mean) {
@@ -428,8 +490,8 @@ void IncrementalPyramid::read_segment(int i, double scale, const double * first,
   // sum (x - mean)^2 (deviations from the final mean: stable).
   const auto & c = have_core_[static_cast<std::size_t>(i)];
   const long nc = std::max(0L, c.end - c.begin);
-  const double * __restrict cmu = &vmean_[static_cast<std::size_t>(i) * j3];
-  const double * __restrict cm2 = &vm2_[static_cast<std::size_t>(i) * j3];
+  const double * __restrict cmu = &vmean_[static_cast<std::size_t>(i) * velocity_stride_];
+  const double * __restrict cm2 = &vm2_[static_cast<std::size_t>(i) * velocity_stride_];
   if (nc == n) {   // a segment inside the window: its core is all of it
     if (mean) {for (int k = 0; k < j3; ++k) {mean[w + k] = static_cast<Out>(scale * cmu[k]);}}
     for (int k = 0; k < j3; ++k) {vdeviation[k] = spread(cm2[k] * inv_n);}

@@ -28,6 +28,7 @@
 #include <Eigen/Core>
 
 #include "fabl_core/pyramid_features.hpp"
+#include "pyramid_step.hpp"
 
 namespace fabl_core
 {
@@ -59,6 +60,12 @@ public:
   /// fold_coarse_means()) unwritten: a product with folded weights does not read them.
   template<typename Out>
   void unordered_features(Out * out, bool coarse_means = true);
+  /// A decision of a full window (3 levels, at least 8 frames) that has slid by one frame since its
+  /// statistics last moved, with no rebuild due: the fused step (pyramid_step.hpp) moves them on and writes
+  /// the scores, before the bias, of the weights @p weights were made from to @p scores. Returns false and
+  /// changes nothing where it does not apply or the CPU lacks AVX-512; the caller then reads the features
+  /// with unordered_features() and multiplies.
+  bool score_full_window(const PyramidStepWeights & weights, float * scores);
   /// unordered_features() index -> pyramid_features() index, for @p joints joints and @p recipe.
   static std::vector<int> feature_order(int joints, const PyramidRecipe & recipe);
 
@@ -80,8 +87,8 @@ private:
   };
 
   int slot(long frame) const {return static_cast<int>(frame % capacity_);}
-  const double * values(long frame) const {return &values_[static_cast<std::size_t>(slot(frame)) * width_];}
-  const double * velocity(long frame) const {return &velocity_[static_cast<std::size_t>(slot(frame)) * j3_];}
+  const double * values(long frame) const {return &values_[static_cast<std::size_t>(slot(frame)) * value_stride_];}
+  const double * velocity(long frame) const {return &velocity_[static_cast<std::size_t>(slot(frame)) * velocity_stride_];}
   void frame_values(const double * x, double * row, double & body) const;
   /// The oldest frame the window or the statistics still need.
   long oldest_needed() const;
@@ -110,6 +117,9 @@ private:
 
   int joints_, torso_, j3_, width_;   // width_: values kept per frame, [rel 3J | position 3J | distance J]
   int values_per_segment_;          // width_ + 3J: a segment's means, [rel | position - first | distance | velocity]
+  /// Row lengths of the value and velocity rings and statistics: width_ and 3J rounded up to whole blocks
+  /// of the fused step (pyramid_step.hpp); the padding stays 0.
+  int value_stride_, velocity_stride_;
   PyramidRecipe recipe_;
   int rebuild_interval_;
   int segment_count_;
@@ -125,6 +135,8 @@ private:
   std::vector<double> vmean_, vm2_; // [segments x 3J], of the central-difference velocities inside the window
   int since_rebuild_{0};           // frames since the statistics were last computed from scratch
   std::vector<double> row_, ends_, unordered_;   // ends_: [head 3J | tail 3J]
+  std::vector<double> step_origin_, step_head_, step_tail_;   // score_full_window()'s, padded
+  bool step_parity_{false};        // the direction of the last fused step (PyramidStepInput::backwards)
 };
 
 }  // namespace detail

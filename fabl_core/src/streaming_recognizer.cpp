@@ -69,6 +69,9 @@ struct StreamingRecognizer::Layout
   /// ones' (IncrementalPyramid::fold_coarse_means(), in double, then rounded); they score the last rows()
   /// features. Empty when the window is in seconds or too short for it.
   Eigen::MatrixXf full_window_weights;
+  /// The same rearranged for the fused step, where it applies (3 levels, a window of >= 8 frames, at most
+  /// 64 classes, a CPU with AVX-512, StreamingSettings::fused_step); null otherwise.
+  std::unique_ptr<detail::PyramidStepWeights> step_weights;
 };
 
 struct StreamingRecognizer::Person
@@ -150,6 +153,11 @@ StreamingRecognizer::StreamingRecognizer(std::shared_ptr<const FablModel> model,
     if (settings_.window_seconds <= 0.0 && detail::IncrementalPyramid::combines(model_->pyramid, settings_.window_frames)) {
       L.full_window_weights = detail::IncrementalPyramid::fold_coarse_means(
         ordered, L.feature_joints, model_->pyramid, settings_.window_frames).cast<float>();
+      if (settings_.fused_step && model_->pyramid.levels == 3 && settings_.window_frames >= 8 &&
+        L.classes <= detail::kStepMaxClasses && detail::pyramid_step_supported())
+      {
+        L.step_weights = std::make_unique<detail::PyramidStepWeights>(L.full_window_weights, L.feature_joints);
+      }
     }
   }
 }
@@ -237,9 +245,11 @@ PushOutcome StreamingRecognizer::push(
     } else if (p.pyramid) {
       auto & x = p.decision_features;
       const bool full = L.full_window_weights.size() > 0 && p.pyramid->size() == settings_.window_frames;
-      p.pyramid->unordered_features(x.data(), !full);
-      const auto & w = full ? L.full_window_weights : L.folded_weights;
-      p.scores.noalias() = w.transpose() * x.tail(w.rows());
+      if (!(full && L.step_weights && p.pyramid->score_full_window(*L.step_weights, p.scores.data()))) {
+        p.pyramid->unordered_features(x.data(), !full);
+        const auto & w = full ? L.full_window_weights : L.folded_weights;
+        p.scores.noalias() = w.transpose() * x.tail(w.rows());
+      }
       decision.scores = p.scores.cast<double>() + L.folded_bias;
     } else {
       decision.scores = model_->classify(window_sequence(p)).scores;

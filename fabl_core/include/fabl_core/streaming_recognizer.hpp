@@ -46,6 +46,11 @@ struct StreamingSettings
   /// accumulate over hours of streaming: from the integer bin counts for histogram models; for pyramid
   /// models the segment statistics are rebuilt at least every 128 frames whatever this says.
   int refresh_interval{4096};
+  /// Pyramid models (3 levels), windows in frames, on a CPU with AVX-512: once the window is full, a
+  /// decision is one fused pass over the window's statistics and the weights (src/pyramid_step.hpp), about
+  /// twice as fast; its scores equal the portable path's up to float rounding. false: always the portable
+  /// path (for comparisons; the results are the same either way).
+  bool fused_step{true};
 
   /// @throws ConfigError naming the setting and value.
   void validate() const;

@@ -1,0 +1,281 @@
+#include "pyramid_step.hpp"
+
+#include <stdexcept>
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#define FABL_PYRAMID_STEP_X86 1
+// GCC 12's AVX-512 intrinsics start from a self-initialised "undefined" register (`__Y = __Y`), which it
+// then reports at every use as possibly uninitialised: false alarms, silenced in this file only.
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
+
+namespace fabl_core
+{
+namespace detail
+{
+
+PyramidStepWeights::PyramidStepWeights(const Eigen::MatrixXf & w, int joints)
+: value_blocks(padded_columns(7 * joints) / kStepBlock), velocity_blocks(padded_columns(3 * joints) / kStepBlock),
+  groups(static_cast<int>((w.cols() + kStepClasses - 1) / kStepClasses)), classes(static_cast<int>(w.cols()))
+{
+  const int F = 10 * joints;
+  if (w.rows() != kFeatures * F) {
+    throw std::logic_error("pyramid step: full-window weights do not have 11 x 10 joints rows");
+  }
+  const int blocks = value_blocks + velocity_blocks;
+  lanes.assign(static_cast<std::size_t>(blocks * groups * kFeatures * kStepClasses), Lanes{});
+  for (int b = 0; b < blocks; ++b) {
+    for (int l = 0; l < kStepBlock; ++l) {
+      // Column o of a segment's 10J values: the 7J value columns, then the 3J velocities. Padding: weight 0.
+      const bool value = b < value_blocks;
+      const int k = (value ? b : b - value_blocks) * kStepBlock + l;
+      if (k >= (value ? 7 * joints : 3 * joints)) {continue;}
+      const int o = value ? k : 7 * joints + k;
+      // fold_coarse_means() rows: the 4 finest segments' means, then the deviations of segments 0..6,
+      // 10J each: feature q of column o is row q F + o.
+      for (int q = 0; q < kFeatures; ++q) {
+        for (int c = 0; c < classes; ++c) {
+          const auto at = ((static_cast<std::size_t>(b) * groups + static_cast<std::size_t>(c / kStepClasses)) * kFeatures +
+            static_cast<std::size_t>(q)) * kStepClasses + static_cast<std::size_t>(c % kStepClasses);
+          lanes[at].v[l] = w(q * F + o, c);
+        }
+      }
+    }
+  }
+}
+
+#ifdef FABL_PYRAMID_STEP_X86
+
+bool pyramid_step_supported()
+{
+  // libgcc's check includes the operating system's support for the AVX-512 register state.
+  static const bool supported = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq");
+  return supported;
+}
+
+namespace
+{
+
+// Inlined into run(), so that a block's values stay in registers from the statistics to the product.
+#define FABL_AVX512 __attribute__((target("avx512f,avx512dq")))
+#define FABL_AVX512_INLINE inline __attribute__((always_inline, target("avx512f,avx512dq")))
+
+/// Per-step constants of the segment counts, each as the portable path computes it.
+struct Counts
+{
+  __m512d inv[4];                     // 1 / frames of finest segment p
+  __m512d inv_a, inv_b, inv_all;      // of the two halves and the whole window
+  __m512d wb_a, cross_a, wb_b, cross_b, wb_all, cross_all;   // Chan's factors, values
+  __m512d core_inv[4];
+  __m512d core_wb_a, core_cross_a, core_wb_b, core_cross_b, core_wb_all, core_cross_all;
+  __m512d core_count[4], core_count_a, core_count_b, core_count_all;
+  __m512d scale;
+  __m512 scale_float;
+};
+
+FABL_AVX512_INLINE __m512d broadcast(double x) {return _mm512_set1_pd(x);}
+
+/// Chan's factors for samples of na and nb values, as combine_statistics().
+FABL_AVX512 void chan_factors(long na, long nb, __m512d & wb, __m512d & cross)
+{
+  const double n = static_cast<double>(na + nb);
+  wb = broadcast(static_cast<double>(nb) / n);
+  cross = broadcast(static_cast<double>(na) * static_cast<double>(nb) / n);
+}
+
+FABL_AVX512 Counts make_counts(const PyramidStepInput & in)
+{
+  Counts k;
+  const long n[4] = {in.count[0], in.count[1], in.count[2], in.count[3]};
+  // Central differences exist inside the window only: the first and last segments' cores lack one frame.
+  const long c[4] = {n[0] - 1, n[1], n[2], n[3] - 1};
+  for (int p = 0; p < 4; ++p) {
+    k.inv[p] = broadcast(1.0 / static_cast<double>(n[p]));
+    k.core_inv[p] = broadcast(1.0 / static_cast<double>(c[p]));
+    k.core_count[p] = broadcast(static_cast<double>(c[p]));
+  }
+  k.inv_a = broadcast(1.0 / static_cast<double>(n[0] + n[1]));
+  k.inv_b = broadcast(1.0 / static_cast<double>(n[2] + n[3]));
+  k.inv_all = broadcast(1.0 / static_cast<double>(n[0] + n[1] + n[2] + n[3]));
+  chan_factors(n[0], n[1], k.wb_a, k.cross_a);
+  chan_factors(n[2], n[3], k.wb_b, k.cross_b);
+  chan_factors(n[0] + n[1], n[2] + n[3], k.wb_all, k.cross_all);
+  chan_factors(c[0], c[1], k.core_wb_a, k.core_cross_a);
+  chan_factors(c[2], c[3], k.core_wb_b, k.core_cross_b);
+  chan_factors(c[0] + c[1], c[2] + c[3], k.core_wb_all, k.core_cross_all);
+  k.core_count_a = broadcast(static_cast<double>(c[0] + c[1]));
+  k.core_count_b = broadcast(static_cast<double>(c[2] + c[3]));
+  k.core_count_all = broadcast(static_cast<double>(c[0] + c[1] + c[2] + c[3]));
+  k.scale = broadcast(in.scale);
+  k.scale_float = _mm512_set1_ps(static_cast<float>(in.scale));
+  return k;
+}
+
+/// Welford's replacement of x_out by x_in in a sample (replace_value() of incremental_pyramid.cpp).
+FABL_AVX512_INLINE void replace(__m512d x_in, __m512d x_out, __m512d inv_count, __m512d & mean, __m512d & m2)
+{
+  const __m512d delta = _mm512_sub_pd(x_in, x_out);
+  const __m512d old_mean = mean;
+  mean = _mm512_fmadd_pd(delta, inv_count, old_mean);
+  m2 = _mm512_fmadd_pd(delta, _mm512_add_pd(_mm512_sub_pd(x_in, mean), _mm512_sub_pd(x_out, old_mean)), m2);
+}
+
+/// Chan's combination of two samples' means and sums of squared deviations (combine_statistics()).
+FABL_AVX512_INLINE void combine(__m512d mean_a, __m512d m2_a, __m512d mean_b, __m512d m2_b, __m512d wb, __m512d cross,
+  __m512d & mean, __m512d & m2)
+{
+  const __m512d d = _mm512_sub_pd(mean_b, mean_a);
+  mean = _mm512_fmadd_pd(d, wb, mean_a);
+  m2 = _mm512_fmadd_pd(_mm512_mul_pd(d, d), cross, _mm512_add_pd(m2_a, m2_b));
+}
+
+/// A velocity core of nc values (mean, m2) joined with the one-sided value x at one window end, n = nc + 1
+/// values in all (read_segment()'s join): the mean and the variance.
+FABL_AVX512_INLINE void join_one(__m512d nc, __m512d inv_n, __m512d mean_c, __m512d m2_c, __m512d x,
+  __m512d & mean, __m512d & variance)
+{
+  mean = _mm512_mul_pd(_mm512_fmadd_pd(nc, mean_c, x), inv_n);
+  const __m512d dc = _mm512_sub_pd(mean_c, mean), d = _mm512_sub_pd(x, mean);
+  variance = _mm512_mul_pd(_mm512_fmadd_pd(d, d, _mm512_fmadd_pd(_mm512_mul_pd(nc, dc), dc, m2_c)), inv_n);
+}
+
+/// The same with both ends' values (the whole window).
+FABL_AVX512_INLINE __m512d join_both(__m512d nc, __m512d inv_n, __m512d mean_c, __m512d m2_c, __m512d x0, __m512d x1)
+{
+  const __m512d mean = _mm512_mul_pd(_mm512_add_pd(_mm512_fmadd_pd(nc, mean_c, x0), x1), inv_n);
+  const __m512d dc = _mm512_sub_pd(mean_c, mean), d0 = _mm512_sub_pd(x0, mean), d1 = _mm512_sub_pd(x1, mean);
+  const __m512d sum = _mm512_fmadd_pd(d1, d1, _mm512_fmadd_pd(d0, d0, _mm512_fmadd_pd(_mm512_mul_pd(nc, dc), dc, m2_c)));
+  return _mm512_mul_pd(sum, inv_n);
+}
+
+FABL_AVX512_INLINE __m256 to_float(__m512d x) {return _mm512_cvtpd_ps(x);}
+
+/// 8 value columns from @p col: the finest statistics moved on and stored; out: the 4 finest means
+/// (scaled, less the origin) and the 7 variances, in float.
+FABL_AVX512_INLINE void value_columns(const PyramidStepInput & in, const Counts & k, int col, __m256 * f)
+{
+  __m512d mean[4], m2[4];
+  for (int p = 0; p < 4; ++p) {
+    mean[p] = _mm512_loadu_pd(in.mean[p] + col);
+    m2[p] = _mm512_loadu_pd(in.m2[p] + col);
+    replace(_mm512_loadu_pd(in.value_in[p] + col), _mm512_loadu_pd(in.value_out[p] + col), k.inv[p], mean[p], m2[p]);
+    _mm512_storeu_pd(in.mean[p] + col, mean[p]);
+    _mm512_storeu_pd(in.m2[p] + col, m2[p]);
+  }
+  __m512d mean_a, m2_a, mean_b, m2_b, mean_all, m2_all;
+  combine(mean[0], m2[0], mean[1], m2[1], k.wb_a, k.cross_a, mean_a, m2_a);
+  combine(mean[2], m2[2], mean[3], m2[3], k.wb_b, k.cross_b, mean_b, m2_b);
+  combine(mean_a, m2_a, mean_b, m2_b, k.wb_all, k.cross_all, mean_all, m2_all);
+  const __m512d origin = _mm512_loadu_pd(in.origin + col);
+  for (int p = 0; p < 4; ++p) {f[p] = to_float(_mm512_mul_pd(k.scale, _mm512_sub_pd(mean[p], origin)));}
+  f[4] = to_float(_mm512_mul_pd(m2_all, k.inv_all));
+  f[5] = to_float(_mm512_mul_pd(m2_a, k.inv_a));
+  f[6] = to_float(_mm512_mul_pd(m2_b, k.inv_b));
+  for (int p = 0; p < 4; ++p) {f[7 + p] = to_float(_mm512_mul_pd(m2[p], k.inv[p]));}
+}
+
+/// 8 velocity columns from @p col: as value_columns(), the cores' statistics joined with the one-sided
+/// values of the window's ends where a segment touches them.
+FABL_AVX512_INLINE void velocity_columns(const PyramidStepInput & in, const Counts & k, int col, __m256 * f)
+{
+  __m512d mean[4], m2[4];
+  for (int p = 0; p < 4; ++p) {
+    mean[p] = _mm512_loadu_pd(in.vmean[p] + col);
+    m2[p] = _mm512_loadu_pd(in.vm2[p] + col);
+    replace(_mm512_loadu_pd(in.core_in[p] + col), _mm512_loadu_pd(in.core_out[p] + col), k.core_inv[p], mean[p], m2[p]);
+    _mm512_storeu_pd(in.vmean[p] + col, mean[p]);
+    _mm512_storeu_pd(in.vm2[p] + col, m2[p]);
+  }
+  __m512d mean_a, m2_a, mean_b, m2_b, mean_all, m2_all;
+  combine(mean[0], m2[0], mean[1], m2[1], k.core_wb_a, k.core_cross_a, mean_a, m2_a);
+  combine(mean[2], m2[2], mean[3], m2[3], k.core_wb_b, k.core_cross_b, mean_b, m2_b);
+  combine(mean_a, m2_a, mean_b, m2_b, k.core_wb_all, k.core_cross_all, mean_all, m2_all);
+  const __m512d head = _mm512_loadu_pd(in.head + col), tail = _mm512_loadu_pd(in.tail + col);
+  __m512d first_mean, first_var, last_mean, last_var, a_mean, a_var, b_mean, b_var;
+  join_one(k.core_count[0], k.inv[0], mean[0], m2[0], head, first_mean, first_var);
+  join_one(k.core_count[3], k.inv[3], mean[3], m2[3], tail, last_mean, last_var);
+  join_one(k.core_count_a, k.inv_a, mean_a, m2_a, head, a_mean, a_var);
+  join_one(k.core_count_b, k.inv_b, mean_b, m2_b, tail, b_mean, b_var);
+  f[0] = to_float(_mm512_mul_pd(k.scale, first_mean));
+  f[1] = to_float(_mm512_mul_pd(k.scale, mean[1]));
+  f[2] = to_float(_mm512_mul_pd(k.scale, mean[2]));
+  f[3] = to_float(_mm512_mul_pd(k.scale, last_mean));
+  f[4] = to_float(join_both(k.core_count_all, k.inv_all, mean_all, m2_all, head, tail));
+  f[5] = to_float(a_var);
+  f[6] = to_float(b_var);
+  f[7] = to_float(first_var);
+  f[8] = to_float(_mm512_mul_pd(m2[1], k.inv[1]));
+  f[9] = to_float(_mm512_mul_pd(m2[2], k.inv[2]));
+  f[10] = to_float(last_var);
+}
+
+/// The product of one block's 11 x 16 features with its weights, @p Groups groups of 8 classes.
+template<int Groups>
+FABL_AVX512 void run(const PyramidStepInput & in, const PyramidStepWeights & w, float * scores)
+{
+  constexpr int F = PyramidStepWeights::kFeatures;
+  const Counts k = make_counts(in);
+  const __m512 zero = _mm512_setzero_ps();
+  __m512 acc[Groups * kStepClasses];
+  for (auto & a : acc) {a = zero;}
+  const int blocks = w.value_blocks + w.velocity_blocks;
+  for (int i = 0; i < blocks; ++i) {
+    const int b = in.backwards ? blocks - 1 - i : i;
+    __m256 lo[F], hi[F];
+    if (b < w.value_blocks) {
+      value_columns(in, k, b * kStepBlock, lo);
+      value_columns(in, k, b * kStepBlock + 8, hi);
+    } else {
+      const int col = (b - w.value_blocks) * kStepBlock;
+      velocity_columns(in, k, col, lo);
+      velocity_columns(in, k, col + 8, hi);
+    }
+    __m512 f[F];
+    for (int q = 0; q < F; ++q) {f[q] = _mm512_insertf32x8(_mm512_castps256_ps512(lo[q]), hi[q], 1);}
+    // Deviations: the square root of each variance rounded to float, scaled (read_segment()'s spread()).
+    for (int q = 4; q < F; ++q) {f[q] = _mm512_mul_ps(k.scale_float, _mm512_sqrt_ps(_mm512_max_ps(zero, f[q])));}
+    for (int g = 0; g < Groups; ++g) {
+      const auto * lanes = w.block(b, g);
+      for (int q = 0; q < F; ++q) {
+        for (int c = 0; c < kStepClasses; ++c) {
+          auto & a = acc[g * kStepClasses + c];
+          a = _mm512_fmadd_ps(f[q], _mm512_load_ps(lanes[q * kStepClasses + c].v), a);
+        }
+      }
+    }
+  }
+  for (int c = 0; c < w.classes; ++c) {scores[c] = _mm512_reduce_add_ps(acc[c]);}
+}
+
+}  // namespace
+
+void pyramid_step(const PyramidStepInput & in, const PyramidStepWeights & weights, float * scores)
+{
+  switch (weights.groups) {
+    case 1: run<1>(in, weights, scores); return;
+    case 2: run<2>(in, weights, scores); return;
+    case 3: run<3>(in, weights, scores); return;
+    case 4: run<4>(in, weights, scores); return;
+    case 5: run<5>(in, weights, scores); return;
+    case 6: run<6>(in, weights, scores); return;
+    case 7: run<7>(in, weights, scores); return;
+    case 8: run<8>(in, weights, scores); return;
+    default: throw std::logic_error("pyramid step: more than 64 classes");
+  }
+}
+
+#else   // not x86-64: the portable path decides
+
+bool pyramid_step_supported() {return false;}
+
+void pyramid_step(const PyramidStepInput &, const PyramidStepWeights &, float *)
+{
+  throw std::logic_error("pyramid step: not available on this CPU");
+}
+
+#endif
+
+}  // namespace detail
+}  // namespace fabl_core

@@ -1,0 +1,89 @@
+#pragma once
+/// @file pyramid_step.hpp
+/// Internal to fabl_core: the decision of a full pyramid window in frames, sliding by one frame, as one
+/// pass over its columns (three levels: four finest segments, three combined from them).
+///
+/// IncrementalPyramid's portable path makes a decision in four passes: the running statistics of the
+/// finest segments move on by a frame, the coarse segments are combined from them, all of them are read
+/// out into a feature vector, and the vector is multiplied with the weights. Each pass stores what the
+/// next one loads, and the 2 200 x 8 weights of the default model (70 KB in float) are fetched from the
+/// second-level cache while the other passes wait. Here each block of 16 columns goes through all four
+/// steps while it is in registers (AVX-512: 8 doubles or 16 floats per register): only the finest
+/// statistics are stored, and the weights' fetch overlaps the arithmetic. The arithmetic is the portable
+/// path's, formula for formula (Welford replacement, Chan's combination, the velocity's one-sided ends),
+/// so the statistics it leaves are the same numbers up to the order of rounding, and the scores differ from
+/// the portable path's by float rounding only.
+///
+/// Used only where it applies (IncrementalPyramid::score_full_window() checks) and only on CPUs with
+/// AVX-512F/DQ (checked at run time); everywhere else the portable path decides.
+
+#include <cstddef>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace fabl_core
+{
+namespace detail
+{
+
+/// Columns per block of the fused step; statistics rows are padded to whole blocks.
+constexpr int kStepBlock = 16;
+/// Classes per group of accumulators (the weights of a group of classes are padded with zeros).
+constexpr int kStepClasses = 8;
+/// Most classes the fused step scores (more: the portable path decides).
+constexpr int kStepMaxClasses = 64;
+
+inline int padded_columns(int columns) {return (columns + kStepBlock - 1) / kStepBlock * kStepBlock;}
+
+/// Whether this CPU runs the fused step (x86-64 with AVX-512F and AVX-512DQ).
+bool pyramid_step_supported();
+
+/// A model's full-window weights rearranged for the fused step: for each block of columns (value blocks,
+/// then velocity blocks), each group of 8 classes, each of the 11 features of a column (the means of the 4
+/// finest segments, then the deviations of segments 0..6), 8 classes x 16 columns of floats.
+struct PyramidStepWeights
+{
+  static constexpr int kFeatures = 11;
+  struct alignas(64) Lanes
+  {
+    float v[kStepBlock];
+  };
+  int value_blocks{0}, velocity_blocks{0}, groups{0}, classes{0};
+  std::vector<Lanes> lanes;   // [blocks x groups x kFeatures x kStepClasses]
+
+  /// @p full_window_weights: IncrementalPyramid::fold_coarse_means() of the weights in
+  /// unordered_features() order, [11 x 10 joints rows x classes], for a 3-level pyramid.
+  PyramidStepWeights(const Eigen::MatrixXf & full_window_weights, int joints);
+  const Lanes * block(int b, int group) const
+  {
+    return &lanes[(static_cast<std::size_t>(b) * static_cast<std::size_t>(groups) + static_cast<std::size_t>(group)) *
+             kFeatures * kStepClasses];
+  }
+};
+
+/// What one fused step reads and updates: pointers into IncrementalPyramid's rings and statistics.
+/// Segment p = 0..3 is the p-th finest segment (IncrementalPyramid's segment 3 + p).
+struct PyramidStepInput
+{
+  const double * value_in[4], * value_out[4];   // value rows of the frame entering / leaving segment p
+  const double * core_in[4], * core_out[4];     // velocity rows entering / leaving segment p's core
+  double * mean[4], * m2[4];                     // segment p's value statistics [value stride]
+  double * vmean[4], * vm2[4];                   // its core's velocity statistics [velocity stride]
+  const double * origin;   // [value stride] subtracted from the means: the first frame's positions, else 0
+  const double * head, * tail;   // [velocity stride] one-sided velocities at the window's ends
+  int count[4];            // frames of segment p (>= 2 each); its core has one fewer at either end
+  double scale;            // 1 / body size
+  /// Blocks from the last to the first. The weights and statistics (~85 KB for 20 joints) do not fit the
+  /// first-level data cache (32-48 KB): taken in the same order every time, each step would find none of
+  /// them there (the least recently used go first). Every other step backwards starts with what the one
+  /// before left in the cache.
+  bool backwards{false};
+};
+
+/// Moves the finest statistics on by one frame and writes the scores (before the bias) of the window to
+/// @p scores [weights.classes]. Only when pyramid_step_supported().
+void pyramid_step(const PyramidStepInput & in, const PyramidStepWeights & weights, float * scores);
+
+}  // namespace detail
+}  // namespace fabl_core
