@@ -69,9 +69,6 @@ IncrementalPyramid::IncrementalPyramid(int joints, int torso, const PyramidRecip
   vmean_.assign(S * velocity_stride_, 0.0);
   vm2_.assign(S * velocity_stride_, 0.0);
   row_.resize(static_cast<std::size_t>(width_));
-  step_origin_.assign(static_cast<std::size_t>(value_stride_), 0.0);
-  step_head_.assign(static_cast<std::size_t>(velocity_stride_), 0.0);
-  step_tail_.assign(static_cast<std::size_t>(velocity_stride_), 0.0);
 }
 
 void IncrementalPyramid::frame_values(const double * x, double * row, double & body) const
@@ -126,7 +123,7 @@ void IncrementalPyramid::push(double stamp, const double * x)
 {
   // Before the new frame may overwrite a slot: let the statistics follow the window as it is now (after
   // any pop_oldest()), while the frames that left are still in the ring.
-  if (frames_ > start_) {follow_window();}
+  if (frames_ > start_ && !statistics_current_) {follow_window();}
   // The new frame takes the slot of frame frames_ - capacity_, which must be older than every frame
   // still needed, and the central difference below reads frame frames_ - 2.
   if (frames_ + 1 - std::min(oldest_needed(), std::max(0L, frames_ - 2)) > capacity_) {grow();}
@@ -147,6 +144,7 @@ void IncrementalPyramid::push(double stamp, const double * x)
   sorted_body_.insert(std::upper_bound(sorted_body_.begin(), sorted_body_.end(), body), body);
   ++frames_;
   ++since_rebuild_;
+  statistics_current_ = false;
 }
 
 void IncrementalPyramid::pop_oldest()
@@ -154,6 +152,7 @@ void IncrementalPyramid::pop_oldest()
   // Any one of equal values will do: they are the same number.
   sorted_body_.erase(std::lower_bound(sorted_body_.begin(), sorted_body_.end(), body_[static_cast<std::size_t>(slot(start_))]));
   ++start_;
+  statistics_current_ = false;
 }
 
 template<typename RowOf>
@@ -281,6 +280,7 @@ void IncrementalPyramid::follow_window()
         [&](long t) {return velocity(t);}, &vmean_[k * velocity_stride_], &vm2_[k * velocity_stride_]);
     }
   }
+  statistics_current_ = true;
 }
 
 namespace
@@ -333,46 +333,38 @@ void IncrementalPyramid::combine_coarse_segments()
 bool IncrementalPyramid::score_full_window(const PyramidStepWeights & weights, float * scores)
 {
   const int T = size();
-  if (recipe_.levels != 3 || T < 8 || since_rebuild_ >= rebuild_interval_ || !pyramid_step_supported()) {return false;}
+  if (T != weights.frames || recipe_.levels != 3 || since_rebuild_ >= rebuild_interval_ || !pyramid_step_supported()) {
+    return false;
+  }
   // Each finest segment and its core must be where the window's segments are, one frame back.
+  // (weights.bounds are segment_bounds() of the finest level for T >= 8 frames.)
   PyramidStepInput in;
   Range want[4], want_core[4];
   for (int p = 0; p < 4; ++p) {
-    int b = 0, e = 0;
-    segment_bounds(T, 2, p, b, e);
+    const int b = weights.bounds[p], e = weights.bounds[p + 1];
     want[p] = {start_ + b, start_ + e};
     want_core[p] = {start_ + std::max(b, 1), start_ + std::min(e, T - 1)};
-    const auto & have = have_[static_cast<std::size_t>(3 + p)];
-    const auto & core = have_core_[static_cast<std::size_t>(3 + p)];
+    const auto k = static_cast<std::size_t>(3 + p);
+    const auto & have = have_[k];
+    const auto & core = have_core_[k];
     if (have.begin != want[p].begin - 1 || have.end != want[p].end - 1 ||
       core.begin != want_core[p].begin - 1 || core.end != want_core[p].end - 1)
     {
       return false;
     }
-    in.count[p] = e - b;
     in.value_in[p] = values(have.end);
     in.value_out[p] = values(have.begin);
     in.core_in[p] = velocity(core.end);
     in.core_out[p] = velocity(core.begin);
-    const auto k = static_cast<std::size_t>(3 + p);
     in.mean[p] = &mean_[k * value_stride_];
     in.m2[p] = &m2_[k * value_stride_];
     in.vmean[p] = &vmean_[k * velocity_stride_];
     in.vm2[p] = &vm2_[k * velocity_stride_];
   }
-  // As unordered_features(): the first frame's positions, the one-sided velocities at both ends.
-  const double * first = values(start_) + j3_;
-  const double * second = values(start_ + 1) + j3_;
-  const double * last = values(frames_ - 1) + j3_;
-  const double * before_last = values(frames_ - 2) + j3_;
-  std::copy_n(first, j3_, step_origin_.begin() + j3_);
-  for (int k = 0; k < j3_; ++k) {
-    step_head_[static_cast<std::size_t>(k)] = (second[k] - first[k]) / 1;
-    step_tail_[static_cast<std::size_t>(k)] = (last[k] - before_last[k]) / 1;
-  }
-  in.origin = step_origin_.data();
-  in.head = step_head_.data();
-  in.tail = step_tail_.data();
+  in.first = values(start_);
+  in.second = values(start_ + 1);
+  in.before_last = values(frames_ - 2);
+  in.last = values(frames_ - 1);
   const double m = median_body_size();
   in.scale = 1.0 / (m > kPyramidMinBodySize ? m : 1.0);
   in.backwards = (step_parity_ = !step_parity_);
@@ -383,6 +375,7 @@ bool IncrementalPyramid::score_full_window(const PyramidStepWeights & weights, f
   }
   // The coarse segments are combined when read (finest_only() holds for T >= 8): they hold no frames.
   for (int i = 0; i < 3; ++i) {have_[static_cast<std::size_t>(i)] = have_core_[static_cast<std::size_t>(i)] = Range{};}
+  statistics_current_ = true;
   return true;
 }
 

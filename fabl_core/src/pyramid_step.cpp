@@ -1,5 +1,6 @@
 #include "pyramid_step.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 #if defined(__x86_64__) && defined(__GNUC__)
@@ -16,14 +17,55 @@ namespace fabl_core
 namespace detail
 {
 
-PyramidStepWeights::PyramidStepWeights(const Eigen::MatrixXf & w, int joints)
-: value_blocks(padded_columns(7 * joints) / kStepBlock), velocity_blocks(padded_columns(3 * joints) / kStepBlock),
+namespace
+{
+
+/// Chan's factors for samples of na and nb values, as combine_statistics() computes them.
+void chan_factors(long na, long nb, double & wb, double & cross)
+{
+  const double n = static_cast<double>(na + nb);
+  wb = static_cast<double>(nb) / n;
+  cross = static_cast<double>(na) * static_cast<double>(nb) / n;
+}
+
+}  // namespace
+
+PyramidStepWeights::PyramidStepWeights(const Eigen::MatrixXf & w, int joints_, int frames_)
+: joints(joints_), frames(frames_), value_blocks(padded_columns(7 * joints) / kStepBlock),
+  velocity_blocks(padded_columns(3 * joints) / kStepBlock),
   groups(static_cast<int>((w.cols() + kStepClasses - 1) / kStepClasses)), classes(static_cast<int>(w.cols()))
 {
   const int F = 10 * joints;
-  if (w.rows() != kFeatures * F) {
-    throw std::logic_error("pyramid step: full-window weights do not have 11 x 10 joints rows");
+  if (w.rows() != kFeatures * F || frames < 8) {
+    throw std::logic_error("pyramid step: full-window weights do not have 11 x 10 joints rows, or a window under 8 frames");
   }
+  // pyramid_features()' finest segments, p T / 4 .. (p + 1) T / 4: at least 2 frames each from 8 frames on.
+  for (int p = 0; p <= 4; ++p) {bounds[p] = p * frames / 4;}
+  long n[4], c[4];
+  for (int p = 0; p < 4; ++p) {n[p] = bounds[p + 1] - bounds[p];}
+  // Central differences exist inside the window only: the first and last segments' cores lack one frame.
+  c[0] = n[0] - 1;
+  c[1] = n[1];
+  c[2] = n[2];
+  c[3] = n[3] - 1;
+  auto & k = factors;
+  for (int p = 0; p < 4; ++p) {
+    k.inv[p] = 1.0 / static_cast<double>(n[p]);
+    k.core_inv[p] = 1.0 / static_cast<double>(c[p]);
+    k.core_count[p] = static_cast<double>(c[p]);
+  }
+  k.inv_a = 1.0 / static_cast<double>(n[0] + n[1]);
+  k.inv_b = 1.0 / static_cast<double>(n[2] + n[3]);
+  k.inv_all = 1.0 / static_cast<double>(frames);
+  chan_factors(n[0], n[1], k.wb_a, k.cross_a);
+  chan_factors(n[2], n[3], k.wb_b, k.cross_b);
+  chan_factors(n[0] + n[1], n[2] + n[3], k.wb_all, k.cross_all);
+  chan_factors(c[0], c[1], k.core_wb_a, k.core_cross_a);
+  chan_factors(c[2], c[3], k.core_wb_b, k.core_cross_b);
+  chan_factors(c[0] + c[1], c[2] + c[3], k.core_wb_all, k.core_cross_all);
+  k.core_count_a = static_cast<double>(c[0] + c[1]);
+  k.core_count_b = static_cast<double>(c[2] + c[3]);
+  k.core_count_all = static_cast<double>(c[0] + c[1] + c[2] + c[3]);
   const int blocks = value_blocks + velocity_blocks;
   lanes.assign(static_cast<std::size_t>(blocks * groups * kFeatures * kStepClasses), Lanes{});
   for (int b = 0; b < blocks; ++b) {
@@ -62,55 +104,55 @@ namespace
 #define FABL_AVX512 __attribute__((target("avx512f,avx512dq")))
 #define FABL_AVX512_INLINE inline __attribute__((always_inline, target("avx512f,avx512dq")))
 
-/// Per-step constants of the segment counts, each as the portable path computes it.
+/// PyramidStepWeights::Factors in registers, and the step's scale.
 struct Counts
 {
-  __m512d inv[4];                     // 1 / frames of finest segment p
-  __m512d inv_a, inv_b, inv_all;      // of the two halves and the whole window
-  __m512d wb_a, cross_a, wb_b, cross_b, wb_all, cross_all;   // Chan's factors, values
-  __m512d core_inv[4];
+  __m512d inv[4], inv_a, inv_b, inv_all;
+  __m512d wb_a, cross_a, wb_b, cross_b, wb_all, cross_all;
+  __m512d core_inv[4], core_count[4], core_count_a, core_count_b, core_count_all;
   __m512d core_wb_a, core_cross_a, core_wb_b, core_cross_b, core_wb_all, core_cross_all;
-  __m512d core_count[4], core_count_a, core_count_b, core_count_all;
   __m512d scale;
   __m512 scale_float;
 };
 
 FABL_AVX512_INLINE __m512d broadcast(double x) {return _mm512_set1_pd(x);}
 
-/// Chan's factors for samples of na and nb values, as combine_statistics().
-FABL_AVX512 void chan_factors(long na, long nb, __m512d & wb, __m512d & cross)
-{
-  const double n = static_cast<double>(na + nb);
-  wb = broadcast(static_cast<double>(nb) / n);
-  cross = broadcast(static_cast<double>(na) * static_cast<double>(nb) / n);
-}
-
-FABL_AVX512 Counts make_counts(const PyramidStepInput & in)
+FABL_AVX512 Counts make_counts(const PyramidStepWeights::Factors & f, double scale)
 {
   Counts k;
-  const long n[4] = {in.count[0], in.count[1], in.count[2], in.count[3]};
-  // Central differences exist inside the window only: the first and last segments' cores lack one frame.
-  const long c[4] = {n[0] - 1, n[1], n[2], n[3] - 1};
   for (int p = 0; p < 4; ++p) {
-    k.inv[p] = broadcast(1.0 / static_cast<double>(n[p]));
-    k.core_inv[p] = broadcast(1.0 / static_cast<double>(c[p]));
-    k.core_count[p] = broadcast(static_cast<double>(c[p]));
+    k.inv[p] = broadcast(f.inv[p]);
+    k.core_inv[p] = broadcast(f.core_inv[p]);
+    k.core_count[p] = broadcast(f.core_count[p]);
   }
-  k.inv_a = broadcast(1.0 / static_cast<double>(n[0] + n[1]));
-  k.inv_b = broadcast(1.0 / static_cast<double>(n[2] + n[3]));
-  k.inv_all = broadcast(1.0 / static_cast<double>(n[0] + n[1] + n[2] + n[3]));
-  chan_factors(n[0], n[1], k.wb_a, k.cross_a);
-  chan_factors(n[2], n[3], k.wb_b, k.cross_b);
-  chan_factors(n[0] + n[1], n[2] + n[3], k.wb_all, k.cross_all);
-  chan_factors(c[0], c[1], k.core_wb_a, k.core_cross_a);
-  chan_factors(c[2], c[3], k.core_wb_b, k.core_cross_b);
-  chan_factors(c[0] + c[1], c[2] + c[3], k.core_wb_all, k.core_cross_all);
-  k.core_count_a = broadcast(static_cast<double>(c[0] + c[1]));
-  k.core_count_b = broadcast(static_cast<double>(c[2] + c[3]));
-  k.core_count_all = broadcast(static_cast<double>(c[0] + c[1] + c[2] + c[3]));
-  k.scale = broadcast(in.scale);
-  k.scale_float = _mm512_set1_ps(static_cast<float>(in.scale));
+  k.inv_a = broadcast(f.inv_a);
+  k.inv_b = broadcast(f.inv_b);
+  k.inv_all = broadcast(f.inv_all);
+  k.wb_a = broadcast(f.wb_a);
+  k.cross_a = broadcast(f.cross_a);
+  k.wb_b = broadcast(f.wb_b);
+  k.cross_b = broadcast(f.cross_b);
+  k.wb_all = broadcast(f.wb_all);
+  k.cross_all = broadcast(f.cross_all);
+  k.core_count_a = broadcast(f.core_count_a);
+  k.core_count_b = broadcast(f.core_count_b);
+  k.core_count_all = broadcast(f.core_count_all);
+  k.core_wb_a = broadcast(f.core_wb_a);
+  k.core_cross_a = broadcast(f.core_cross_a);
+  k.core_wb_b = broadcast(f.core_wb_b);
+  k.core_cross_b = broadcast(f.core_cross_b);
+  k.core_wb_all = broadcast(f.core_wb_all);
+  k.core_cross_all = broadcast(f.core_cross_all);
+  k.scale = broadcast(scale);
+  k.scale_float = _mm512_set1_ps(static_cast<float>(scale));
   return k;
+}
+
+/// Lanes l of the 8 columns from @p col with begin <= col + l < end.
+inline __mmask8 lanes_between(int col, int begin, int end)
+{
+  const int lo = std::clamp(begin - col, 0, 8), hi = std::clamp(end - col, 0, 8);
+  return static_cast<__mmask8>(((1u << hi) - 1u) & ~((1u << lo) - 1u));
 }
 
 /// Welford's replacement of x_out by x_in in a sample (replace_value() of incremental_pyramid.cpp).
@@ -154,7 +196,7 @@ FABL_AVX512_INLINE __m256 to_float(__m512d x) {return _mm512_cvtpd_ps(x);}
 
 /// 8 value columns from @p col: the finest statistics moved on and stored; out: the 4 finest means
 /// (scaled, less the origin) and the 7 variances, in float.
-FABL_AVX512_INLINE void value_columns(const PyramidStepInput & in, const Counts & k, int col, __m256 * f)
+FABL_AVX512_INLINE void value_columns(const PyramidStepInput & in, const Counts & k, int joints, int col, __m256 * f)
 {
   __m512d mean[4], m2[4];
   for (int p = 0; p < 4; ++p) {
@@ -168,7 +210,8 @@ FABL_AVX512_INLINE void value_columns(const PyramidStepInput & in, const Counts 
   combine(mean[0], m2[0], mean[1], m2[1], k.wb_a, k.cross_a, mean_a, m2_a);
   combine(mean[2], m2[2], mean[3], m2[3], k.wb_b, k.cross_b, mean_b, m2_b);
   combine(mean_a, m2_a, mean_b, m2_b, k.wb_all, k.cross_all, mean_all, m2_all);
-  const __m512d origin = _mm512_loadu_pd(in.origin + col);
+  // The first frame's positions under the position columns [3J, 6J), 0 elsewhere (masked lanes are not read).
+  const __m512d origin = _mm512_maskz_loadu_pd(lanes_between(col, 3 * joints, 6 * joints), in.first + col);
   for (int p = 0; p < 4; ++p) {f[p] = to_float(_mm512_mul_pd(k.scale, _mm512_sub_pd(mean[p], origin)));}
   f[4] = to_float(_mm512_mul_pd(m2_all, k.inv_all));
   f[5] = to_float(_mm512_mul_pd(m2_a, k.inv_a));
@@ -178,7 +221,7 @@ FABL_AVX512_INLINE void value_columns(const PyramidStepInput & in, const Counts 
 
 /// 8 velocity columns from @p col: as value_columns(), the cores' statistics joined with the one-sided
 /// values of the window's ends where a segment touches them.
-FABL_AVX512_INLINE void velocity_columns(const PyramidStepInput & in, const Counts & k, int col, __m256 * f)
+FABL_AVX512_INLINE void velocity_columns(const PyramidStepInput & in, const Counts & k, int joints, int col, __m256 * f)
 {
   __m512d mean[4], m2[4];
   for (int p = 0; p < 4; ++p) {
@@ -192,7 +235,12 @@ FABL_AVX512_INLINE void velocity_columns(const PyramidStepInput & in, const Coun
   combine(mean[0], m2[0], mean[1], m2[1], k.core_wb_a, k.core_cross_a, mean_a, m2_a);
   combine(mean[2], m2[2], mean[3], m2[3], k.core_wb_b, k.core_cross_b, mean_b, m2_b);
   combine(mean_a, m2_a, mean_b, m2_b, k.core_wb_all, k.core_cross_all, mean_all, m2_all);
-  const __m512d head = _mm512_loadu_pd(in.head + col), tail = _mm512_loadu_pd(in.tail + col);
+  // The one-sided differences (p(1) - p(0)) / 1 and (p(T-1) - p(T-2)) / 1 of the positions [3J, 6J) of the
+  // value rows; 0 in the padding.
+  const __mmask8 valid = lanes_between(col, 0, 3 * joints);
+  const int at = 3 * joints + col;
+  const __m512d head = _mm512_sub_pd(_mm512_maskz_loadu_pd(valid, in.second + at), _mm512_maskz_loadu_pd(valid, in.first + at));
+  const __m512d tail = _mm512_sub_pd(_mm512_maskz_loadu_pd(valid, in.last + at), _mm512_maskz_loadu_pd(valid, in.before_last + at));
   __m512d first_mean, first_var, last_mean, last_var, a_mean, a_var, b_mean, b_var;
   join_one(k.core_count[0], k.inv[0], mean[0], m2[0], head, first_mean, first_var);
   join_one(k.core_count[3], k.inv[3], mean[3], m2[3], tail, last_mean, last_var);
@@ -216,7 +264,8 @@ template<int Groups>
 FABL_AVX512 void run(const PyramidStepInput & in, const PyramidStepWeights & w, float * scores)
 {
   constexpr int F = PyramidStepWeights::kFeatures;
-  const Counts k = make_counts(in);
+  const Counts k = make_counts(w.factors, in.scale);
+  const int joints = w.joints;
   const __m512 zero = _mm512_setzero_ps();
   __m512 acc[Groups * kStepClasses];
   for (auto & a : acc) {a = zero;}
@@ -225,12 +274,12 @@ FABL_AVX512 void run(const PyramidStepInput & in, const PyramidStepWeights & w, 
     const int b = in.backwards ? blocks - 1 - i : i;
     __m256 lo[F], hi[F];
     if (b < w.value_blocks) {
-      value_columns(in, k, b * kStepBlock, lo);
-      value_columns(in, k, b * kStepBlock + 8, hi);
+      value_columns(in, k, joints, b * kStepBlock, lo);
+      value_columns(in, k, joints, b * kStepBlock + 8, hi);
     } else {
       const int col = (b - w.value_blocks) * kStepBlock;
-      velocity_columns(in, k, col, lo);
-      velocity_columns(in, k, col + 8, hi);
+      velocity_columns(in, k, joints, col, lo);
+      velocity_columns(in, k, joints, col + 8, hi);
     }
     __m512 f[F];
     for (int q = 0; q < F; ++q) {f[q] = _mm512_insertf32x8(_mm512_castps256_ps512(lo[q]), hi[q], 1);}

@@ -49,12 +49,27 @@ struct PyramidStepWeights
   {
     float v[kStepBlock];
   };
+  /// What a window of `frames` frames divides by, as the portable path computes each number: 1 / the
+  /// frames of the finest segments, of the halves and of the whole window; Chan's factors (nb / n,
+  /// na nb / n) for combining the finest segments into halves and the halves into the whole; the same for
+  /// the velocities' cores (one frame fewer in the first and the last finest segment).
+  struct Factors
+  {
+    double inv[4], inv_a, inv_b, inv_all;
+    double wb_a, cross_a, wb_b, cross_b, wb_all, cross_all;
+    double core_inv[4], core_count[4], core_count_a, core_count_b, core_count_all;
+    double core_wb_a, core_cross_a, core_wb_b, core_cross_b, core_wb_all, core_cross_all;
+  };
+  int joints{0}, frames{0};
+  int bounds[5]{};   ///< window positions where the finest segments begin (and the window ends)
+  Factors factors{};
   int value_blocks{0}, velocity_blocks{0}, groups{0}, classes{0};
   std::vector<Lanes> lanes;   // [blocks x groups x kFeatures x kStepClasses]
 
   /// @p full_window_weights: IncrementalPyramid::fold_coarse_means() of the weights in
-  /// unordered_features() order, [11 x 10 joints rows x classes], for a 3-level pyramid.
-  PyramidStepWeights(const Eigen::MatrixXf & full_window_weights, int joints);
+  /// unordered_features() order, [11 x 10 joints rows x classes], for a 3-level pyramid and windows of
+  /// @p frames >= 8 frames.
+  PyramidStepWeights(const Eigen::MatrixXf & full_window_weights, int joints, int frames);
   const Lanes * block(int b, int group) const
   {
     return &lanes[(static_cast<std::size_t>(b) * static_cast<std::size_t>(groups) + static_cast<std::size_t>(group)) *
@@ -70,9 +85,9 @@ struct PyramidStepInput
   const double * core_in[4], * core_out[4];     // velocity rows entering / leaving segment p's core
   double * mean[4], * m2[4];                     // segment p's value statistics [value stride]
   double * vmean[4], * vm2[4];                   // its core's velocity statistics [velocity stride]
-  const double * origin;   // [value stride] subtracted from the means: the first frame's positions, else 0
-  const double * head, * tail;   // [velocity stride] one-sided velocities at the window's ends
-  int count[4];            // frames of segment p (>= 2 each); its core has one fewer at either end
+  /// Value rows of the window's first two and last two frames: the first frame's positions are subtracted
+  /// from the position means; the one-sided velocities at the window's ends are their differences.
+  const double * first, * second, * before_last, * last;
   double scale;            // 1 / body size
   /// Blocks from the last to the first. The weights and statistics (~85 KB for 20 joints) do not fit the
   /// first-level data cache (32-48 KB): taken in the same order every time, each step would find none of

@@ -156,7 +156,8 @@ StreamingRecognizer::StreamingRecognizer(std::shared_ptr<const FablModel> model,
       if (settings_.fused_step && model_->pyramid.levels == 3 && settings_.window_frames >= 8 &&
         L.classes <= detail::kStepMaxClasses && detail::pyramid_step_supported())
       {
-        L.step_weights = std::make_unique<detail::PyramidStepWeights>(L.full_window_weights, L.feature_joints);
+        L.step_weights = std::make_unique<detail::PyramidStepWeights>(
+          L.full_window_weights, L.feature_joints, settings_.window_frames);
       }
     }
   }
