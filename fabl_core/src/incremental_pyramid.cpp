@@ -347,20 +347,26 @@ bool IncrementalPyramid::score_full_window(const PyramidStepWeights & weights, f
     const auto k = static_cast<std::size_t>(3 + p);
     const auto & have = have_[k];
     const auto & core = have_core_[k];
+    if (p > 0 && (have.begin != have_[k - 1].end || core.begin != have_core_[k - 1].end)) {return false;}
     if (have.begin != want[p].begin - 1 || have.end != want[p].end - 1 ||
       core.begin != want_core[p].begin - 1 || core.end != want_core[p].end - 1)
     {
       return false;
     }
-    in.value_in[p] = values(have.end);
-    in.value_out[p] = values(have.begin);
-    in.core_in[p] = velocity(core.end);
-    in.core_out[p] = velocity(core.begin);
-    in.mean[p] = &mean_[k * value_stride_];
-    in.m2[p] = &m2_[k * value_stride_];
-    in.vmean[p] = &vmean_[k * velocity_stride_];
-    in.vm2[p] = &vm2_[k * velocity_stride_];
+    // The segments (and cores) are adjacent: where one ends the next begins.
+    in.value_rows[p] = values(have.begin);
+    in.velocity_rows[p] = velocity(core.begin);
+    if (p == 3) {
+      in.value_rows[4] = values(have.end);
+      in.velocity_rows[4] = velocity(core.end);
+    }
   }
+  in.mean = &mean_[3 * static_cast<std::size_t>(value_stride_)];
+  in.m2 = &m2_[3 * static_cast<std::size_t>(value_stride_)];
+  in.vmean = &vmean_[3 * static_cast<std::size_t>(velocity_stride_)];
+  in.vm2 = &vm2_[3 * static_cast<std::size_t>(velocity_stride_)];
+  in.value_stride = value_stride_;
+  in.velocity_stride = velocity_stride_;
   in.first = values(start_);
   in.second = values(start_ + 1);
   in.before_last = values(frames_ - 2);

@@ -1,6 +1,7 @@
 #include "pyramid_step.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #if defined(__x86_64__) && defined(__GNUC__)
@@ -66,6 +67,21 @@ PyramidStepWeights::PyramidStepWeights(const Eigen::MatrixXf & w, int joints_, i
   k.core_count_a = static_cast<double>(c[0] + c[1]);
   k.core_count_b = static_cast<double>(c[2] + c[3]);
   k.core_count_all = static_cast<double>(c[0] + c[1] + c[2] + c[3]);
+  k.root_inv[0] = std::sqrt(k.inv_all);
+  k.root_inv[1] = std::sqrt(k.inv_a);
+  k.root_inv[2] = std::sqrt(k.inv_b);
+  for (int p = 0; p < 4; ++p) {k.root_inv[3 + p] = std::sqrt(k.inv[p]);}
+  // Lanes l of the 8 columns from col with begin <= col + l < end.
+  const auto lanes_between = [](int col, int begin, int end) {
+      const int lo = std::clamp(begin - col, 0, 8), hi = std::clamp(end - col, 0, 8);
+      return static_cast<unsigned char>(((1u << hi) - 1u) & ~((1u << lo) - 1u));
+    };
+  for (int col = 0; col < value_blocks * kStepBlock; col += 8) {
+    position_lanes.push_back(lanes_between(col, 3 * joints, 6 * joints));
+  }
+  for (int col = 0; col < velocity_blocks * kStepBlock; col += 8) {
+    velocity_lanes.push_back(lanes_between(col, 0, 3 * joints));
+  }
   const int blocks = value_blocks + velocity_blocks;
   lanes.assign(static_cast<std::size_t>(blocks * groups * kFeatures * kStepClasses), Lanes{});
   for (int b = 0; b < blocks; ++b) {
@@ -105,21 +121,21 @@ namespace
 #define FABL_AVX512_INLINE inline __attribute__((always_inline, target("avx512f,avx512dq")))
 
 /// PyramidStepWeights::Factors in registers, and the step's scale.
-struct Counts
+struct Constants
 {
   __m512d inv[4], inv_a, inv_b, inv_all;
-  __m512d wb_a, cross_a, wb_b, cross_b, wb_all, cross_all;
+  __m512d wb_a, cross_a, wb_b, cross_b, cross_all;
   __m512d core_inv[4], core_count[4], core_count_a, core_count_b, core_count_all;
   __m512d core_wb_a, core_cross_a, core_wb_b, core_cross_b, core_wb_all, core_cross_all;
   __m512d scale;
-  __m512 scale_float;
+  __m512 deviation[7];   // scale sqrt(1 / frames) of segments 0..6, in float
 };
 
 FABL_AVX512_INLINE __m512d broadcast(double x) {return _mm512_set1_pd(x);}
 
-FABL_AVX512 Counts make_counts(const PyramidStepWeights::Factors & f, double scale)
+FABL_AVX512 Constants make_constants(const PyramidStepWeights::Factors & f, double scale)
 {
-  Counts k;
+  Constants k;
   for (int p = 0; p < 4; ++p) {
     k.inv[p] = broadcast(f.inv[p]);
     k.core_inv[p] = broadcast(f.core_inv[p]);
@@ -132,7 +148,6 @@ FABL_AVX512 Counts make_counts(const PyramidStepWeights::Factors & f, double sca
   k.cross_a = broadcast(f.cross_a);
   k.wb_b = broadcast(f.wb_b);
   k.cross_b = broadcast(f.cross_b);
-  k.wb_all = broadcast(f.wb_all);
   k.cross_all = broadcast(f.cross_all);
   k.core_count_a = broadcast(f.core_count_a);
   k.core_count_b = broadcast(f.core_count_b);
@@ -144,15 +159,8 @@ FABL_AVX512 Counts make_counts(const PyramidStepWeights::Factors & f, double sca
   k.core_wb_all = broadcast(f.core_wb_all);
   k.core_cross_all = broadcast(f.core_cross_all);
   k.scale = broadcast(scale);
-  k.scale_float = _mm512_set1_ps(static_cast<float>(scale));
+  for (int i = 0; i < 7; ++i) {k.deviation[i] = _mm512_set1_ps(static_cast<float>(scale * f.root_inv[i]));}
   return k;
-}
-
-/// Lanes l of the 8 columns from @p col with begin <= col + l < end.
-inline __mmask8 lanes_between(int col, int begin, int end)
-{
-  const int lo = std::clamp(begin - col, 0, 8), hi = std::clamp(end - col, 0, 8);
-  return static_cast<__mmask8>(((1u << hi) - 1u) & ~((1u << lo) - 1u));
 }
 
 /// Welford's replacement of x_out by x_in in a sample (replace_value() of incremental_pyramid.cpp).
@@ -173,99 +181,123 @@ FABL_AVX512_INLINE void combine(__m512d mean_a, __m512d m2_a, __m512d mean_b, __
   m2 = _mm512_fmadd_pd(_mm512_mul_pd(d, d), cross, _mm512_add_pd(m2_a, m2_b));
 }
 
+/// The same when only the combined sum of squared deviations is read.
+FABL_AVX512_INLINE __m512d combined_m2(__m512d mean_a, __m512d m2_a, __m512d mean_b, __m512d m2_b, __m512d cross)
+{
+  const __m512d d = _mm512_sub_pd(mean_b, mean_a);
+  return _mm512_fmadd_pd(_mm512_mul_pd(d, d), cross, _mm512_add_pd(m2_a, m2_b));
+}
+
 /// A velocity core of nc values (mean, m2) joined with the one-sided value x at one window end, n = nc + 1
-/// values in all (read_segment()'s join): the mean and the variance.
+/// values in all (read_segment()'s join): the mean and the sum of squared deviations.
 FABL_AVX512_INLINE void join_one(__m512d nc, __m512d inv_n, __m512d mean_c, __m512d m2_c, __m512d x,
-  __m512d & mean, __m512d & variance)
+  __m512d & mean, __m512d & m2)
 {
   mean = _mm512_mul_pd(_mm512_fmadd_pd(nc, mean_c, x), inv_n);
   const __m512d dc = _mm512_sub_pd(mean_c, mean), d = _mm512_sub_pd(x, mean);
-  variance = _mm512_mul_pd(_mm512_fmadd_pd(d, d, _mm512_fmadd_pd(_mm512_mul_pd(nc, dc), dc, m2_c)), inv_n);
+  m2 = _mm512_fmadd_pd(d, d, _mm512_fmadd_pd(_mm512_mul_pd(nc, dc), dc, m2_c));
 }
 
-/// The same with both ends' values (the whole window).
+/// The same with both ends' values (the whole window); only the sum of squared deviations.
 FABL_AVX512_INLINE __m512d join_both(__m512d nc, __m512d inv_n, __m512d mean_c, __m512d m2_c, __m512d x0, __m512d x1)
 {
   const __m512d mean = _mm512_mul_pd(_mm512_add_pd(_mm512_fmadd_pd(nc, mean_c, x0), x1), inv_n);
   const __m512d dc = _mm512_sub_pd(mean_c, mean), d0 = _mm512_sub_pd(x0, mean), d1 = _mm512_sub_pd(x1, mean);
-  const __m512d sum = _mm512_fmadd_pd(d1, d1, _mm512_fmadd_pd(d0, d0, _mm512_fmadd_pd(_mm512_mul_pd(nc, dc), dc, m2_c)));
-  return _mm512_mul_pd(sum, inv_n);
+  return _mm512_fmadd_pd(d1, d1, _mm512_fmadd_pd(d0, d0, _mm512_fmadd_pd(_mm512_mul_pd(nc, dc), dc, m2_c)));
 }
 
 FABL_AVX512_INLINE __m256 to_float(__m512d x) {return _mm512_cvtpd_ps(x);}
 
-/// 8 value columns from @p col: the finest statistics moved on and stored; out: the 4 finest means
-/// (scaled, less the origin) and the 7 variances, in float.
-FABL_AVX512_INLINE void value_columns(const PyramidStepInput & in, const Counts & k, int joints, int col, __m256 * f)
+/// The pointers of one step by value, so that they stay in registers: a store through a vector type may
+/// alias any memory, and pointers read from a struct would be read again after every store.
+struct Rows
 {
+  const double * r0, * r1, * r2, * r3, * r4;
+};
+
+/// Segment p's sample slides from rows p .. p + 1 (x_out = rows[p], x_in = rows[p + 1]).
+FABL_AVX512_INLINE void slide(const double * x_out, const double * x_in, double * mean_at, double * m2_at,
+  __m512d inv, __m512d & mean, __m512d & m2)
+{
+  mean = _mm512_loadu_pd(mean_at);
+  m2 = _mm512_loadu_pd(m2_at);
+  replace(_mm512_loadu_pd(x_in), _mm512_loadu_pd(x_out), inv, mean, m2);
+  _mm512_storeu_pd(mean_at, mean);
+  _mm512_storeu_pd(m2_at, m2);
+}
+
+/// 8 value columns from @p col: the finest statistics moved on and stored; out: the 4 finest means
+/// (scaled, less the origin) and the 7 sums of squared deviations, in float.
+FABL_AVX512_INLINE void value_columns(Rows r, double * mean_at, double * m2_at, std::ptrdiff_t stride,
+  const double * first, __mmask8 positions, const Constants & k, int col, __m256 * f)
+{
+  const double * rows[5] = {r.r0 + col, r.r1 + col, r.r2 + col, r.r3 + col, r.r4 + col};
+  mean_at += col;
+  m2_at += col;
   __m512d mean[4], m2[4];
-  for (int p = 0; p < 4; ++p) {
-    mean[p] = _mm512_loadu_pd(in.mean[p] + col);
-    m2[p] = _mm512_loadu_pd(in.m2[p] + col);
-    replace(_mm512_loadu_pd(in.value_in[p] + col), _mm512_loadu_pd(in.value_out[p] + col), k.inv[p], mean[p], m2[p]);
-    _mm512_storeu_pd(in.mean[p] + col, mean[p]);
-    _mm512_storeu_pd(in.m2[p] + col, m2[p]);
-  }
-  __m512d mean_a, m2_a, mean_b, m2_b, mean_all, m2_all;
+  for (int p = 0; p < 4; ++p) {slide(rows[p], rows[p + 1], mean_at + p * stride, m2_at + p * stride, k.inv[p], mean[p], m2[p]);}
+  __m512d mean_a, m2_a, mean_b, m2_b;
   combine(mean[0], m2[0], mean[1], m2[1], k.wb_a, k.cross_a, mean_a, m2_a);
   combine(mean[2], m2[2], mean[3], m2[3], k.wb_b, k.cross_b, mean_b, m2_b);
-  combine(mean_a, m2_a, mean_b, m2_b, k.wb_all, k.cross_all, mean_all, m2_all);
-  // The first frame's positions under the position columns [3J, 6J), 0 elsewhere (masked lanes are not read).
-  const __m512d origin = _mm512_maskz_loadu_pd(lanes_between(col, 3 * joints, 6 * joints), in.first + col);
+  // The first frame's positions under the position columns, 0 elsewhere (masked lanes are not read).
+  const __m512d origin = _mm512_maskz_loadu_pd(positions, first + col);
   for (int p = 0; p < 4; ++p) {f[p] = to_float(_mm512_mul_pd(k.scale, _mm512_sub_pd(mean[p], origin)));}
-  f[4] = to_float(_mm512_mul_pd(m2_all, k.inv_all));
-  f[5] = to_float(_mm512_mul_pd(m2_a, k.inv_a));
-  f[6] = to_float(_mm512_mul_pd(m2_b, k.inv_b));
-  for (int p = 0; p < 4; ++p) {f[7 + p] = to_float(_mm512_mul_pd(m2[p], k.inv[p]));}
+  f[4] = to_float(combined_m2(mean_a, m2_a, mean_b, m2_b, k.cross_all));
+  f[5] = to_float(m2_a);
+  f[6] = to_float(m2_b);
+  for (int p = 0; p < 4; ++p) {f[7 + p] = to_float(m2[p]);}
 }
 
 /// 8 velocity columns from @p col: as value_columns(), the cores' statistics joined with the one-sided
 /// values of the window's ends where a segment touches them.
-FABL_AVX512_INLINE void velocity_columns(const PyramidStepInput & in, const Counts & k, int joints, int col, __m256 * f)
+FABL_AVX512_INLINE void velocity_columns(Rows r, double * mean_at, double * m2_at, std::ptrdiff_t stride,
+  const PyramidStepInput & in, std::ptrdiff_t positions_at, __mmask8 valid, const Constants & k, int col, __m256 * f)
 {
+  const double * rows[5] = {r.r0 + col, r.r1 + col, r.r2 + col, r.r3 + col, r.r4 + col};
+  mean_at += col;
+  m2_at += col;
   __m512d mean[4], m2[4];
   for (int p = 0; p < 4; ++p) {
-    mean[p] = _mm512_loadu_pd(in.vmean[p] + col);
-    m2[p] = _mm512_loadu_pd(in.vm2[p] + col);
-    replace(_mm512_loadu_pd(in.core_in[p] + col), _mm512_loadu_pd(in.core_out[p] + col), k.core_inv[p], mean[p], m2[p]);
-    _mm512_storeu_pd(in.vmean[p] + col, mean[p]);
-    _mm512_storeu_pd(in.vm2[p] + col, m2[p]);
+    slide(rows[p], rows[p + 1], mean_at + p * stride, m2_at + p * stride, k.core_inv[p], mean[p], m2[p]);
   }
   __m512d mean_a, m2_a, mean_b, m2_b, mean_all, m2_all;
   combine(mean[0], m2[0], mean[1], m2[1], k.core_wb_a, k.core_cross_a, mean_a, m2_a);
   combine(mean[2], m2[2], mean[3], m2[3], k.core_wb_b, k.core_cross_b, mean_b, m2_b);
   combine(mean_a, m2_a, mean_b, m2_b, k.core_wb_all, k.core_cross_all, mean_all, m2_all);
-  // The one-sided differences (p(1) - p(0)) / 1 and (p(T-1) - p(T-2)) / 1 of the positions [3J, 6J) of the
-  // value rows; 0 in the padding.
-  const __mmask8 valid = lanes_between(col, 0, 3 * joints);
-  const int at = 3 * joints + col;
+  // The one-sided differences (p(1) - p(0)) / 1 and (p(T-1) - p(T-2)) / 1 of the positions of the value
+  // rows; 0 in the padding.
+  const std::ptrdiff_t at = positions_at + col;
   const __m512d head = _mm512_sub_pd(_mm512_maskz_loadu_pd(valid, in.second + at), _mm512_maskz_loadu_pd(valid, in.first + at));
   const __m512d tail = _mm512_sub_pd(_mm512_maskz_loadu_pd(valid, in.last + at), _mm512_maskz_loadu_pd(valid, in.before_last + at));
-  __m512d first_mean, first_var, last_mean, last_var, a_mean, a_var, b_mean, b_var;
-  join_one(k.core_count[0], k.inv[0], mean[0], m2[0], head, first_mean, first_var);
-  join_one(k.core_count[3], k.inv[3], mean[3], m2[3], tail, last_mean, last_var);
-  join_one(k.core_count_a, k.inv_a, mean_a, m2_a, head, a_mean, a_var);
-  join_one(k.core_count_b, k.inv_b, mean_b, m2_b, tail, b_mean, b_var);
+  __m512d first_mean, first_m2, last_mean, last_m2, a_mean, a_m2, b_mean, b_m2;
+  join_one(k.core_count[0], k.inv[0], mean[0], m2[0], head, first_mean, first_m2);
+  join_one(k.core_count[3], k.inv[3], mean[3], m2[3], tail, last_mean, last_m2);
+  join_one(k.core_count_a, k.inv_a, mean_a, m2_a, head, a_mean, a_m2);
+  join_one(k.core_count_b, k.inv_b, mean_b, m2_b, tail, b_mean, b_m2);
   f[0] = to_float(_mm512_mul_pd(k.scale, first_mean));
   f[1] = to_float(_mm512_mul_pd(k.scale, mean[1]));
   f[2] = to_float(_mm512_mul_pd(k.scale, mean[2]));
   f[3] = to_float(_mm512_mul_pd(k.scale, last_mean));
   f[4] = to_float(join_both(k.core_count_all, k.inv_all, mean_all, m2_all, head, tail));
-  f[5] = to_float(a_var);
-  f[6] = to_float(b_var);
-  f[7] = to_float(first_var);
-  f[8] = to_float(_mm512_mul_pd(m2[1], k.inv[1]));
-  f[9] = to_float(_mm512_mul_pd(m2[2], k.inv[2]));
-  f[10] = to_float(last_var);
+  f[5] = to_float(a_m2);
+  f[6] = to_float(b_m2);
+  f[7] = to_float(first_m2);
+  f[8] = to_float(m2[1]);
+  f[9] = to_float(m2[2]);
+  f[10] = to_float(last_m2);
 }
 
-/// The product of one block's 11 x 16 features with its weights, @p Groups groups of 8 classes.
+/// The step with @p Groups groups of 8 classes.
 template<int Groups>
 FABL_AVX512 void run(const PyramidStepInput & in, const PyramidStepWeights & w, float * scores)
 {
   constexpr int F = PyramidStepWeights::kFeatures;
-  const Counts k = make_counts(w.factors, in.scale);
-  const int joints = w.joints;
+  const Constants k = make_constants(w.factors, in.scale);
+  const Rows values{in.value_rows[0], in.value_rows[1], in.value_rows[2], in.value_rows[3], in.value_rows[4]};
+  const Rows velocities{in.velocity_rows[0], in.velocity_rows[1], in.velocity_rows[2], in.velocity_rows[3], in.velocity_rows[4]};
+  double * const mean = in.mean, * const m2 = in.m2, * const vmean = in.vmean, * const vm2 = in.vm2;
+  const std::ptrdiff_t stride = in.value_stride, vstride = in.velocity_stride, positions_at = 3 * w.joints;
+  const double * const first = in.first;
   const __m512 zero = _mm512_setzero_ps();
   __m512 acc[Groups * kStepClasses];
   for (auto & a : acc) {a = zero;}
@@ -274,17 +306,21 @@ FABL_AVX512 void run(const PyramidStepInput & in, const PyramidStepWeights & w, 
     const int b = in.backwards ? blocks - 1 - i : i;
     __m256 lo[F], hi[F];
     if (b < w.value_blocks) {
-      value_columns(in, k, joints, b * kStepBlock, lo);
-      value_columns(in, k, joints, b * kStepBlock + 8, hi);
+      const int col = b * kStepBlock;
+      const auto * lanes = &w.position_lanes[static_cast<std::size_t>(2 * b)];
+      value_columns(values, mean, m2, stride, first, lanes[0], k, col, lo);
+      value_columns(values, mean, m2, stride, first, lanes[1], k, col + 8, hi);
     } else {
-      const int col = (b - w.value_blocks) * kStepBlock;
-      velocity_columns(in, k, joints, col, lo);
-      velocity_columns(in, k, joints, col + 8, hi);
+      const int v = b - w.value_blocks, col = v * kStepBlock;
+      const auto * lanes = &w.velocity_lanes[static_cast<std::size_t>(2 * v)];
+      velocity_columns(velocities, vmean, vm2, vstride, in, positions_at, lanes[0], k, col, lo);
+      velocity_columns(velocities, vmean, vm2, vstride, in, positions_at, lanes[1], k, col + 8, hi);
     }
     __m512 f[F];
     for (int q = 0; q < F; ++q) {f[q] = _mm512_insertf32x8(_mm512_castps256_ps512(lo[q]), hi[q], 1);}
-    // Deviations: the square root of each variance rounded to float, scaled (read_segment()'s spread()).
-    for (int q = 4; q < F; ++q) {f[q] = _mm512_mul_ps(k.scale_float, _mm512_sqrt_ps(_mm512_max_ps(zero, f[q])));}
+    // Deviations: sqrt(M2 / n) scale as sqrt(M2) (scale sqrt(1 / n)), M2 rounded to float first, as
+    // the portable path rounds the variance; rounding below 0 is taken as 0.
+    for (int q = 4; q < F; ++q) {f[q] = _mm512_mul_ps(k.deviation[q - 4], _mm512_sqrt_ps(_mm512_max_ps(zero, f[q])));}
     for (int g = 0; g < Groups; ++g) {
       const auto * lanes = w.block(b, g);
       for (int q = 0; q < F; ++q) {

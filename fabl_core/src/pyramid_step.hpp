@@ -9,10 +9,11 @@
 /// next one loads, and the 2 200 x 8 weights of the default model (70 KB in float) are fetched from the
 /// second-level cache while the other passes wait. Here each block of 16 columns goes through all four
 /// steps while it is in registers (AVX-512: 8 doubles or 16 floats per register): only the finest
-/// statistics are stored, and the weights' fetch overlaps the arithmetic. The arithmetic is the portable
-/// path's, formula for formula (Welford replacement, Chan's combination, the velocity's one-sided ends),
-/// so the statistics it leaves are the same numbers up to the order of rounding, and the scores differ from
-/// the portable path's by float rounding only.
+/// statistics are stored, and the weights' fetch overlaps the arithmetic. The statistics are the portable
+/// path's, formula for formula in double (Welford replacement, Chan's combination, the velocity's one-sided
+/// ends), so the ones it leaves are the same numbers up to the order of rounding. A deviation is read as
+/// sqrt(M2) scale sqrt(1 / n) (one multiplication fewer than sqrt(M2 / n) scale), M2 rounded to float as the
+/// portable path rounds M2 / n: the scores differ from the portable path's by float rounding only.
 ///
 /// Used only where it applies (IncrementalPyramid::score_full_window() checks) and only on CPUs with
 /// AVX-512F/DQ (checked at run time); everywhere else the portable path decides.
@@ -59,12 +60,17 @@ struct PyramidStepWeights
     double wb_a, cross_a, wb_b, cross_b, wb_all, cross_all;
     double core_inv[4], core_count[4], core_count_a, core_count_b, core_count_all;
     double core_wb_a, core_cross_a, core_wb_b, core_cross_b, core_wb_all, core_cross_all;
+    /// sqrt(1 / frames) of segments 0..6 (whole, halves, finest): a deviation is sqrt(M2) times this.
+    double root_inv[7];
   };
   int joints{0}, frames{0};
   int bounds[5]{};   ///< window positions where the finest segments begin (and the window ends)
   Factors factors{};
   int value_blocks{0}, velocity_blocks{0}, groups{0}, classes{0};
   std::vector<Lanes> lanes;   // [blocks x groups x kFeatures x kStepClasses]
+  /// Per 8 columns: the value lanes under the positions [3J, 6J) (the first frame's positions are their
+  /// origin), and the velocity lanes that are not padding.
+  std::vector<unsigned char> position_lanes, velocity_lanes;
 
   /// @p full_window_weights: IncrementalPyramid::fold_coarse_means() of the weights in
   /// unordered_features() order, [11 x 10 joints rows x classes], for a 3-level pyramid and windows of
@@ -78,13 +84,16 @@ struct PyramidStepWeights
 };
 
 /// What one fused step reads and updates: pointers into IncrementalPyramid's rings and statistics.
-/// Segment p = 0..3 is the p-th finest segment (IncrementalPyramid's segment 3 + p).
 struct PyramidStepInput
 {
-  const double * value_in[4], * value_out[4];   // value rows of the frame entering / leaving segment p
-  const double * core_in[4], * core_out[4];     // velocity rows entering / leaving segment p's core
-  double * mean[4], * m2[4];                     // segment p's value statistics [value stride]
-  double * vmean[4], * vm2[4];                   // its core's velocity statistics [velocity stride]
+  /// The frames at the finest segments' ends, oldest first: rows[0] leaves segment 0, rows[p] moves from
+  /// segment p - 1 into segment p (p = 1..3), rows[4] enters segment 3. Value rows, and velocity rows for
+  /// the velocities' cores (whose outer ends are one frame inside the window).
+  const double * value_rows[5], * velocity_rows[5];
+  /// The first finest segment's statistics (IncrementalPyramid's segment 3); segment p's are p strides on.
+  double * mean, * m2;       // value statistics
+  double * vmean, * vm2;     // velocity statistics
+  std::ptrdiff_t value_stride, velocity_stride;
   /// Value rows of the window's first two and last two frames: the first frame's positions are subtracted
   /// from the position means; the one-sided velocities at the window's ends are their differences.
   const double * first, * second, * before_last, * last;
