@@ -337,7 +337,7 @@ bool IncrementalPyramid::score_full_window(const PyramidStepWeights & weights, f
     return false;
   }
   // Each finest segment and its core must be where the window's segments are, one frame back.
-  // (weights.bounds are segment_bounds() of the finest level for T >= 8 frames.)
+  // (weights.bounds are segment_bounds() of the finest level for T >= kStepMinFrames frames.)
   PyramidStepInput in;
   Range want[4], want_core[4];
   for (int p = 0; p < 4; ++p) {
@@ -379,7 +379,7 @@ bool IncrementalPyramid::score_full_window(const PyramidStepWeights & weights, f
     have_[static_cast<std::size_t>(3 + p)] = want[p];
     have_core_[static_cast<std::size_t>(3 + p)] = want_core[p];
   }
-  // The coarse segments are combined when read (finest_only() holds for T >= 8): they hold no frames.
+  // The coarse segments are combined when read (finest_only() holds): they hold no frames.
   for (int i = 0; i < 3; ++i) {have_[static_cast<std::size_t>(i)] = have_core_[static_cast<std::size_t>(i)] = Range{};}
   statistics_current_ = true;
   return true;

@@ -60,7 +60,7 @@ public:
   /// fold_coarse_means()) unwritten: a product with folded weights does not read them.
   template<typename Out>
   void unordered_features(Out * out, bool coarse_means = true);
-  /// A decision of a full window (3 levels, at least 8 frames) that has slid by one frame since its
+  /// A decision of a full window (3 levels, at least kStepMinFrames frames) that has slid by one frame since its
   /// statistics last moved, with no rebuild due: the fused step (pyramid_step.hpp) moves them on and writes
   /// the scores, before the bias, of the weights @p weights were made from to @p scores. Returns false and
   /// changes nothing where it does not apply or the CPU lacks AVX-512; the caller then reads the features

@@ -37,10 +37,10 @@ PyramidStepWeights::PyramidStepWeights(const Eigen::MatrixXf & w, int joints_, i
   groups(static_cast<int>((w.cols() + kStepClasses - 1) / kStepClasses)), classes(static_cast<int>(w.cols()))
 {
   const int F = 10 * joints;
-  if (w.rows() != kFeatures * F || frames < 8) {
-    throw std::logic_error("pyramid step: full-window weights do not have 11 x 10 joints rows, or a window under 8 frames");
+  if (w.rows() != kFeatures * F || frames < kStepMinFrames) {
+    throw std::logic_error("pyramid step: full-window weights do not have 11 x 10 joints rows, or the window is too short");
   }
-  // pyramid_features()' finest segments, p T / 4 .. (p + 1) T / 4: at least 2 frames each from 8 frames on.
+  // pyramid_features()' finest segments, p T / 4 .. (p + 1) T / 4 (3 frames or more each).
   for (int p = 0; p <= 4; ++p) {bounds[p] = p * frames / 4;}
   long n[4], c[4];
   for (int p = 0; p < 4; ++p) {n[p] = bounds[p + 1] - bounds[p];}

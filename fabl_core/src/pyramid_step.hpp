@@ -30,6 +30,10 @@ namespace detail
 
 /// Columns per block of the fused step; statistics rows are padded to whole blocks.
 constexpr int kStepBlock = 16;
+/// Shortest window the fused step takes: 3 frames per finest segment. (With 2, the portable path
+/// recomputes a segment from its two frames rather than sliding it, and so must the step to give the same
+/// numbers.)
+constexpr int kStepMinFrames = 12;
 /// Classes per group of accumulators (the weights of a group of classes are padded with zeros).
 constexpr int kStepClasses = 8;
 /// Most classes the fused step scores (more: the portable path decides).
@@ -74,7 +78,7 @@ struct PyramidStepWeights
 
   /// @p full_window_weights: IncrementalPyramid::fold_coarse_means() of the weights in
   /// unordered_features() order, [11 x 10 joints rows x classes], for a 3-level pyramid and windows of
-  /// @p frames >= 8 frames.
+  /// @p frames >= kStepMinFrames frames.
   PyramidStepWeights(const Eigen::MatrixXf & full_window_weights, int joints, int frames);
   const Lanes * block(int b, int group) const
   {

@@ -69,7 +69,7 @@ struct StreamingRecognizer::Layout
   /// ones' (IncrementalPyramid::fold_coarse_means(), in double, then rounded); they score the last rows()
   /// features. Empty when the window is in seconds or too short for it.
   Eigen::MatrixXf full_window_weights;
-  /// The same rearranged for the fused step, where it applies (3 levels, a window of >= 8 frames, at most
+  /// The same rearranged for the fused step, where it applies (3 levels, a window of >= 12 frames, at most
   /// 64 classes, a CPU with AVX-512, StreamingSettings::fused_step); null otherwise.
   std::unique_ptr<detail::PyramidStepWeights> step_weights;
 };
@@ -153,7 +153,7 @@ StreamingRecognizer::StreamingRecognizer(std::shared_ptr<const FablModel> model,
     if (settings_.window_seconds <= 0.0 && detail::IncrementalPyramid::combines(model_->pyramid, settings_.window_frames)) {
       L.full_window_weights = detail::IncrementalPyramid::fold_coarse_means(
         ordered, L.feature_joints, model_->pyramid, settings_.window_frames).cast<float>();
-      if (settings_.fused_step && model_->pyramid.levels == 3 && settings_.window_frames >= 8 &&
+      if (settings_.fused_step && model_->pyramid.levels == 3 && settings_.window_frames >= detail::kStepMinFrames &&
         L.classes <= detail::kStepMaxClasses && detail::pyramid_step_supported())
       {
         L.step_weights = std::make_unique<detail::PyramidStepWeights>(
@@ -299,6 +299,8 @@ std::vector<std::uint32_t> StreamingRecognizer::expire(double now)
 void StreamingRecognizer::forget(std::uint32_t person) {persons_.erase(person);}
 
 std::size_t StreamingRecognizer::person_count() const {return persons_.size();}
+
+bool StreamingRecognizer::fused_step_active() const {return layout_->step_weights != nullptr;}
 
 int StreamingRecognizer::window_size(std::uint32_t person) const
 {

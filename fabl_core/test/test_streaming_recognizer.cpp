@@ -299,6 +299,82 @@ TEST(StreamingRecognizer, pyramid_decisions_while_the_window_fills_equal_the_bat
   expect_matches_batch(r, 1, seq, seq.timestamps, s);
 }
 
+/// A raw (unstandardised) pyramid model of @p joints joints and @p classes classes with random weights.
+std::shared_ptr<const fabl_core::FablModel> random_pyramid_model(int joints, int classes)
+{
+  auto m = std::make_shared<fabl_core::FablModel>();
+  m->kind = fabl_core::FeatureKind::pyramid;
+  m->recipe.name = "pyramid";
+  m->layout.name = "random";
+  for (int j = 0; j < joints; ++j) {m->layout.joints.push_back({"j" + std::to_string(j), j == 0 ? -1 : 0});}
+  m->layout.torso = 0;
+  for (int c = 0; c < classes; ++c) {m->class_names.push_back("c" + std::to_string(c));}
+  std::mt19937 rng(static_cast<unsigned>(17 * joints + classes));
+  std::uniform_real_distribution<double> w(-1.0, 1.0);
+  m->weights = Eigen::MatrixXd::NullaryExpr(m->pyramid.dimension(joints), classes, [&]() {return w(rng);});
+  m->bias = Eigen::VectorXd::NullaryExpr(classes, [&]() {return w(rng);});
+  return m;
+}
+
+/// @p joints joints moving at different speeds, with a jump every 130 frames, 30 Hz.
+fabl_core::SkeletonSequence moving_joints(int joints, int frames)
+{
+  fabl_core::SkeletonSequence s;
+  s.joint_count = joints;
+  s.positions.resize(frames, 3 * joints);
+  std::mt19937 rng(23);
+  std::normal_distribution<double> noise(0.0, 0.004);
+  for (int t = 0; t < frames; ++t) {
+    for (int j = 0; j < joints; ++j) {
+      for (int a = 0; a < 3; ++a) {
+        s.positions(t, 3 * j + a) = (t / 130) * 0.35 + 0.1 * j + 0.2 * std::sin((j % 4) * 0.7 * t / 30.0 + a) + noise(rng);
+      }
+    }
+    s.timestamps.push_back(t / 30.0);
+  }
+  return s;
+}
+
+TEST(StreamingRecognizer, fused_step_decisions_equal_the_portable_path)
+{
+  // Both paths keep the same double statistics; the fused step reads and scores them in one pass. Joint
+  // counts with much and little padding of the 16-column blocks, one and three groups of 8 classes, the
+  // shortest window it takes and the default one, past several rebuilds of the statistics.
+  for (int joints : {3, 20}) {
+    for (int classes : {8, 20}) {
+      for (int window : {12, 45}) {
+        SCOPED_TRACE(std::to_string(joints) + " joints, " + std::to_string(classes) + " classes, window " + std::to_string(window));
+        const auto m = random_pyramid_model(joints, classes);
+        StreamingSettings fused_settings, portable_settings;
+        fused_settings.window_frames = portable_settings.window_frames = window;
+        portable_settings.fused_step = false;
+        StreamingRecognizer fused(m, fused_settings), portable(m, portable_settings);
+        EXPECT_FALSE(portable.fused_step_active());
+        if (!fused.fused_step_active()) {GTEST_SKIP() << "this CPU has no AVX-512: the fused step is not used";}
+        const auto seq = moving_joints(joints, 400);
+        Decision a, b;
+        int decisions = 0;
+        for (int t = 0; t < seq.frames(); ++t) {
+          const Eigen::VectorXd x = seq.positions.row(t).transpose();
+          const bool decided = fused.push(1, seq.timestamps[static_cast<std::size_t>(t)], x, a).decided;
+          ASSERT_EQ(decided, portable.push(1, seq.timestamps[static_cast<std::size_t>(t)], x, b).decided);
+          if (!decided) {continue;}
+          ++decisions;
+          ASSERT_EQ(a.best_class, b.best_class) << "frame " << t;
+          // Random weights on raw features make scores of order 100 here: float rounding relative to them.
+          ASSERT_LT((a.scores - b.scores).cwiseAbs().maxCoeff(), kPyramidScoreTolerance * std::max(1.0, b.scores.cwiseAbs().maxCoeff()))
+            << "frame " << t;
+          // Raw features here (no standardisation): the tolerance is relative to their size.
+          const Eigen::VectorXd fa = fused.window_features(1), fb = portable.window_features(1);
+          ASSERT_LT((fa - fb).cwiseAbs().maxCoeff(), kPyramidFeatureTolerance * std::max(1.0, fb.cwiseAbs().maxCoeff()))
+            << "frame " << t;
+        }
+        EXPECT_EQ(decisions, seq.frames() - window + 1);
+      }
+    }
+  }
+}
+
 TEST(StreamingRecognizer, body_part_selection_windows_equal_the_batch_features)
 {
   // A 5-joint layout of which the model keeps 3: frames carry all 5, the window follows the 3.

@@ -114,6 +114,10 @@ public:
   /// first-frame histograms up to date, which changes no result.) @throws InvalidInput for an unknown person.
   Eigen::VectorXd window_features(std::uint32_t person) const;
 
+  /// Whether full windows are decided by the fused AVX-512 step (StreamingSettings::fused_step, and the
+  /// model, window and CPU allow it); false: the portable path.
+  bool fused_step_active() const;
+
   const FablModel & model() const {return *model_;}
   const StreamingSettings & settings() const {return settings_;}
 
