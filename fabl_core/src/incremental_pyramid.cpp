@@ -373,7 +373,6 @@ bool IncrementalPyramid::score_full_window(const PyramidStepWeights & weights, f
   in.last = values(frames_ - 1);
   const double m = median_body_size();
   in.scale = 1.0 / (m > kPyramidMinBodySize ? m : 1.0);
-  in.backwards = (step_parity_ = !step_parity_);
   pyramid_step(in, weights, scores);
   for (int p = 0; p < 4; ++p) {
     have_[static_cast<std::size_t>(3 + p)] = want[p];

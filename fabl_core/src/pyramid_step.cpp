@@ -302,8 +302,7 @@ FABL_AVX512 void run(const PyramidStepInput & in, const PyramidStepWeights & w, 
   __m512 acc[Groups * kStepClasses];
   for (auto & a : acc) {a = zero;}
   const int blocks = w.value_blocks + w.velocity_blocks;
-  for (int i = 0; i < blocks; ++i) {
-    const int b = in.backwards ? blocks - 1 - i : i;
+  for (int b = 0; b < blocks; ++b) {
     __m256 lo[F], hi[F];
     if (b < w.value_blocks) {
       const int col = b * kStepBlock;

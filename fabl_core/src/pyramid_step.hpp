@@ -102,11 +102,6 @@ struct PyramidStepInput
   /// from the position means; the one-sided velocities at the window's ends are their differences.
   const double * first, * second, * before_last, * last;
   double scale;            // 1 / body size
-  /// Blocks from the last to the first. The weights and statistics (~85 KB for 20 joints) do not fit the
-  /// first-level data cache (32-48 KB): taken in the same order every time, each step would find none of
-  /// them there (the least recently used go first). Every other step backwards starts with what the one
-  /// before left in the cache.
-  bool backwards{false};
 };
 
 /// Moves the finest statistics on by one frame and writes the scores (before the bias) of the window to
