@@ -68,27 +68,42 @@ IncrementalPyramid::IncrementalPyramid(int joints, int torso, const PyramidRecip
   m2_.assign(S * value_stride_, 0.0);
   vmean_.assign(S * velocity_stride_, 0.0);
   vm2_.assign(S * velocity_stride_, 0.0);
-  row_.resize(static_cast<std::size_t>(width_));
 }
 
 void IncrementalPyramid::frame_values(const double * x, double * row, double & body) const
 {
-  // The very expressions of modality_values() and body_size(), so that each value is the same number.
-  const Eigen::Map<const Eigen::VectorXd> p(x, j3_);
-  const Eigen::Vector3d c = p.segment<3>(3 * torso_);
-  double sum = 0.0;
+  // modality_values()' and body_size()'s expressions, so that each value is the same number up to the
+  // contraction of the squared norm; the square roots in one loop of their own, which vectorises.
+  const double cx = x[3 * torso_], cy = x[3 * torso_ + 1], cz = x[3 * torso_ + 2];
+  double * __restrict rel = row;
+  double * __restrict distance = row + 2 * j3_;
   for (int j = 0; j < joints_; ++j) {
-    const Eigen::Vector3d rel = Eigen::Vector3d(p.segment<3>(3 * j)) - c;
-    const double distance = rel.norm();
-    for (int a = 0; a < 3; ++a) {
-      row[3 * j + a] = rel(a);
-      row[j3_ + 3 * j + a] = x[3 * j + a];
-    }
-    row[2 * j3_ + j] = distance;
-    sum += distance;
+    const double dx = x[3 * j] - cx, dy = x[3 * j + 1] - cy, dz = x[3 * j + 2] - cz;
+    rel[3 * j] = dx;
+    rel[3 * j + 1] = dy;
+    rel[3 * j + 2] = dz;
+    distance[j] = dx * dx + dy * dy + dz * dz;
   }
+  std::copy_n(x, j3_, row + j3_);
+  for (int j = 0; j < joints_; ++j) {distance[j] = std::sqrt(distance[j]);}
+  double sum = 0.0;
+  for (int j = 0; j < joints_; ++j) {sum += distance[j];}
   body = sum / joints_;
 }
+
+namespace
+{
+
+/// Where @p x goes into (or is, for removal) the ascending @p sorted: the count of values below it (or at
+/// most it). A count rather than a binary search: ~45 values, no mispredicted branches, and it vectorises.
+std::size_t rank(const std::vector<double> & sorted, double x, bool or_equal)
+{
+  std::size_t n = 0;
+  for (const double v : sorted) {n += or_equal ? (v <= x) : (v < x);}
+  return n;
+}
+
+}  // namespace
 
 long IncrementalPyramid::oldest_needed() const
 {
@@ -128,8 +143,9 @@ void IncrementalPyramid::push(double stamp, const double * x)
   // still needed, and the central difference below reads frame frames_ - 2.
   if (frames_ + 1 - std::min(oldest_needed(), std::max(0L, frames_ - 2)) > capacity_) {grow();}
   const long f = frames_;
+  const auto s = static_cast<std::size_t>(slot(f));
   double body = 0.0;
-  frame_values(x, row_.data(), body);
+  frame_values(x, &values_[s * static_cast<std::size_t>(value_stride_)], body);
   // The previous frame's central difference, now that its successor is here (pyramid_features():
   // (p(t + 1) - p(t - 1)) / 2 inside the window).
   if (f >= 2) {
@@ -137,11 +153,9 @@ void IncrementalPyramid::push(double stamp, const double * x)
     double * v = &velocity_[static_cast<std::size_t>(slot(f - 1)) * velocity_stride_];
     for (int k = 0; k < j3_; ++k) {v[k] = (x[k] - before[k]) / 2;}
   }
-  const auto s = static_cast<std::size_t>(slot(f));
-  std::copy(row_.begin(), row_.end(), values_.begin() + static_cast<std::ptrdiff_t>(s * value_stride_));
   body_[s] = body;
   stamp_[s] = stamp;
-  sorted_body_.insert(std::upper_bound(sorted_body_.begin(), sorted_body_.end(), body), body);
+  sorted_body_.insert(sorted_body_.begin() + static_cast<std::ptrdiff_t>(rank(sorted_body_, body, true)), body);
   ++frames_;
   ++since_rebuild_;
   statistics_current_ = false;
@@ -150,7 +164,8 @@ void IncrementalPyramid::push(double stamp, const double * x)
 void IncrementalPyramid::pop_oldest()
 {
   // Any one of equal values will do: they are the same number.
-  sorted_body_.erase(std::lower_bound(sorted_body_.begin(), sorted_body_.end(), body_[static_cast<std::size_t>(slot(start_))]));
+  const double body = body_[static_cast<std::size_t>(slot(start_))];
+  sorted_body_.erase(sorted_body_.begin() + static_cast<std::ptrdiff_t>(rank(sorted_body_, body, false)));
   ++start_;
   statistics_current_ = false;
 }

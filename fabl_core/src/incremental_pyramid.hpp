@@ -134,7 +134,7 @@ private:
   std::vector<double> mean_, m2_;   // [segments x width] mean and sum of squared deviations (Welford)
   std::vector<double> vmean_, vm2_; // [segments x 3J], of the central-difference velocities inside the window
   int since_rebuild_{0};           // frames since the statistics were last computed from scratch
-  std::vector<double> row_, ends_, unordered_;   // ends_: [head 3J | tail 3J]
+  std::vector<double> ends_, unordered_;   // ends_: [head 3J | tail 3J]
   /// The statistics describe the window as it is (set by follow_window() and score_full_window(), cleared
   /// by push() and pop_oldest()): push() then need not follow it again.
   bool statistics_current_{false};
