@@ -14,8 +14,10 @@
 /// features equal pyramid_features() of the same frames up to rounding (~1e-12). A decision reads them out
 /// in float and multiplies them with the model's weights in float (half the time of double; the statistics
 /// stay in double), so its scores differ from FablModel::classify() of the same frames by float rounding
-/// (~1e-6 for scores of order 1). A model with a body-part selection (FablModel::feature_joints) takes
-/// frames of its whole layout and keeps only the selected joints in its windows.
+/// (~1e-6 for scores of order 1). On CPUs with AVX-512, decisions of full windows in frames go through one
+/// fused pass over the statistics and the weights instead (src/pyramid_step.hpp; same numbers up to float
+/// rounding; StreamingSettings::fused_step). A model with a body-part selection (FablModel::feature_joints)
+/// takes frames of its whole layout and keeps only the selected joints in its windows.
 
 #include <cstdint>
 #include <limits>
