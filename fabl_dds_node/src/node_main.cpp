@@ -36,7 +36,8 @@ int main(int argc, char ** argv)
     fabl_dds_node::RecognizerNode node(config, m, participant);
     std::cerr << "[fabl_dds_node] domain " << participant.domain_id << (participant.localhost_only ? " (localhost only)" : "")
               << ": " << config.skeleton_topic << " -> " << config.behavior_topic << ", model " << config.model << " ("
-              << m->class_count() << " classes, layout " << m->layout.name << ")" << std::endl;
+              << m->class_count() << " classes, layout " << m->layout.name << "; decisions by "
+              << (node.fused_step_active() ? "the fused AVX-512 step" : "the portable path") << ")" << std::endl;
     constexpr double kTickSeconds = 0.05;   // timeouts and statistics are checked this often
     while (!shutdown.wait(kTickSeconds)) {node.tick();}
     std::cerr << "[fabl_dds_node] shutting down: " << node.counters().summary() << std::endl;

@@ -56,6 +56,8 @@ public:
   void set_behavior_sink(BehaviorSink sink);
   InputCounters counters() const;
   std::size_t person_count() const;
+  /// Whether full windows are decided by fabl_core's fused AVX-512 step (fixed at construction, so no lock).
+  bool fused_step_active() const {return recognizer_.fused_step_active();}
 
 private:
   void on_data_available(eprosima::fastdds::dds::DataReader * reader) override;
