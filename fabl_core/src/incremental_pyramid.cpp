@@ -362,13 +362,12 @@ bool IncrementalPyramid::score_full_window(const PyramidStepWeights & weights, f
     const auto k = static_cast<std::size_t>(3 + p);
     const auto & have = have_[k];
     const auto & core = have_core_[k];
-    if (p > 0 && (have.begin != have_[k - 1].end || core.begin != have_core_[k - 1].end)) {return false;}
     if (have.begin != want[p].begin - 1 || have.end != want[p].end - 1 ||
       core.begin != want_core[p].begin - 1 || core.end != want_core[p].end - 1)
     {
       return false;
     }
-    // The segments (and cores) are adjacent: where one ends the next begins.
+    // The wanted segments (and cores) are adjacent, so these are too: where one ends the next begins.
     in.value_rows[p] = values(have.begin);
     in.velocity_rows[p] = velocity(core.begin);
     if (p == 3) {

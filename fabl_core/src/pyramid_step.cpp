@@ -60,7 +60,8 @@ PyramidStepWeights::PyramidStepWeights(const Eigen::MatrixXf & w, int joints_, i
   k.inv_all = 1.0 / static_cast<double>(frames);
   chan_factors(n[0], n[1], k.wb_a, k.cross_a);
   chan_factors(n[2], n[3], k.wb_b, k.cross_b);
-  chan_factors(n[0] + n[1], n[2] + n[3], k.wb_all, k.cross_all);
+  double unused_wb = 0.0;   // the whole window's mean of values is not read (its weights are folded)
+  chan_factors(n[0] + n[1], n[2] + n[3], unused_wb, k.cross_all);
   chan_factors(c[0], c[1], k.core_wb_a, k.core_cross_a);
   chan_factors(c[2], c[3], k.core_wb_b, k.core_cross_b);
   chan_factors(c[0] + c[1], c[2] + c[3], k.core_wb_all, k.core_cross_all);

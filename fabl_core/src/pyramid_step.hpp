@@ -61,7 +61,7 @@ struct PyramidStepWeights
   struct Factors
   {
     double inv[4], inv_a, inv_b, inv_all;
-    double wb_a, cross_a, wb_b, cross_b, wb_all, cross_all;
+    double wb_a, cross_a, wb_b, cross_b, cross_all;
     double core_inv[4], core_count[4], core_count_a, core_count_b, core_count_all;
     double core_wb_a, core_cross_a, core_wb_b, core_cross_b, core_wb_all, core_cross_all;
     /// sqrt(1 / frames) of segments 0..6 (whole, halves, finest): a deviation is sqrt(M2) times this.
