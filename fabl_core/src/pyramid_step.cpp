@@ -37,8 +37,9 @@ PyramidStepWeights::PyramidStepWeights(const Eigen::MatrixXf & w, int joints_, i
   groups(static_cast<int>((w.cols() + kStepClasses - 1) / kStepClasses)), classes(static_cast<int>(w.cols()))
 {
   const int F = 10 * joints;
-  if (w.rows() != kFeatures * F || frames < kStepMinFrames) {
-    throw std::logic_error("pyramid step: full-window weights do not have 11 x 10 joints rows, or the window is too short");
+  if (w.rows() != kFeatures * F || frames < kStepMinFrames || !supports(joints, classes)) {
+    throw std::logic_error("pyramid step: full-window weights do not have 11 x 10 joints rows, the window is too "
+      "short, or the model too large for the step");
   }
   // pyramid_features()' finest segments, p T / 4 .. (p + 1) T / 4 (3 frames or more each).
   for (int p = 0; p <= 4; ++p) {bounds[p] = p * frames / 4;}
@@ -299,28 +300,35 @@ FABL_AVX512 void run(const PyramidStepInput & in, const PyramidStepWeights & w, 
   double * const mean = in.mean, * const m2 = in.m2, * const vmean = in.vmean, * const vm2 = in.vm2;
   const std::ptrdiff_t stride = in.value_stride, vstride = in.velocity_stride, positions_at = 3 * w.joints;
   const double * const first = in.first;
+  const int blocks = w.value_blocks + w.velocity_blocks;
+  // First the statistics, 8 columns at a time, their features into a buffer (9 KB for 20 joints, in the
+  // first-level cache): each 8 columns are a long chain of dependent steps, and a loop this small lets the
+  // processor work on several of them at once. Then the products, block by block. (On the stack: the
+  // compiler then knows that no other pointer reaches it; a buffer on the heap measured 7 % slower.)
+  alignas(64) float features[kStepMaxBlocks][F][kStepBlock];
+  for (int h = 0; h < 2 * w.value_blocks; ++h) {
+    __m256 f[F];
+    value_columns(values, mean, m2, stride, first, w.position_lanes[static_cast<std::size_t>(h)], k, 8 * h, f);
+    for (int q = 0; q < F; ++q) {_mm256_store_ps(&features[h / 2][q][8 * (h % 2)], f[q]);}
+  }
+  for (int h = 0; h < 2 * w.velocity_blocks; ++h) {
+    __m256 f[F];
+    velocity_columns(velocities, vmean, vm2, vstride, in, positions_at, w.velocity_lanes[static_cast<std::size_t>(h)], k,
+      8 * h, f);
+    const int b = w.value_blocks + h / 2;
+    for (int q = 0; q < F; ++q) {_mm256_store_ps(&features[b][q][8 * (h % 2)], f[q]);}
+  }
   const __m512 zero = _mm512_setzero_ps();
   __m512 acc[Groups * kStepClasses];
   for (auto & a : acc) {a = zero;}
-  const int blocks = w.value_blocks + w.velocity_blocks;
   for (int b = 0; b < blocks; ++b) {
-    __m256 lo[F], hi[F];
-    if (b < w.value_blocks) {
-      const int col = b * kStepBlock;
-      const auto * lanes = &w.position_lanes[static_cast<std::size_t>(2 * b)];
-      value_columns(values, mean, m2, stride, first, lanes[0], k, col, lo);
-      value_columns(values, mean, m2, stride, first, lanes[1], k, col + 8, hi);
-    } else {
-      const int v = b - w.value_blocks, col = v * kStepBlock;
-      const auto * lanes = &w.velocity_lanes[static_cast<std::size_t>(2 * v)];
-      velocity_columns(velocities, vmean, vm2, vstride, in, positions_at, lanes[0], k, col, lo);
-      velocity_columns(velocities, vmean, vm2, vstride, in, positions_at, lanes[1], k, col + 8, hi);
-    }
     __m512 f[F];
-    for (int q = 0; q < F; ++q) {f[q] = _mm512_insertf32x8(_mm512_castps256_ps512(lo[q]), hi[q], 1);}
+    for (int q = 0; q < 4; ++q) {f[q] = _mm512_load_ps(features[b][q]);}
     // Deviations: sqrt(M2 / n) scale as sqrt(M2) (scale sqrt(1 / n)), M2 rounded to float first, as
     // the portable path rounds the variance; rounding below 0 is taken as 0.
-    for (int q = 4; q < F; ++q) {f[q] = _mm512_mul_ps(k.deviation[q - 4], _mm512_sqrt_ps(_mm512_max_ps(zero, f[q])));}
+    for (int q = 4; q < F; ++q) {
+      f[q] = _mm512_mul_ps(k.deviation[q - 4], _mm512_sqrt_ps(_mm512_max_ps(zero, _mm512_load_ps(features[b][q]))));
+    }
     for (int g = 0; g < Groups; ++g) {
       const auto * lanes = w.block(b, g);
       for (int q = 0; q < F; ++q) {

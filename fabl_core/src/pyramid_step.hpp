@@ -1,15 +1,18 @@
 #pragma once
 /// @file pyramid_step.hpp
-/// Internal to fabl_core: the decision of a full pyramid window in frames, sliding by one frame, as one
-/// pass over its columns (three levels: four finest segments, three combined from them).
+/// Internal to fabl_core: the decision of a full pyramid window in frames, sliding by one frame, in one
+/// step over its columns (three levels: four finest segments, three combined from them).
 ///
 /// IncrementalPyramid's portable path makes a decision in four passes: the running statistics of the
 /// finest segments move on by a frame, the coarse segments are combined from them, all of them are read
 /// out into a feature vector, and the vector is multiplied with the weights. Each pass stores what the
-/// next one loads, and the 2 200 x 8 weights of the default model (70 KB in float) are fetched from the
-/// second-level cache while the other passes wait. Here each block of 16 columns goes through all four
-/// steps while it is in registers (AVX-512: 8 doubles or 16 floats per register): only the finest
-/// statistics are stored, and the weights' fetch overlaps the arithmetic. The statistics are the portable
+/// next one loads. Here 8 columns at a time go through the first three while they are in registers
+/// (AVX-512: 8 doubles per register): the finest statistics move on, the coarse ones are combined and never
+/// stored, and the column's 11 features are read out into a small scratch (9 KB for 20 joints, which stays
+/// in the first-level cache); then a second loop takes the square roots and multiplies 16 columns at a time
+/// (16 floats per register) with the weights. (One loop through all four steps, 16 columns at a time,
+/// measured a few per cent slower: each 8 columns are a long chain of dependent steps, and the small first
+/// loop lets the processor overlap several.) The statistics are the portable
 /// path's, formula for formula in double (Welford replacement, Chan's combination, the velocity's one-sided
 /// ends), so the ones it leaves are the same numbers up to the order of rounding. A deviation is read as
 /// sqrt(M2) scale sqrt(1 / n) (one multiplication fewer than sqrt(M2 / n) scale), M2 rounded to float as the
@@ -38,6 +41,9 @@ constexpr int kStepMinFrames = 12;
 constexpr int kStepClasses = 8;
 /// Most classes the fused step scores (more: the portable path decides).
 constexpr int kStepMaxClasses = 64;
+/// Most blocks of 16 columns (7J / 16 + 3J / 16, rounded up; 32: up to 45 joints), the size of the step's
+/// buffer of features on the stack (22 KB; more: the portable path decides).
+constexpr int kStepMaxBlocks = 32;
 
 inline int padded_columns(int columns) {return (columns + kStepBlock - 1) / kStepBlock * kStepBlock;}
 
@@ -78,8 +84,13 @@ struct PyramidStepWeights
 
   /// @p full_window_weights: IncrementalPyramid::fold_coarse_means() of the weights in
   /// unordered_features() order, [11 x 10 joints rows x classes], for a 3-level pyramid and windows of
-  /// @p frames >= kStepMinFrames frames.
+  /// @p frames >= kStepMinFrames frames; at most kStepMaxBlocks blocks (see supports()).
   PyramidStepWeights(const Eigen::MatrixXf & full_window_weights, int joints, int frames);
+  /// Whether the step takes a model of @p joints joints and @p classes classes.
+  static bool supports(int joints, int classes)
+  {
+    return classes <= kStepMaxClasses && padded_columns(7 * joints) / kStepBlock + padded_columns(3 * joints) / kStepBlock <= kStepMaxBlocks;
+  }
   const Lanes * block(int b, int group) const
   {
     return &lanes[(static_cast<std::size_t>(b) * static_cast<std::size_t>(groups) + static_cast<std::size_t>(group)) *

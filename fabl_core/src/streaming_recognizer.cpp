@@ -70,7 +70,7 @@ struct StreamingRecognizer::Layout
   /// features. Empty when the window is in seconds or too short for it.
   Eigen::MatrixXf full_window_weights;
   /// The same rearranged for the fused step, where it applies (3 levels, a window of >= 12 frames, at most
-  /// 64 classes, a CPU with AVX-512, StreamingSettings::fused_step); null otherwise.
+  /// 64 classes and 45 joints, a CPU with AVX-512, StreamingSettings::fused_step); null otherwise.
   std::unique_ptr<detail::PyramidStepWeights> step_weights;
 };
 
@@ -154,7 +154,7 @@ StreamingRecognizer::StreamingRecognizer(std::shared_ptr<const FablModel> model,
       L.full_window_weights = detail::IncrementalPyramid::fold_coarse_means(
         ordered, L.feature_joints, model_->pyramid, settings_.window_frames).cast<float>();
       if (settings_.fused_step && model_->pyramid.levels == 3 && settings_.window_frames >= detail::kStepMinFrames &&
-        L.classes <= detail::kStepMaxClasses && detail::pyramid_step_supported())
+        detail::PyramidStepWeights::supports(L.feature_joints, L.classes) && detail::pyramid_step_supported())
       {
         L.step_weights = std::make_unique<detail::PyramidStepWeights>(
           L.full_window_weights, L.feature_joints, settings_.window_frames);
