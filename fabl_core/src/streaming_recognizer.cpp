@@ -185,7 +185,9 @@ PushOutcome StreamingRecognizer::push(
     out.status = FrameStatus::wrong_joint_count;
     return out;
   }
-  if (!std::isfinite(stamp) || !frame.allFinite()) {
+  // x * 0 is 0 for every finite x and NaN for NaN and infinities: one vectorised sum instead of
+  // allFinite()'s test and branch per value.
+  if (!std::isfinite(stamp) || !std::isfinite((frame.array() * 0.0).sum())) {
     out.status = FrameStatus::non_finite;
     return out;
   }
@@ -265,13 +267,16 @@ void StreamingRecognizer::finish(const Person & p, std::uint32_t id, Decision & 
 {
   const auto & L = *layout_;
   const double * s = d.scores.data();
+  // The best and the second best in one pass, by selects rather than branches (which scores vary too much
+  // from frame to frame to predict).
   int best = 0;
+  double top = s[0], second = -std::numeric_limits<double>::infinity();
   for (int i = 1; i < L.classes; ++i) {
-    if (s[i] > s[best]) {best = i;}
-  }
-  double second = -std::numeric_limits<double>::infinity();
-  for (int i = 0; i < L.classes; ++i) {
-    if (i != best) {second = std::max(second, s[i]);}
+    const double x = s[i];
+    const bool better = x > top;
+    second = better ? top : std::max(second, x);
+    best = better ? i : best;
+    top = better ? x : top;
   }
   d.person = id;
   d.stamp = p.last_stamp;
