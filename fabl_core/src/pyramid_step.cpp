@@ -118,7 +118,8 @@ bool pyramid_step_supported()
 namespace
 {
 
-// Inlined into run(), so that a block's values stay in registers from the statistics to the product.
+// The helpers are inlined into run()'s loops, so that 8 columns' values stay in registers from the
+// statistics to their read-out.
 #define FABL_AVX512 __attribute__((target("avx512f,avx512dq")))
 #define FABL_AVX512_INLINE inline __attribute__((always_inline, target("avx512f,avx512dq")))
 
@@ -174,20 +175,19 @@ FABL_AVX512_INLINE void replace(__m512d x_in, __m512d x_out, __m512d inv_count, 
   m2 = _mm512_fmadd_pd(delta, _mm512_add_pd(_mm512_sub_pd(x_in, mean), _mm512_sub_pd(x_out, old_mean)), m2);
 }
 
-/// Chan's combination of two samples' means and sums of squared deviations (combine_statistics()).
-FABL_AVX512_INLINE void combine(__m512d mean_a, __m512d m2_a, __m512d mean_b, __m512d m2_b, __m512d wb, __m512d cross,
-  __m512d & mean, __m512d & m2)
-{
-  const __m512d d = _mm512_sub_pd(mean_b, mean_a);
-  mean = _mm512_fmadd_pd(d, wb, mean_a);
-  m2 = _mm512_fmadd_pd(_mm512_mul_pd(d, d), cross, _mm512_add_pd(m2_a, m2_b));
-}
-
-/// The same when only the combined sum of squared deviations is read.
+/// Chan's combination of two samples' sums of squared deviations (combine_statistics()).
 FABL_AVX512_INLINE __m512d combined_m2(__m512d mean_a, __m512d m2_a, __m512d mean_b, __m512d m2_b, __m512d cross)
 {
   const __m512d d = _mm512_sub_pd(mean_b, mean_a);
   return _mm512_fmadd_pd(_mm512_mul_pd(d, d), cross, _mm512_add_pd(m2_a, m2_b));
+}
+
+/// The same with the combined mean.
+FABL_AVX512_INLINE void combine(__m512d mean_a, __m512d m2_a, __m512d mean_b, __m512d m2_b, __m512d wb, __m512d cross,
+  __m512d & mean, __m512d & m2)
+{
+  mean = _mm512_fmadd_pd(_mm512_sub_pd(mean_b, mean_a), wb, mean_a);
+  m2 = combined_m2(mean_a, m2_a, mean_b, m2_b, cross);
 }
 
 /// A velocity core of nc values (mean, m2) joined with the one-sided value x at one window end, n = nc + 1

@@ -15,7 +15,7 @@
 /// in float and multiplies them with the model's weights in float (half the time of double; the statistics
 /// stay in double), so its scores differ from FablModel::classify() of the same frames by float rounding
 /// (~1e-6 for scores of order 1). On CPUs with AVX-512, decisions of full windows in frames go through one
-/// fused pass over the statistics and the weights instead (src/pyramid_step.hpp; same numbers up to float
+/// fused step over the statistics and the weights instead (src/pyramid_step.hpp; same numbers up to float
 /// rounding; StreamingSettings::fused_step). A model with a body-part selection (FablModel::feature_joints)
 /// takes frames of its whole layout and keeps only the selected joints in its windows.
 
@@ -49,9 +49,9 @@ struct StreamingSettings
   /// models the segment statistics are rebuilt at least every 128 frames whatever this says.
   int refresh_interval{4096};
   /// Pyramid models (3 levels), windows in frames, on a CPU with AVX-512: once the window is full, a
-  /// decision is one fused pass over the window's statistics and the weights (src/pyramid_step.hpp), about
-  /// twice as fast; its scores equal the portable path's up to float rounding. false: always the portable
-  /// path (for comparisons; the results are the same either way).
+  /// decision is one fused step over the window's statistics and the weights (src/pyramid_step.hpp), a
+  /// frame then taking ~0.64x the time; its scores equal the portable path's up to float rounding. false:
+  /// always the portable path (for comparisons; the results are the same either way).
   bool fused_step{true};
 
   /// @throws ConfigError naming the setting and value.
