@@ -129,6 +129,7 @@ if(BUILD_TESTING)
     test_msr_reader
     test_dataset_readers
     test_body_part_selection
+    test_pyramid_step
   )
   foreach(t ${FABL_TESTS})
     add_executable(${t} test/${t}.cpp)
@@ -137,6 +138,8 @@ if(BUILD_TESTING)
     target_compile_definitions(${t} PRIVATE FABL_CONFIG_SOURCE_DIR="${FABL_CONFIG_SOURCE_DIR}")
     gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60)
   endforeach()
+  # A test of internals (quantize_weights()).
+  target_include_directories(test_pyramid_step PRIVATE src)
 endif()
 
 if(FABL_BUILD_BENCHMARKS)
@@ -146,4 +149,8 @@ if(FABL_BUILD_BENCHMARKS)
   target_compile_definitions(bench_fabl PRIVATE
     FABL_DATASETS_DIR="${FABL_DATASETS_DIR}" FABL_CONFIG_SOURCE_DIR="${FABL_CONFIG_SOURCE_DIR}")
   install(TARGETS bench_fabl RUNTIME DESTINATION ${CMAKE_INSTALL_LIBDIR}/fabl_core)
+  # Not a speed benchmark: what quantized weights do to decisions on real recordings (BENCHMARKS.md).
+  add_executable(stream_agreement bench/stream_agreement.cpp)
+  target_link_libraries(stream_agreement PRIVATE fabl_core CLI11::CLI11 fmt::fmt)
+  install(TARGETS stream_agreement RUNTIME DESTINATION ${CMAKE_INSTALL_LIBDIR}/fabl_core)
 endif()

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
+#include <type_traits>
 
 #if defined(__x86_64__) && defined(__GNUC__)
 #include <immintrin.h>
@@ -29,12 +31,72 @@ void chan_factors(long na, long nb, double & wb, double & cross)
   cross = static_cast<double>(na) * static_cast<double>(nb) / n;
 }
 
+/// The step's block of the fold_coarse_means() column @p o (of 10 joints): value columns, then velocities.
+int block_of_column(int o, int joints)
+{
+  const int value_blocks = padded_columns(7 * joints) / kStepBlock;
+  return o < 7 * joints ? o / kStepBlock : value_blocks + (o - 7 * joints) / kStepBlock;
+}
+
+/// The exponent k of quantize_weights() for a group of weights whose largest magnitude is @p largest.
+int quantization_exponent(double largest)
+{
+  int k = -149 - 126;
+  while (largest > 32767.0 * std::ldexp(1.0, k)) {++k;}
+  return k;
+}
+
+/// The column scale of quantize_weights(): the smallest power of two at least @p largest (1 for 0).
+double column_scale(double largest)
+{
+  if (!(largest > 0.0)) {return 1.0;}
+  int e = 0;
+  const double m = std::frexp(largest, &e);   // largest = m 2^e, 0.5 <= m < 1
+  return std::ldexp(1.0, m == 0.5 ? e - 1 : e);
+}
+
 }  // namespace
 
-PyramidStepWeights::PyramidStepWeights(const Eigen::MatrixXf & w, int joints_, int frames_)
+void quantize_weights(Eigen::MatrixXf & w, int joints)
+{
+  const int F = 10 * joints;
+  const auto groups = static_cast<int>((w.cols() + kStepClasses - 1) / kStepClasses);
+  const int blocks = padded_columns(7 * joints) / kStepBlock + padded_columns(3 * joints) / kStepBlock;
+  if (w.rows() != PyramidStepWeights::kFeatures * F) {
+    throw std::logic_error("quantize_weights: the weights do not have 11 x 10 joints rows");
+  }
+  // Each row (a feature of one column) over its own largest magnitude first: standardised models divide
+  // a feature's weights by its spread, which differs between columns by orders of magnitude.
+  std::vector<double> sigma(static_cast<std::size_t>(w.rows()));
+  for (Eigen::Index row = 0; row < w.rows(); ++row) {
+    sigma[static_cast<std::size_t>(row)] = column_scale(static_cast<double>(w.row(row).cwiseAbs().maxCoeff()));
+  }
+  std::vector<double> largest(static_cast<std::size_t>(PyramidStepWeights::kFeatures * blocks * groups), 0.0);
+  const auto group_of = [&](Eigen::Index row, Eigen::Index c) {
+      const int q = static_cast<int>(row / F), o = static_cast<int>(row % F);
+      return static_cast<std::size_t>((q * blocks + block_of_column(o, joints)) * groups + static_cast<int>(c) / kStepClasses);
+    };
+  for (Eigen::Index c = 0; c < w.cols(); ++c) {
+    for (Eigen::Index row = 0; row < w.rows(); ++row) {
+      auto & m = largest[group_of(row, c)];
+      m = std::max(m, std::abs(static_cast<double>(w(row, c))) / sigma[static_cast<std::size_t>(row)]);
+    }
+  }
+  for (Eigen::Index c = 0; c < w.cols(); ++c) {
+    for (Eigen::Index row = 0; row < w.rows(); ++row) {
+      // n sigma 2^k with |n| <= 32767: 16 significant bits at most, exact in float (sigma 2^k is not
+      // below float's smallest power in practice; if it were, the product rounds like any float).
+      const double unit = sigma[static_cast<std::size_t>(row)] * std::ldexp(1.0, quantization_exponent(largest[group_of(row, c)]));
+      w(row, c) = static_cast<float>(std::nearbyint(static_cast<double>(w(row, c)) / unit) * unit);
+    }
+  }
+}
+
+PyramidStepWeights::PyramidStepWeights(const Eigen::MatrixXf & w, int joints_, int frames_, bool quantized_)
 : joints(joints_), frames(frames_), value_blocks(padded_columns(7 * joints) / kStepBlock),
   velocity_blocks(padded_columns(3 * joints) / kStepBlock),
-  groups(static_cast<int>((w.cols() + kStepClasses - 1) / kStepClasses)), classes(static_cast<int>(w.cols()))
+  groups(static_cast<int>((w.cols() + kStepClasses - 1) / kStepClasses)), classes(static_cast<int>(w.cols())),
+  quantized(quantized_)
 {
   const int F = 10 * joints;
   if (w.rows() != kFeatures * F || frames < kStepMinFrames || !supports(joints, classes)) {
@@ -104,6 +166,53 @@ PyramidStepWeights::PyramidStepWeights(const Eigen::MatrixXf & w, int joints_, i
       }
     }
   }
+  if (quantized) {
+    // Per block, group and feature: 2^k as quantize_weights() chose it (recomputed from the rounded
+    // weights, which gives the same k or a smaller one, for which they are integers too), the integers
+    // in the order of IntLanes.
+    int_lanes.resize(lanes.size() / 2);
+    int_scales.resize(lanes.size() / kStepClasses);
+    // Each row's scale: from its largest magnitude over all classes (every group), as quantize_weights()
+    // took it from the weights before rounding; rounding keeps that largest in (scale / 2, scale], so
+    // column_scale() gives the same power of two.
+    std::vector<double> sigma(int_scales.size() / static_cast<std::size_t>(groups) * kStepBlock, 0.0);
+    const auto sigma_at = [&](std::size_t r, int l) -> double & {
+        // r: (block, group, feature) row of lanes; sigma is per (block, feature) and column.
+        const std::size_t b = r / (static_cast<std::size_t>(groups) * kFeatures), q = r % kFeatures;
+        return sigma[(b * kFeatures + q) * kStepBlock + static_cast<std::size_t>(l)];
+      };
+    for (std::size_t r = 0; r < int_scales.size(); ++r) {
+      for (int c = 0; c < kStepClasses; ++c) {
+        for (int l = 0; l < kStepBlock; ++l) {
+          auto & m = sigma_at(r, l);
+          m = std::max(m, std::abs(static_cast<double>(lanes[r * kStepClasses + static_cast<std::size_t>(c)].v[l])));
+        }
+      }
+    }
+    for (auto & m : sigma) {m = column_scale(m);}
+    for (std::size_t r = 0; r < int_scales.size(); ++r) {
+      const Lanes * row = &lanes[r * kStepClasses];
+      double largest = 0.0;
+      for (int c = 0; c < kStepClasses; ++c) {
+        for (int l = 0; l < kStepBlock; ++l) {largest = std::max(largest, std::abs(static_cast<double>(row[c].v[l])) / sigma_at(r, l));}
+      }
+      const int k = quantization_exponent(largest);
+      // The integers are in the high halves of 32 bits once unpacked (n 2^16): sigma 2^(k - 16) per column.
+      for (int l = 0; l < kStepBlock; ++l) {int_scales[r].v[l] = static_cast<float>(sigma_at(r, l) * std::ldexp(1.0, k - 16));}
+      for (int c = 0; c < kStepClasses; ++c) {
+        for (int l = 0; l < kStepBlock; ++l) {
+          const double n = static_cast<double>(row[c].v[l]) / (sigma_at(r, l) * std::ldexp(1.0, k));
+          if (n != std::nearbyint(n) || std::abs(n) > 32767.0) {
+            throw std::logic_error("pyramid step: the weights were not quantized (quantize_weights())");
+          }
+          // 128-bit lane l / 4 holds columns 4 (l / 4) .. + 3 of class 2p, then the same of class 2p + 1.
+          int_lanes[r * kStepClasses / 2 + static_cast<std::size_t>(c / 2)].v[(l / 4) * 8 + (c % 2) * 4 + l % 4] =
+            static_cast<std::int16_t>(n);
+        }
+      }
+    }
+    std::vector<Lanes>().swap(lanes);
+  }
 }
 
 #ifdef FABL_PYRAMID_STEP_X86
@@ -111,7 +220,7 @@ PyramidStepWeights::PyramidStepWeights(const Eigen::MatrixXf & w, int joints_, i
 bool pyramid_step_supported()
 {
   // libgcc's check includes the operating system's support for the AVX-512 register state.
-  static const bool supported = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq");
+  static const bool supported = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512bw");
   return supported;
 }
 
@@ -120,8 +229,8 @@ namespace
 
 // The helpers are inlined into run()'s loops, so that 8 columns' values stay in registers from the
 // statistics to their read-out.
-#define FABL_AVX512 __attribute__((target("avx512f,avx512dq")))
-#define FABL_AVX512_INLINE inline __attribute__((always_inline, target("avx512f,avx512dq")))
+#define FABL_AVX512 __attribute__((target("avx512f,avx512dq,avx512bw")))
+#define FABL_AVX512_INLINE inline __attribute__((always_inline, target("avx512f,avx512dq,avx512bw")))
 
 /// PyramidStepWeights::Factors in registers, and the step's scale.
 struct Constants
@@ -289,9 +398,31 @@ FABL_AVX512_INLINE void velocity_columns(Rows r, double * mean_at, double * m2_a
   f[10] = to_float(last_m2);
 }
 
-/// The step with @p Groups groups of 8 classes.
-template<int Groups>
-FABL_AVX512 void run(const PyramidStepInput & in, const PyramidStepWeights & w, float * scores)
+/// Float weights: one group's 8 classes times feature @p f into the accumulators.
+FABL_AVX512_INLINE void multiply_add(__m512 f, const PyramidStepWeights::Lanes * lanes, const PyramidStepWeights &,
+  std::size_t, __m512 * acc)
+{
+  for (int c = 0; c < kStepClasses; ++c) {acc[c] = _mm512_fmadd_ps(f, _mm512_load_ps(lanes[c].v), acc[c]);}
+}
+
+/// Quantized weights: the feature times its row's scales (per column) once, then per two classes one load and two
+/// unpackings, each putting 16 integers into the high halves of 16 lanes of 32 bits (n 2^16), converted to
+/// float exactly. Half the bytes of float weights from the caches, which is what the product loop waits for.
+FABL_AVX512_INLINE void multiply_add(__m512 f, const PyramidStepWeights::IntLanes * lanes, const PyramidStepWeights & w,
+  std::size_t row, __m512 * acc)
+{
+  const __m512 fs = _mm512_mul_ps(f, _mm512_load_ps(w.int_scales[row].v));
+  const __m512i zero = _mm512_setzero_si512();
+  for (int p = 0; p < kStepClasses / 2; ++p) {
+    const __m512i x = _mm512_load_si512(lanes[p].v);
+    acc[2 * p] = _mm512_fmadd_ps(fs, _mm512_cvtepi32_ps(_mm512_unpacklo_epi16(zero, x)), acc[2 * p]);
+    acc[2 * p + 1] = _mm512_fmadd_ps(fs, _mm512_cvtepi32_ps(_mm512_unpackhi_epi16(zero, x)), acc[2 * p + 1]);
+  }
+}
+
+/// The step with @p Groups groups of 8 classes, weights of type @p WeightLanes (Lanes or IntLanes).
+template<int Groups, typename WeightLanes>
+FABL_AVX512 void run(const PyramidStepInput & in, const PyramidStepWeights & w, const WeightLanes * weights, float * scores)
 {
   constexpr int F = PyramidStepWeights::kFeatures;
   const Constants k = make_constants(w.factors, in.scale);
@@ -333,12 +464,12 @@ FABL_AVX512 void run(const PyramidStepInput & in, const PyramidStepWeights & w, 
       f[q] = _mm512_mul_ps(k.deviation[q - 4], _mm512_sqrt_ps(_mm512_max_ps(zero, _mm512_load_ps(features[b][q]))));
     }
     for (int g = 0; g < Groups; ++g) {
-      const auto * lanes = w.block(b, g);
+      // Lanes (8 classes) or IntLanes (2 classes each) of the group's first feature.
+      constexpr int per_feature = std::is_same<WeightLanes, PyramidStepWeights::Lanes>::value ? kStepClasses : kStepClasses / 2;
+      const std::size_t first_row = w.block_index(b, g) / kStepClasses;
+      const WeightLanes * lanes = weights + first_row * per_feature;
       for (int q = 0; q < F; ++q) {
-        for (int c = 0; c < kStepClasses; ++c) {
-          auto & a = acc[g * kStepClasses + c];
-          a = _mm512_fmadd_ps(f[q], _mm512_load_ps(lanes[q * kStepClasses + c].v), a);
-        }
+        multiply_add(f[q], lanes + q * per_feature, w, first_row + static_cast<std::size_t>(q), &acc[g * kStepClasses]);
       }
     }
   }
@@ -347,18 +478,33 @@ FABL_AVX512 void run(const PyramidStepInput & in, const PyramidStepWeights & w, 
 
 }  // namespace
 
+namespace
+{
+
+template<typename WeightLanes>
+void run_groups(const PyramidStepInput & in, const PyramidStepWeights & w, const WeightLanes * weights, float * scores)
+{
+  switch (w.groups) {
+    case 1: run<1>(in, w, weights, scores); return;
+    case 2: run<2>(in, w, weights, scores); return;
+    case 3: run<3>(in, w, weights, scores); return;
+    case 4: run<4>(in, w, weights, scores); return;
+    case 5: run<5>(in, w, weights, scores); return;
+    case 6: run<6>(in, w, weights, scores); return;
+    case 7: run<7>(in, w, weights, scores); return;
+    case 8: run<8>(in, w, weights, scores); return;
+    default: throw std::logic_error("pyramid step: more than 64 classes");
+  }
+}
+
+}  // namespace
+
 void pyramid_step(const PyramidStepInput & in, const PyramidStepWeights & weights, float * scores)
 {
-  switch (weights.groups) {
-    case 1: run<1>(in, weights, scores); return;
-    case 2: run<2>(in, weights, scores); return;
-    case 3: run<3>(in, weights, scores); return;
-    case 4: run<4>(in, weights, scores); return;
-    case 5: run<5>(in, weights, scores); return;
-    case 6: run<6>(in, weights, scores); return;
-    case 7: run<7>(in, weights, scores); return;
-    case 8: run<8>(in, weights, scores); return;
-    default: throw std::logic_error("pyramid step: more than 64 classes");
+  if (weights.quantized) {
+    run_groups(in, weights, weights.int_lanes.data(), scores);
+  } else {
+    run_groups(in, weights, weights.lanes.data(), scores);
   }
 }
 

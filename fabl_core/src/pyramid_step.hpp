@@ -22,6 +22,7 @@
 /// AVX-512F/DQ (checked at run time); everywhere else the portable path decides.
 
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include <Eigen/Core>
@@ -50,6 +51,15 @@ inline int padded_columns(int columns) {return (columns + kStepBlock - 1) / kSte
 /// Whether this CPU runs the fused step (x86-64 with AVX-512F and AVX-512DQ).
 bool pyramid_step_supported();
 
+/// Rounds the full-window weights @p w (PyramidStepWeights' rows, [11 x 10 joints rows x classes]) to 16-bit
+/// integers n times s_r 2^k: s_r per row (a feature of one column), the smallest power of two at least
+/// its largest |w| over the classes; 2^k per feature, block of 16 columns and group of 8 classes, the
+/// smallest with every |w| / s_r 2^-k <= 32767 (2^-15 or 2^-14: the row scales leave at most 1). So
+/// every weight moves by at most half of s_r 2^k, at most 2^-14 of the largest weight of its row (2^-15
+/// mostly): what standardisation gives a column (its weights divided by the feature's spread) it keeps. Used as
+/// StreamingSettings::quantized_weights asks, on every CPU and path alike.
+void quantize_weights(Eigen::MatrixXf & w, int joints);
+
 /// A model's full-window weights rearranged for the fused step: for each block of columns (value blocks,
 /// then velocity blocks), each group of 8 classes, each of the 11 features of a column (the means of the 4
 /// finest segments, then the deviations of segments 0..6), 8 classes x 16 columns of floats.
@@ -59,6 +69,12 @@ struct PyramidStepWeights
   struct alignas(64) Lanes
   {
     float v[kStepBlock];
+  };
+  /// Two classes' 16 weights as 16-bit integers, 64 bytes, interleaved as the unpacking instructions read
+  /// them (per 128 bits: 4 of class c, then the same 4 columns of class c + 1).
+  struct alignas(64) IntLanes
+  {
+    std::int16_t v[2 * kStepBlock];
   };
   /// What a window of `frames` frames divides by, as the portable path computes each number: 1 / the
   /// frames of the finest segments, of the halves and of the whole window; Chan's factors (nb / n,
@@ -77,24 +93,34 @@ struct PyramidStepWeights
   int bounds[5]{};   ///< window positions where the finest segments begin (and the window ends)
   Factors factors{};
   int value_blocks{0}, velocity_blocks{0}, groups{0}, classes{0};
-  std::vector<Lanes> lanes;   // [blocks x groups x kFeatures x kStepClasses]
+  /// Float weights: `lanes` [blocks x groups x kFeatures x kStepClasses]. Quantized weights (see
+  /// quantize_weights()): `int_lanes` [blocks x groups x kFeatures x kStepClasses / 2], and per block,
+  /// group and feature the 16 column scales s_r 2^(k - 16) that turn the unpacked integers (the 16 bits
+  /// in the high half of 32) back into the weights; `lanes` is then empty.
+  std::vector<Lanes> lanes;
+  std::vector<IntLanes> int_lanes;
+  std::vector<Lanes> int_scales;
+  bool quantized{false};
   /// Per 8 columns: the value lanes under the positions [3J, 6J) (the first frame's positions are their
   /// origin), and the velocity lanes that are not padding.
   std::vector<unsigned char> position_lanes, velocity_lanes;
 
   /// @p full_window_weights: IncrementalPyramid::fold_coarse_means() of the weights in
   /// unordered_features() order, [11 x 10 joints rows x classes], for a 3-level pyramid and windows of
-  /// @p frames >= kStepMinFrames frames; at most kStepMaxBlocks blocks (see supports()).
-  PyramidStepWeights(const Eigen::MatrixXf & full_window_weights, int joints, int frames);
+  /// @p frames >= kStepMinFrames frames; at most kStepMaxBlocks blocks (see supports()). @p quantized: the
+  /// weights went through quantize_weights(); the step then keeps them as 16-bit integers and reads half
+  /// the bytes. (@throws std::logic_error if they did not.)
+  PyramidStepWeights(const Eigen::MatrixXf & full_window_weights, int joints, int frames, bool quantized = false);
   /// Whether the step takes a model of @p joints joints and @p classes classes.
   static bool supports(int joints, int classes)
   {
     return classes <= kStepMaxClasses && padded_columns(7 * joints) / kStepBlock + padded_columns(3 * joints) / kStepBlock <= kStepMaxBlocks;
   }
-  const Lanes * block(int b, int group) const
+  /// Index of the first lanes of block @p b, group @p group.
+  std::size_t block_index(int b, int group) const
   {
-    return &lanes[(static_cast<std::size_t>(b) * static_cast<std::size_t>(groups) + static_cast<std::size_t>(group)) *
-             kFeatures * kStepClasses];
+    return (static_cast<std::size_t>(b) * static_cast<std::size_t>(groups) + static_cast<std::size_t>(group)) *
+           kFeatures * kStepClasses;
   }
 };
 

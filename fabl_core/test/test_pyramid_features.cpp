@@ -108,6 +108,9 @@ TEST(PyramidFeatures, streaming_window_matches_batch)
   const auto m = std::make_shared<const fabl_core::FablModel>(pyramid_model());
   fabl_core::StreamingSettings st;
   st.window_frames = 15;
+  // Float weights, to compare scores with classify() to float rounding (quantized weights, the default,
+  // have tests of their own in test_streaming_recognizer and test_pyramid_step).
+  st.quantized_weights = false;
   fabl_core::StreamingRecognizer r(m, st);
   const auto s = fabl_core::testing::synthetic_skeleton(2, 3, 2);
   fabl_core::Decision d;

@@ -14,9 +14,10 @@
 /// features equal pyramid_features() of the same frames up to rounding (~1e-12). A decision reads them out
 /// in float and multiplies them with the model's weights in float (half the time of double; the statistics
 /// stay in double), so its scores differ from FablModel::classify() of the same frames by float rounding
-/// (~1e-6 for scores of order 1). On CPUs with AVX-512, decisions of full windows in frames go through one
-/// fused step over the statistics and the weights instead (src/pyramid_step.hpp; same numbers up to float
-/// rounding; StreamingSettings::fused_step). A model with a body-part selection (FablModel::feature_joints)
+/// (~1e-6 for scores of order 1). Full windows in frames use the weights as 16-bit integers by default
+/// (StreamingSettings::quantized_weights: each within 2^-14 of the largest of its row). On
+/// CPUs with AVX-512, decisions of full windows in frames go through one fused step over the statistics and
+/// the weights instead (src/pyramid_step.hpp; same numbers up to float rounding; StreamingSettings::fused_step). A model with a body-part selection (FablModel::feature_joints)
 /// takes frames of its whole layout and keeps only the selected joints in its windows.
 
 #include <cstdint>
@@ -53,6 +54,13 @@ struct StreamingSettings
   /// frame then taking ~0.64x the time; its scores equal the portable path's up to float rounding. false:
   /// always the portable path (for comparisons; the results are the same either way).
   bool fused_step{true};
+  /// Pyramid models, windows in frames, once the window is full (on every CPU and path alike): the weights
+  /// rounded to 16-bit integers times powers of two (src/pyramid_step.hpp, quantize_weights()), so that
+  /// the fused step reads 2 bytes per weight instead of 4 (~0.8x the time per frame). The features are not
+  /// touched (they still equal the batch features); each weight moves by at most 2^-14 of the largest
+  /// weight of its row (one feature of one joint coordinate, over the classes), so a score moves by at
+  /// most the sum over the features of that times |x|. false: float weights, scores to float rounding.
+  bool quantized_weights{true};
 
   /// @throws ConfigError naming the setting and value.
   void validate() const;
