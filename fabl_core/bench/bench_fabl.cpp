@@ -280,8 +280,9 @@ void BM_StreamingFrame(benchmark::State & state, bool recording_ranges)
 /// The default recipe (temporal pyramid, standardised), kept incrementally per segment. Same stream and
 /// window; random weights. @p selection: the model's body-part selection (layout joints), empty: all 20.
 /// @p fused: StreamingSettings::fused_step (false: the portable path, the baseline of the fused step in
-/// the same run; on a CPU without AVX-512 both are the portable path).
-void BM_StreamingFramePyramidModel(benchmark::State & state, std::vector<int> selection, bool fused)
+/// the same run; on a CPU without AVX-512 both are the portable path). @p quantized:
+/// StreamingSettings::quantized_weights (the default; false: float weights, its baseline).
+void BM_StreamingFramePyramidModel(benchmark::State & state, std::vector<int> selection, bool fused, bool quantized)
 {
   const auto & f = stream_fixture();
   auto model = std::make_shared<fabl_core::FablModel>(*f.model);
@@ -296,6 +297,7 @@ void BM_StreamingFramePyramidModel(benchmark::State & state, std::vector<int> se
   settings.window_frames = 45;
   settings.stride = static_cast<int>(state.range(0));
   settings.fused_step = fused;
+  settings.quantized_weights = quantized;
   fabl_core::StreamingRecognizer r(model, settings);
   fabl_core::Decision dec;
   const auto & P = f.sequence.positions;
@@ -362,13 +364,15 @@ int main(int argc, char ** argv)
   benchmark::RegisterBenchmark("Streaming/frame_20_joints_recording_ranges", BM_StreamingFrame, true)->Arg(1)
   ->Unit(benchmark::kNanosecond);
   benchmark::RegisterBenchmark("Streaming/frame_20_joints_pyramid_model", BM_StreamingFramePyramidModel,
-    std::vector<int>{}, true)->Arg(1)->Arg(3)->Arg(1000000)->Unit(benchmark::kNanosecond);
+    std::vector<int>{}, true, true)->Arg(1)->Arg(3)->Arg(1000000)->Unit(benchmark::kNanosecond);
+  benchmark::RegisterBenchmark("Streaming/frame_20_joints_pyramid_model_float_weights_baseline", BM_StreamingFramePyramidModel,
+    std::vector<int>{}, true, false)->Arg(1)->Arg(3)->Unit(benchmark::kNanosecond);
   benchmark::RegisterBenchmark("Streaming/frame_20_joints_pyramid_model_portable_baseline", BM_StreamingFramePyramidModel,
-    std::vector<int>{}, false)->Arg(1)->Arg(3)->Unit(benchmark::kNanosecond);
+    std::vector<int>{}, false, false)->Arg(1)->Arg(3)->Unit(benchmark::kNanosecond);
   // The 10 joints (of 20) that `fabl train --dataset msr --subjects 1,3,5,7,9 --gamma-joint 10 --keep-joints 10`
   // keeps: right shoulder, spine (the torso), hip centre, both elbows, wrists and hands, head.
   benchmark::RegisterBenchmark("Streaming/frame_20_joints_pyramid_model_10_joints", BM_StreamingFramePyramidModel,
-    std::vector<int>{1, 3, 6, 7, 8, 9, 10, 11, 12, 19}, true)->Arg(1)->Arg(3)->Unit(benchmark::kNanosecond);
+    std::vector<int>{1, 3, 6, 7, 8, 9, 10, 11, 12, 19}, true, true)->Arg(1)->Arg(3)->Unit(benchmark::kNanosecond);
   benchmark::RegisterBenchmark("Streaming/pyramid_scores_product_only/float", BM_PyramidScoresProductOnly<float>)
   ->Unit(benchmark::kNanosecond);
   benchmark::RegisterBenchmark("Streaming/pyramid_scores_product_only/double_baseline", BM_PyramidScoresProductOnly<double>)

@@ -18,8 +18,13 @@
 /// sqrt(M2) scale sqrt(1 / n) (one multiplication fewer than sqrt(M2 / n) scale), M2 rounded to float as the
 /// portable path rounds M2 / n: the scores differ from the portable path's by float rounding only.
 ///
+/// The product loop waits for its weights (73 KB in float for 20 joints and 8 classes, more than the
+/// first-level cache holds beside the statistics): with StreamingSettings::quantized_weights (the
+/// default) they are 16-bit integers (quantize_weights(), which the portable path's weights go through
+/// too, so that both paths score with the same weights), unpacked into floats two classes per load.
+///
 /// Used only where it applies (IncrementalPyramid::score_full_window() checks) and only on CPUs with
-/// AVX-512F/DQ (checked at run time); everywhere else the portable path decides.
+/// AVX-512F/DQ/BW (checked at run time); everywhere else the portable path decides.
 
 #include <cstddef>
 #include <cstdint>
@@ -48,7 +53,7 @@ constexpr int kStepMaxBlocks = 32;
 
 inline int padded_columns(int columns) {return (columns + kStepBlock - 1) / kStepBlock * kStepBlock;}
 
-/// Whether this CPU runs the fused step (x86-64 with AVX-512F and AVX-512DQ).
+/// Whether this CPU runs the fused step (x86-64 with AVX-512F, AVX-512DQ and AVX-512BW).
 bool pyramid_step_supported();
 
 /// Rounds the full-window weights @p w (PyramidStepWeights' rows, [11 x 10 joints rows x classes]) to 16-bit

@@ -66,7 +66,8 @@ struct StreamingRecognizer::Layout
   Eigen::MatrixXf folded_weights;   // [d x classes]
   Eigen::VectorXd folded_bias;
   /// Windows in frames, once full: folded_weights with the coarse segments' means folded onto the finest
-  /// ones' (IncrementalPyramid::fold_coarse_means(), in double, then rounded); they score the last rows()
+  /// ones' (IncrementalPyramid::fold_coarse_means(), in double, then rounded to float, and to 16-bit
+  /// integers times powers of two with StreamingSettings::quantized_weights); they score the last rows()
   /// features. Empty when the window is in seconds or too short for it.
   Eigen::MatrixXf full_window_weights;
   /// The same rearranged for the fused step, where it applies (3 levels, a window of >= 12 frames, at most
