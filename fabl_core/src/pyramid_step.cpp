@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <stdexcept>
 #include <type_traits>
 
@@ -57,7 +56,7 @@ double column_scale(double largest)
 
 }  // namespace
 
-void quantize_weights(Eigen::MatrixXf & w, int joints)
+WeightQuantization quantize_weights(Eigen::MatrixXf & w, int joints)
 {
   const int F = 10 * joints;
   const auto groups = static_cast<int>((w.cols() + kStepClasses - 1) / kStepClasses);
@@ -82,21 +81,28 @@ void quantize_weights(Eigen::MatrixXf & w, int joints)
       m = std::max(m, std::abs(static_cast<double>(w(row, c))) / sigma[static_cast<std::size_t>(row)]);
     }
   }
+  WeightQuantization out;
+  out.blocks = blocks;
+  out.groups = groups;
+  for (const double m : largest) {out.group_exponent.push_back(quantization_exponent(m));}
   for (Eigen::Index c = 0; c < w.cols(); ++c) {
     for (Eigen::Index row = 0; row < w.rows(); ++row) {
       // n sigma 2^k with |n| <= 32767: 16 significant bits at most, exact in float (sigma 2^k is not
       // below float's smallest power in practice; if it were, the product rounds like any float).
-      const double unit = sigma[static_cast<std::size_t>(row)] * std::ldexp(1.0, quantization_exponent(largest[group_of(row, c)]));
+      const double unit = sigma[static_cast<std::size_t>(row)] * std::ldexp(1.0, out.group_exponent[group_of(row, c)]);
       w(row, c) = static_cast<float>(std::nearbyint(static_cast<double>(w(row, c)) / unit) * unit);
     }
   }
+  out.row_scale = std::move(sigma);
+  return out;
 }
 
-PyramidStepWeights::PyramidStepWeights(const Eigen::MatrixXf & w, int joints_, int frames_, bool quantized_)
+PyramidStepWeights::PyramidStepWeights(const Eigen::MatrixXf & w, int joints_, int frames_,
+  const WeightQuantization * quantization)
 : joints(joints_), frames(frames_), value_blocks(padded_columns(7 * joints) / kStepBlock),
   velocity_blocks(padded_columns(3 * joints) / kStepBlock),
   groups(static_cast<int>((w.cols() + kStepClasses - 1) / kStepClasses)), classes(static_cast<int>(w.cols())),
-  quantized(quantized_)
+  quantized(quantization != nullptr)
 {
   const int F = 10 * joints;
   if (w.rows() != kFeatures * F || frames < kStepMinFrames || !supports(joints, classes)) {
@@ -167,47 +173,36 @@ PyramidStepWeights::PyramidStepWeights(const Eigen::MatrixXf & w, int joints_, i
     }
   }
   if (quantized) {
-    // Per block, group and feature: 2^k as quantize_weights() chose it (recomputed from the rounded
-    // weights, which gives the same k or a smaller one, for which they are integers too), the integers
-    // in the order of IntLanes.
+    const auto & z = *quantization;
+    if (z.blocks != blocks || z.groups != groups || z.row_scale.size() != static_cast<std::size_t>(w.rows())) {
+      throw std::logic_error("pyramid step: the quantization is not of these weights");
+    }
     int_lanes.resize(lanes.size() / 2);
     int_scales.resize(lanes.size() / kStepClasses);
-    // Each row's scale: from its largest magnitude over all classes (every group), as quantize_weights()
-    // took it from the weights before rounding; rounding keeps that largest in (scale / 2, scale], so
-    // column_scale() gives the same power of two.
-    std::vector<double> sigma(int_scales.size() / static_cast<std::size_t>(groups) * kStepBlock, 0.0);
-    const auto sigma_at = [&](std::size_t r, int l) -> double & {
-        // r: (block, group, feature) row of lanes; sigma is per (block, feature) and column.
-        const std::size_t b = r / (static_cast<std::size_t>(groups) * kFeatures), q = r % kFeatures;
-        return sigma[(b * kFeatures + q) * kStepBlock + static_cast<std::size_t>(l)];
-      };
-    for (std::size_t r = 0; r < int_scales.size(); ++r) {
-      for (int c = 0; c < kStepClasses; ++c) {
-        for (int l = 0; l < kStepBlock; ++l) {
-          auto & m = sigma_at(r, l);
-          m = std::max(m, std::abs(static_cast<double>(lanes[r * kStepClasses + static_cast<std::size_t>(c)].v[l])));
-        }
-      }
-    }
-    for (auto & m : sigma) {m = column_scale(m);}
-    for (std::size_t r = 0; r < int_scales.size(); ++r) {
-      const Lanes * row = &lanes[r * kStepClasses];
-      double largest = 0.0;
-      for (int c = 0; c < kStepClasses; ++c) {
-        for (int l = 0; l < kStepBlock; ++l) {largest = std::max(largest, std::abs(static_cast<double>(row[c].v[l])) / sigma_at(r, l));}
-      }
-      const int k = quantization_exponent(largest);
-      // The integers are in the high halves of 32 bits once unpacked (n 2^16): sigma 2^(k - 16) per column.
-      for (int l = 0; l < kStepBlock; ++l) {int_scales[r].v[l] = static_cast<float>(sigma_at(r, l) * std::ldexp(1.0, k - 16));}
-      for (int c = 0; c < kStepClasses; ++c) {
-        for (int l = 0; l < kStepBlock; ++l) {
-          const double n = static_cast<double>(row[c].v[l]) / (sigma_at(r, l) * std::ldexp(1.0, k));
-          if (n != std::nearbyint(n) || std::abs(n) > 32767.0) {
-            throw std::logic_error("pyramid step: the weights were not quantized (quantize_weights())");
+    for (int b = 0; b < blocks; ++b) {
+      const bool value = b < value_blocks;
+      for (int g = 0; g < groups; ++g) {
+        for (int q = 0; q < kFeatures; ++q) {
+          const std::size_t r = block_index(b, g) / kStepClasses + static_cast<std::size_t>(q);
+          const int k = z.group_exponent[static_cast<std::size_t>((q * blocks + b) * groups + g)];
+          for (int l = 0; l < kStepBlock; ++l) {
+            // The row of lane l: feature q of column o (padding: no row, weight 0, scale 1).
+            const int column = (value ? b : b - value_blocks) * kStepBlock + l;
+            const bool real = column < (value ? 7 * joints : 3 * joints);
+            const double sigma = real ? z.row_scale[static_cast<std::size_t>(q * F + (value ? column : 7 * joints + column))] : 1.0;
+            const double unit = sigma * std::ldexp(1.0, k);
+            // The integers are in the high halves of 32 bits once unpacked (n 2^16).
+            int_scales[r].v[l] = static_cast<float>(unit * std::ldexp(1.0, -16));
+            for (int c = 0; c < kStepClasses; ++c) {
+              const double n = static_cast<double>(lanes[r * kStepClasses + static_cast<std::size_t>(c)].v[l]) / unit;
+              if (n != std::nearbyint(n) || std::abs(n) > 32767.0) {
+                throw std::logic_error("pyramid step: a weight is not an integer of its unit (quantize_weights())");
+              }
+              // 128-bit lane l / 4 holds columns 4 (l / 4) .. + 3 of class 2p, then the same of class 2p + 1.
+              int_lanes[r * kStepClasses / 2 + static_cast<std::size_t>(c / 2)].v[(l / 4) * 8 + (c % 2) * 4 + l % 4] =
+                static_cast<std::int16_t>(n);
+            }
           }
-          // 128-bit lane l / 4 holds columns 4 (l / 4) .. + 3 of class 2p, then the same of class 2p + 1.
-          int_lanes[r * kStepClasses / 2 + static_cast<std::size_t>(c / 2)].v[(l / 4) * 8 + (c % 2) * 4 + l % 4] =
-            static_cast<std::int16_t>(n);
         }
       }
     }

@@ -63,7 +63,15 @@ bool pyramid_step_supported();
 /// every weight moves by at most half of s_r 2^k, at most 2^-14 of the largest weight of its row (2^-15
 /// mostly): what standardisation gives a column (its weights divided by the feature's spread) it keeps. Used as
 /// StreamingSettings::quantized_weights asks, on every CPU and path alike.
-void quantize_weights(Eigen::MatrixXf & w, int joints);
+struct WeightQuantization
+{
+  std::vector<double> row_scale;      ///< s_r per row of the weights
+  std::vector<int> group_exponent;    ///< k per feature, block and group of classes: [(q blocks + b) groups + g]
+  int blocks{0}, groups{0};
+};
+/// @returns the scales it chose, for PyramidStepWeights (which must not recompute them from the rounded
+/// weights: rounding can move a row's largest weight onto a power of two and so change its scale).
+WeightQuantization quantize_weights(Eigen::MatrixXf & w, int joints);
 
 /// A model's full-window weights rearranged for the fused step: for each block of columns (value blocks,
 /// then velocity blocks), each group of 8 classes, each of the 11 features of a column (the means of the 4
@@ -112,10 +120,12 @@ struct PyramidStepWeights
 
   /// @p full_window_weights: IncrementalPyramid::fold_coarse_means() of the weights in
   /// unordered_features() order, [11 x 10 joints rows x classes], for a 3-level pyramid and windows of
-  /// @p frames >= kStepMinFrames frames; at most kStepMaxBlocks blocks (see supports()). @p quantized: the
-  /// weights went through quantize_weights(); the step then keeps them as 16-bit integers and reads half
-  /// the bytes. (@throws std::logic_error if they did not.)
-  PyramidStepWeights(const Eigen::MatrixXf & full_window_weights, int joints, int frames, bool quantized = false);
+  /// @p frames >= kStepMinFrames frames; at most kStepMaxBlocks blocks (see supports()). @p quantization:
+  /// what quantize_weights() returned for these weights (which it rounded); the step then keeps them as
+  /// 16-bit integers and reads half the bytes. Null: float weights. (@throws std::logic_error if a weight
+  /// is not an integer of its unit.)
+  PyramidStepWeights(const Eigen::MatrixXf & full_window_weights, int joints, int frames,
+    const WeightQuantization * quantization = nullptr);
   /// Whether the step takes a model of @p joints joints and @p classes classes.
   static bool supports(int joints, int classes)
   {

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <map>
+#include <memory>
 #include <random>
 #include <tuple>
 
@@ -81,13 +82,26 @@ TEST(QuantizeWeights, every_weight_is_a_16_bit_integer_times_its_row_and_group_s
   }
 }
 
-TEST(QuantizeWeights, quantized_weights_stay_as_they_are)
+TEST(QuantizeWeights, the_step_takes_the_scales_it_was_given)
 {
-  Eigen::MatrixXf w = spread_weights(20, 8);
-  quantize_weights(w, 20);
-  const Eigen::MatrixXf once = w;
-  quantize_weights(w, 20);
-  EXPECT_EQ((w - once).cwiseAbs().maxCoeff(), 0.0f);
+  // Row 0's largest, 0.5 + 2^-20 (scale 1), rounds down onto 0.5, a scale of its own once rounded; row 1
+  // in the same group holds an odd multiple of 2^-15. Scales recomputed from the rounded weights would
+  // halve row 0's and double the group's unit, and row 1 would no longer be an integer of it.
+  Eigen::MatrixXf w = Eigen::MatrixXf::Zero(11 * 10 * 3, 8);
+  w(0, 0) = 0.5f + std::ldexp(1.0f, -20);
+  w(1, 0) = 32441.0f / 32768.0f;
+  const auto quantization = quantize_weights(w, 3);
+  EXPECT_EQ(w(0, 0), 0.5f);
+  EXPECT_EQ(w(1, 0), 32441.0f / 32768.0f);
+  std::unique_ptr<fabl_core::detail::PyramidStepWeights> step;
+  ASSERT_NO_THROW(step = std::make_unique<fabl_core::detail::PyramidStepWeights>(w, 3, 45, &quantization));
+  EXPECT_TRUE(step->quantized);
+  EXPECT_TRUE(step->lanes.empty());
+  // Column 0's integers (class 0 in the first half of the first 128 bits): 0.5 and 32441 / 32768 in units
+  // of 2^-15.
+  EXPECT_EQ(step->int_lanes[0].v[0], 16384);
+  EXPECT_EQ(step->int_lanes[0].v[1], 32441);
+  EXPECT_EQ(step->int_scales[0].v[0], std::ldexp(1.0f, -15 - 16));
 }
 
 TEST(QuantizeWeights, zeros_tiny_and_huge_weights)
