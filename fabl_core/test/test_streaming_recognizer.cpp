@@ -344,6 +344,17 @@ fabl_core::SkeletonSequence moving_joints(int joints, int frames)
   return s;
 }
 
+/// Frame @p t of @p seq into both recognisers as person 1; whether they decided (they must agree).
+bool push_both(StreamingRecognizer & r1, StreamingRecognizer & r2, const fabl_core::SkeletonSequence & seq, int t,
+  Decision & d1, Decision & d2)
+{
+  const Eigen::VectorXd x = seq.positions.row(t).transpose();
+  const double stamp = seq.timestamps[static_cast<std::size_t>(t)];
+  const bool decided = r1.push(1, stamp, x, d1).decided;
+  EXPECT_EQ(decided, r2.push(1, stamp, x, d2).decided) << "frame " << t;
+  return decided;
+}
+
 TEST(StreamingRecognizer, fused_step_decisions_equal_the_portable_path)
 {
   // Both paths keep the same double statistics; the fused step reads and scores them in one pass. Joint
@@ -368,10 +379,7 @@ TEST(StreamingRecognizer, fused_step_decisions_equal_the_portable_path)
           Decision a, b;
           int decisions = 0;
           for (int t = 0; t < seq.frames(); ++t) {
-            const Eigen::VectorXd x = seq.positions.row(t).transpose();
-            const bool decided = fused.push(1, seq.timestamps[static_cast<std::size_t>(t)], x, a).decided;
-            ASSERT_EQ(decided, portable.push(1, seq.timestamps[static_cast<std::size_t>(t)], x, b).decided);
-            if (!decided) {continue;}
+            if (!push_both(fused, portable, seq, t, a, b)) {continue;}
             ++decisions;
             ASSERT_EQ(a.best_class, b.best_class) << "frame " << t;
             // Random weights on raw features make scores of order 100 here: float rounding relative to them.
@@ -407,10 +415,7 @@ TEST(StreamingRecognizer, quantized_weights_decide_as_float_weights)
       Decision a, b;
       int decisions = 0, moved = 0;
       for (int t = 0; t < seq.frames(); ++t) {
-        const Eigen::VectorXd x = seq.positions.row(t).transpose();
-        const bool decided = quantized.push(1, seq.timestamps[static_cast<std::size_t>(t)], x, a).decided;
-        ASSERT_EQ(decided, exact.push(1, seq.timestamps[static_cast<std::size_t>(t)], x, b).decided);
-        if (!decided) {continue;}
+        if (!push_both(quantized, exact, seq, t, a, b)) {continue;}
         ++decisions;
         const Eigen::VectorXd features = exact.window_features(1);
         ASSERT_EQ((quantized.window_features(1) - features).cwiseAbs().maxCoeff(), 0.0) << "frame " << t;
