@@ -155,14 +155,16 @@ StreamingRecognizer::StreamingRecognizer(std::shared_ptr<const FablModel> model,
       L.full_window_weights = detail::IncrementalPyramid::fold_coarse_means(
         ordered, L.feature_joints, model_->pyramid, settings_.window_frames).cast<float>();
       // Rounded for every path, so that a decision does not depend on the CPU or on which path took it.
+      // Three levels only (the fused step's pyramids; other depths have no step to read fewer bytes).
+      const bool quantize = settings_.quantized_weights && model_->pyramid.levels == 3;
       detail::WeightQuantization quantization;
-      if (settings_.quantized_weights) {quantization = detail::quantize_weights(L.full_window_weights, L.feature_joints);}
+      if (quantize) {quantization = detail::quantize_weights(L.full_window_weights, L.feature_joints);}
       if (settings_.fused_step && model_->pyramid.levels == 3 && settings_.window_frames >= detail::kStepMinFrames &&
         detail::PyramidStepWeights::supports(L.feature_joints, L.classes) && detail::pyramid_step_supported())
       {
         L.step_weights = std::make_unique<detail::PyramidStepWeights>(
           L.full_window_weights, L.feature_joints, settings_.window_frames,
-          settings_.quantized_weights ? &quantization : nullptr);
+          quantize ? &quantization : nullptr);
       }
     }
   }

@@ -287,7 +287,8 @@ TEST(StreamingRecognizer, pyramids_of_every_depth_equal_the_batch_features)
   for (int levels : {1, 2, 4}) {
     SCOPED_TRACE("levels " + std::to_string(levels));
     for (int window : {3, 20}) {
-      StreamingSettings s = float_weights();
+      // The default settings: only 3-level pyramids have their weights quantized.
+      StreamingSettings s;
       s.window_frames = window;
       StreamingRecognizer r(make_pyramid_model(levels), s);
       const auto seq = stream(2);

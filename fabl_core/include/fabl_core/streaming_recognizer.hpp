@@ -54,7 +54,8 @@ struct StreamingSettings
   /// frame then taking ~0.64x the time; its scores equal the portable path's up to float rounding. false:
   /// always the portable path (for comparisons; the results are the same either way).
   bool fused_step{true};
-  /// Pyramid models, windows in frames, once the window is full (on every CPU and path alike): the weights
+  /// 3-level pyramid models (the default), windows in frames, once the window is full (on every CPU and
+  /// path alike; other depths keep float weights, as no fused step reads them): the weights
   /// rounded to 16-bit integers times powers of two (src/pyramid_step.hpp, quantize_weights()), so that
   /// the fused step reads 2 bytes per weight instead of 4 (~0.8x the time per frame). The features are not
   /// touched (they still equal the batch features); each weight moves by at most 2^-14 of the largest
