@@ -157,17 +157,14 @@ PyramidStepWeights::PyramidStepWeights(const Eigen::MatrixXf & w, int joints_, i
   for (int b = 0; b < blocks; ++b) {
     for (int l = 0; l < kStepBlock; ++l) {
       // Column o of a segment's 10J values: the 7J value columns, then the 3J velocities. Padding: weight 0.
-      const bool value = b < value_blocks;
-      const int k = (value ? b : b - value_blocks) * kStepBlock + l;
-      if (k >= (value ? 7 * joints : 3 * joints)) {continue;}
-      const int o = value ? k : 7 * joints + k;
+      const int o = column_of(b, l);
+      if (o < 0) {continue;}   // padding: weight 0
       // fold_coarse_means() rows: the 4 finest segments' means, then the deviations of segments 0..6,
       // 10J each: feature q of column o is row q F + o.
       for (int q = 0; q < kFeatures; ++q) {
         for (int c = 0; c < classes; ++c) {
-          const auto at = ((static_cast<std::size_t>(b) * groups + static_cast<std::size_t>(c / kStepClasses)) * kFeatures +
-            static_cast<std::size_t>(q)) * kStepClasses + static_cast<std::size_t>(c % kStepClasses);
-          lanes[at].v[l] = w(q * F + o, c);
+          lanes[block_index(b, c / kStepClasses) + static_cast<std::size_t>(q * kStepClasses + c % kStepClasses)].v[l] =
+            w(q * F + o, c);
         }
       }
     }
@@ -180,16 +177,14 @@ PyramidStepWeights::PyramidStepWeights(const Eigen::MatrixXf & w, int joints_, i
     int_lanes.resize(lanes.size() / 2);
     int_scales.resize(lanes.size() / kStepClasses);
     for (int b = 0; b < blocks; ++b) {
-      const bool value = b < value_blocks;
       for (int g = 0; g < groups; ++g) {
         for (int q = 0; q < kFeatures; ++q) {
           const std::size_t r = block_index(b, g) / kStepClasses + static_cast<std::size_t>(q);
           const int k = z.group_exponent[static_cast<std::size_t>((q * blocks + b) * groups + g)];
           for (int l = 0; l < kStepBlock; ++l) {
             // The row of lane l: feature q of column o (padding: no row, weight 0, scale 1).
-            const int column = (value ? b : b - value_blocks) * kStepBlock + l;
-            const bool real = column < (value ? 7 * joints : 3 * joints);
-            const double sigma = real ? z.row_scale[static_cast<std::size_t>(q * F + (value ? column : 7 * joints + column))] : 1.0;
+            const int o = column_of(b, l);
+            const double sigma = o >= 0 ? z.row_scale[static_cast<std::size_t>(q * F + o)] : 1.0;
             const double unit = sigma * std::ldexp(1.0, k);
             // The integers are in the high halves of 32 bits once unpacked (n 2^16).
             int_scales[r].v[l] = static_cast<float>(unit * std::ldexp(1.0, -16));

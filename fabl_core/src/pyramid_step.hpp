@@ -56,21 +56,23 @@ inline int padded_columns(int columns) {return (columns + kStepBlock - 1) / kSte
 /// Whether this CPU runs the fused step (x86-64 with AVX-512F, AVX-512DQ and AVX-512BW).
 bool pyramid_step_supported();
 
-/// Rounds the full-window weights @p w (PyramidStepWeights' rows, [11 x 10 joints rows x classes]) to 16-bit
-/// integers n times s_r 2^k: s_r per row (a feature of one column), the smallest power of two at least
-/// its largest |w| over the classes; 2^k per feature, block of 16 columns and group of 8 classes, the
-/// smallest with every |w| / s_r 2^-k <= 32767 (2^-15 or 2^-14: the row scales leave at most 1). So
-/// every weight moves by at most half of s_r 2^k, at most 2^-14 of the largest weight of its row (2^-15
-/// mostly): what standardisation gives a column (its weights divided by the feature's spread) it keeps. Used as
-/// StreamingSettings::quantized_weights asks, on every CPU and path alike.
+/// The scales quantize_weights() chose.
 struct WeightQuantization
 {
   std::vector<double> row_scale;      ///< s_r per row of the weights
   std::vector<int> group_exponent;    ///< k per feature, block and group of classes: [(q blocks + b) groups + g]
   int blocks{0}, groups{0};
 };
-/// @returns the scales it chose, for PyramidStepWeights (which must not recompute them from the rounded
-/// weights: rounding can move a row's largest weight onto a power of two and so change its scale).
+
+/// Rounds the full-window weights @p w (PyramidStepWeights' rows, [11 x 10 joints rows x classes]) to 16-bit
+/// integers n times s_r 2^k: s_r per row (a feature of one column), the smallest power of two at least
+/// its largest |w| over the classes; 2^k per feature, block of 16 columns and group of 8 classes, the
+/// smallest with every |w| / s_r 2^-k <= 32767 (2^-15 or 2^-14: the row scales leave at most 1). So
+/// every weight moves by at most half of s_r 2^k, at most 2^-14 of the largest weight of its row (2^-15
+/// mostly): what standardisation gives a column (its weights divided by the feature's spread) it keeps. Used as
+/// StreamingSettings::quantized_weights asks, on every CPU and path alike. @returns the scales it chose,
+/// for PyramidStepWeights (which must not recompute them from the rounded weights: rounding can move a
+/// row's largest weight onto a power of two and so change its scale).
 WeightQuantization quantize_weights(Eigen::MatrixXf & w, int joints);
 
 /// A model's full-window weights rearranged for the fused step: for each block of columns (value blocks,
@@ -130,6 +132,15 @@ struct PyramidStepWeights
   static bool supports(int joints, int classes)
   {
     return classes <= kStepMaxClasses && padded_columns(7 * joints) / kStepBlock + padded_columns(3 * joints) / kStepBlock <= kStepMaxBlocks;
+  }
+  /// The fold_coarse_means() column (of 10 joints: 7J values, then 3J velocities) under lane @p l of
+  /// block @p b; -1 for padding.
+  int column_of(int b, int l) const
+  {
+    const bool value = b < value_blocks;
+    const int column = (value ? b : b - value_blocks) * kStepBlock + l;
+    if (column >= (value ? 7 * joints : 3 * joints)) {return -1;}
+    return value ? column : 7 * joints + column;
   }
   /// Index of the first lanes of block @p b, group @p group.
   std::size_t block_index(int b, int group) const
