@@ -17,7 +17,6 @@ fabl_dds_node:
     min_score: 0.3                  # reject below this best score (one-hot targets: ~1 is a clear match)
     min_margin: 0.1                 # reject when best - second best is below this
     person_timeout: 1.0             # s without frames before a person is forgotten
-    quantized_weights: true         # full windows: 16-bit weights (faster); false: float weights
     qos:
       skeletons: {reliability: best_effort, durability: volatile, depth: 5}   # ROS 2 sensor data
       behaviors: {reliability: reliable, durability: volatile, depth: 10}     # ROS 2 default

@@ -1,7 +1,9 @@
 cmake_minimum_required(VERSION 3.16)
 project(fabl_core VERSION 0.1.0 LANGUAGES CXX)
 
-option(FABL_NATIVE "Compile for this machine's CPU (-march=native); the 1 us classification target relies on AVX2/FMA" ON)
+# Off by default: a package is built on one machine and run on a robot's CPU. The hot kernels dispatch at
+# run time (src/common/cpu_dispatch.hpp), so the portable build needs no native flags to meet its goals.
+option(FABL_NATIVE "Compile fabl_core itself for this machine's CPU (-march=native; never exported)" OFF)
 option(FABL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(BUILD_TESTING "Build the unit tests" ON)
 option(FABL_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
@@ -16,57 +18,68 @@ find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
+# The library: what a node links. Skeletons and layouts, features, learning, models and their files,
+# streaming recognition; Eigen and yaml-cpp only.
 add_library(fabl_core
-  src/baxter_reader.cpp
-  src/cad60_reader.cpp
-  src/dataset.cpp
-  src/evaluation.cpp
-  src/fabl_model.cpp
-  src/fabl_solver.cpp
-  src/generic_reader.cpp
-  src/group_structure.cpp
-  src/histogram_features.cpp
-  src/incremental_histograms.cpp
-  src/incremental_pyramid.cpp
-  src/joint_layout.cpp
-  src/model_io.cpp
-  src/msr_reader.cpp
-  src/pyramid_features.cpp
-  src/pyramid_step.cpp
-  src/report_svg.cpp
-  src/skeleton_sequence.cpp
-  src/streaming_recognizer.cpp
-  src/synthetic_gestures.cpp
-  src/training.cpp
+  src/common/column_products.cpp
+  src/features/group_structure.cpp
+  src/features/histogram_features.cpp
+  src/features/pyramid_features.cpp
+  src/learning/fabl_solver.cpp
+  src/learning/training.cpp
+  src/model/fabl_model.cpp
+  src/model/model_io.cpp
+  src/skeleton/joint_layout.cpp
+  src/skeleton/skeleton_sequence.cpp
+  src/streaming/incremental_histograms.cpp
+  src/streaming/incremental_pyramid.cpp
+  src/streaming/streaming_recognizer.cpp
 )
 add_library(fabl_core::fabl_core ALIAS fabl_core)
 # The streaming recogniser's score updates take 1/sqrt of ~150 values per frame, its pyramid windows
-# ~1400 square roots per decision; one at a time their latency was the bottleneck. Without errno and FP-exception semantics (neither is used there) the compiler
-# vectorises that loop; both flags leave every rounded result unchanged.
-set_source_files_properties(src/incremental_histograms.cpp src/incremental_pyramid.cpp
-  PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
-target_compile_features(fabl_core PUBLIC cxx_std_17)
-target_include_directories(fabl_core PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:include>)
+# ~1400 square roots per decision, and the products reduce in many lanes: without errno and FP-exception
+# semantics (neither is used there) the compiler vectorises those loops; both flags leave every rounded
+# result unchanged.
+set_source_files_properties(src/streaming/incremental_histograms.cpp src/streaming/incremental_pyramid.cpp
+  src/common/column_products.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
+
+# The offline tools on top of it: data-set readers, evaluation (cross-validation, selection), SVG reports,
+# synthetic people. What the fabl CLI, the replay tool and the tests use; no node needs it.
+add_library(fabl_tools
+  tools/datasets/baxter_reader.cpp
+  tools/datasets/cad60_reader.cpp
+  tools/datasets/dataset.cpp
+  tools/datasets/generic_reader.cpp
+  tools/datasets/msr_reader.cpp
+  tools/evaluation/evaluation.cpp
+  tools/reports/report_svg.cpp
+  tools/synthetic/synthetic_gestures.cpp
+)
+add_library(fabl_core::fabl_tools ALIAS fabl_tools)
+
+foreach(lib fabl_core fabl_tools)
+  target_compile_features(${lib} PUBLIC cxx_std_17)
+  target_include_directories(${lib} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:include>)
+  target_compile_options(${lib} PRIVATE -Wall -Wextra -Wpedantic)
+  set_target_properties(${lib} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endforeach()
+# Internal headers: src/<concern>/*.hpp of the library, tools/<concern>/*.hpp of the tools.
+target_include_directories(fabl_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_include_directories(fabl_tools PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tools)
 target_link_libraries(fabl_core PUBLIC Eigen3::Eigen PRIVATE yaml-cpp)
-target_compile_options(fabl_core PRIVATE -Wall -Wextra -Wpedantic)
-set_target_properties(fabl_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(fabl_tools PUBLIC fabl_core)
 if(FABL_NATIVE)
-  # PUBLIC: Eigen's fixed-size types must be compiled with the same vector width on both sides of the
-  # library boundary, so every consumer gets the same flags. AVX-512 stays off: GCC 12 floods Eigen code
-  # with false -Wmaybe-uninitialized warnings there, and AVX2/FMA already meet the speed targets.
-  include(CheckCXXCompilerFlag)
-  check_cxx_compiler_flag("-march=native -mno-avx512f" FABL_HAS_MNO_AVX512)
-  if(FABL_HAS_MNO_AVX512)
-    target_compile_options(fabl_core PUBLIC -march=native -mno-avx512f)
-  else()
-    target_compile_options(fabl_core PUBLIC -march=native)
-  endif()
+  # PRIVATE: consumers keep their own flags. Eigen's types cross the library boundary, but only
+  # dynamic-size ones (heap storage, no alignment requirement that depends on the vector width).
+  target_compile_options(fabl_core PRIVATE -march=native)
 endif()
 if(FABL_SANITIZE)
-  target_compile_options(fabl_core PUBLIC -fsanitize=address,undefined -fno-omit-frame-pointer)
-  target_link_options(fabl_core PUBLIC -fsanitize=address,undefined)
+  foreach(lib fabl_core fabl_tools)
+    target_compile_options(${lib} PUBLIC -fsanitize=address,undefined -fno-omit-frame-pointer)
+    target_link_options(${lib} PUBLIC -fsanitize=address,undefined)
+  endforeach()
 endif()
 
 # Where the installed tool finds the shipped layouts (config/layouts at the workspace root).
@@ -74,16 +87,16 @@ set(FABL_CONFIG_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/../config)
 set(FABL_SHARE_DIR share/fabl_core)
 
 add_executable(fabl
-  app/fabl_main.cpp
-  app/cli_common.cpp
-  app/cli_eval.cpp
-  app/cli_predict.cpp
-  app/cli_synth.cpp
-  app/cli_train.cpp
-  app/json_report.cpp
-  app/report.cpp
+  tools/cli/fabl_main.cpp
+  tools/cli/cli_common.cpp
+  tools/cli/cli_eval.cpp
+  tools/cli/cli_predict.cpp
+  tools/cli/cli_synth.cpp
+  tools/cli/cli_train.cpp
+  tools/cli/json_report.cpp
+  tools/cli/report.cpp
 )
-target_link_libraries(fabl PRIVATE fabl_core CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
+target_link_libraries(fabl PRIVATE fabl_tools CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
 target_compile_options(fabl PRIVATE -Wall -Wextra -Wpedantic)
 target_compile_definitions(fabl PRIVATE
   FABL_CONFIG_SOURCE_DIR="${FABL_CONFIG_SOURCE_DIR}"
@@ -91,7 +104,7 @@ target_compile_definitions(fabl PRIVATE
   FABL_VERSION="${PROJECT_VERSION}")
 
 include(GNUInstallDirs)
-install(TARGETS fabl_core EXPORT fabl_coreTargets
+install(TARGETS fabl_core fabl_tools EXPORT fabl_coreTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
@@ -129,28 +142,21 @@ if(BUILD_TESTING)
     test_msr_reader
     test_dataset_readers
     test_body_part_selection
-    test_pyramid_step
   )
   foreach(t ${FABL_TESTS})
     add_executable(${t} test/${t}.cpp)
-    target_link_libraries(${t} PRIVATE fabl_core GTest::gtest GTest::gtest_main)
+    target_link_libraries(${t} PRIVATE fabl_tools GTest::gtest GTest::gtest_main)
     target_compile_options(${t} PRIVATE -Wall -Wextra)
     target_compile_definitions(${t} PRIVATE FABL_CONFIG_SOURCE_DIR="${FABL_CONFIG_SOURCE_DIR}")
     gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60)
   endforeach()
-  # A test of internals (quantize_weights()).
-  target_include_directories(test_pyramid_step PRIVATE src)
 endif()
 
 if(FABL_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_executable(bench_fabl bench/bench_fabl.cpp)
-  target_link_libraries(bench_fabl PRIVATE fabl_core benchmark::benchmark)
+  target_link_libraries(bench_fabl PRIVATE fabl_tools benchmark::benchmark)
   target_compile_definitions(bench_fabl PRIVATE
     FABL_DATASETS_DIR="${FABL_DATASETS_DIR}" FABL_CONFIG_SOURCE_DIR="${FABL_CONFIG_SOURCE_DIR}")
   install(TARGETS bench_fabl RUNTIME DESTINATION ${CMAKE_INSTALL_LIBDIR}/fabl_core)
-  # Not a speed benchmark: what quantized weights do to decisions on real recordings (BENCHMARKS.md).
-  add_executable(stream_agreement bench/stream_agreement.cpp)
-  target_link_libraries(stream_agreement PRIVATE fabl_core CLI11::CLI11 fmt::fmt)
-  install(TARGETS stream_agreement RUNTIME DESTINATION ${CMAKE_INSTALL_LIBDIR}/fabl_core)
 endif()

@@ -7,7 +7,7 @@
 
 #include "fabl_baxter_bridge/bridge_node.hpp"
 #include "fabl_core/errors.hpp"
-#include "fabl_core/model_io.hpp"
+#include "fabl_core/model/model_io.hpp"
 #include "fabl_dds_node/recognizer_node.hpp"
 #include "fabl_dds_node/shutdown_signals.hpp"
 

@@ -123,8 +123,9 @@ void BridgeNode::deliver(const fabl_idl::msg::Behavior & b)
 
 void BridgeNode::on_behavior(const std::string & label, double score, std::uint32_t person, double stamp)
 {
-  if (options_.person_id != 0 && person != options_.person_id) {return;}
   std::lock_guard<std::mutex> lock(mutex_);
+  ++behaviors_received_;
+  if (options_.person_id != 0 && person != options_.person_id) {return;}
   const auto event = machine_.on_behavior(label, score, now());
   if (!event) {return;}
   const auto & action = task_.actions.at(event->action);
@@ -156,6 +157,7 @@ void BridgeNode::on_command(const std::string & command)
 void BridgeNode::tick()
 {
   std::lock_guard<std::mutex> lock(mutex_);
+  ++ticks_;
   const double t = now();
   machine_.on_tick(t);
   if (motion_) {
@@ -217,6 +219,18 @@ BridgeStatus BridgeNode::status() const
 {
   std::lock_guard<std::mutex> lock(mutex_);
   return machine_.status();
+}
+
+std::uint64_t BridgeNode::ticks() const
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  return ticks_;
+}
+
+std::uint64_t BridgeNode::behaviors_received() const
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  return behaviors_received_;
 }
 
 }  // namespace fabl_baxter_bridge

@@ -97,14 +97,28 @@ protected:
     }
   }
 
-  bool wait_step(int step)
+  /// Polls @p done until it holds or 10 s have passed; whether it held.
+  template<typename Condition>
+  static bool wait_until(Condition done)
   {
     const auto deadline = std::chrono::steady_clock::now() + 10s;
-    while (std::chrono::steady_clock::now() < deadline) {
-      if (node_->status().step == step && node_->status().phase != Phase::running) {return true;}
-      std::this_thread::sleep_for(10ms);
+    while (!done()) {
+      if (std::chrono::steady_clock::now() > deadline) {return false;}
+      std::this_thread::sleep_for(2ms);
     }
-    return false;
+    return true;
+  }
+
+  bool wait_step(int step)
+  {
+    return wait_until([&] {const auto s = node_->status(); return s.step == step && s.phase != Phase::running;});
+  }
+
+  /// Until the command loop has run @p n more ticks: whatever those ticks would stream has been written.
+  bool wait_ticks(std::uint64_t n)
+  {
+    const auto until = node_->ticks() + n;
+    return wait_until([&] {return node_->ticks() >= until;});
   }
 
   fabl_dds_node::ParticipantOptions options_;
@@ -116,6 +130,7 @@ protected:
   dds::DataWriter * commands_{nullptr};
   Inbox<baxter_core_msgs::msg::JointCommand> right_;
   Inbox<baxter_core_msgs::msg::EndEffectorCommand> gripper_;
+  Inbox<fabl_idl::msg::Behavior> witness_;   // the composed test's own reader of the behaviour topic
 };
 
 TEST_F(BridgeNodeTest, held_gesture_streams_the_right_arm_then_grips)
@@ -153,8 +168,16 @@ protected:
 
 TEST_F(BridgeNodeComposedTest, behaviours_by_call_drive_the_task_and_the_topic_is_not_read)
 {
-  behave("right arm up", 5);   // on the topic: not read
-  std::this_thread::sleep_for(300ms);
+  // On the topic: not read. The test's own reader of the topic witnesses that all 5 were delivered.
+  auto * sub = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
+  sub->create_datareader(participant_->lookup_topicdescription("rt/fabl/behaviors"),
+    fabl_dds_node::reader_qos(*sub, {"reliable", "volatile", 1000}), &witness_);
+  dds::PublicationMatchedStatus matched;
+  ASSERT_TRUE(wait_until([&] {behaviors_->get_publication_matched_status(matched); return matched.current_count >= 1;}));
+  behave("right arm up", 5);
+  ASSERT_TRUE(witness_.wait_for_count(5, 10s));
+  ASSERT_TRUE(wait_ticks(3));
+  EXPECT_EQ(node_->behaviors_received(), 0u);
   EXPECT_EQ(gripper_.size(), 0u);
   EXPECT_EQ(node_->status().step, 0);
   for (int i = 0; i < 5; ++i) {node_->deliver(behavior("right arm up"));}
@@ -166,7 +189,8 @@ TEST_F(BridgeNodeComposedTest, behaviours_by_call_drive_the_task_and_the_topic_i
 TEST_F(BridgeNodeTest, gesture_out_of_order_moves_nothing)
 {
   behave("right pour", 8);
-  std::this_thread::sleep_for(300ms);
+  ASSERT_TRUE(wait_until([&] {return node_->behaviors_received() >= 8;}));
+  ASSERT_TRUE(wait_ticks(3));   // any motion would have streamed by now
   EXPECT_EQ(right_.size(), 0u);
   EXPECT_EQ(node_->status().wrong_triggers, 1);
   EXPECT_EQ(node_->status().step, 0);
@@ -179,11 +203,11 @@ TEST_F(BridgeNodeTest, stop_halts_streaming_at_once_and_reset_restarts)
   fabl_idl::msg::BridgeCommand stop;
   stop.command("stop");
   commands_->write(&stop);
-  const auto deadline = std::chrono::steady_clock::now() + 5s;
-  while (node_->status().phase != Phase::stopped && std::chrono::steady_clock::now() < deadline) {std::this_thread::sleep_for(5ms);}
-  ASSERT_EQ(node_->status().phase, Phase::stopped);
+  ASSERT_TRUE(wait_until([&] {return node_->status().phase == Phase::stopped;}));
+  // A command written by the tick that ran while stop arrived may still be on its way: one tick more.
+  ASSERT_TRUE(wait_ticks(1));
   const auto after_stop = right_.size();
-  std::this_thread::sleep_for(300ms);
+  ASSERT_TRUE(wait_ticks(10));   // 10 ticks of streaming, had it gone on
   EXPECT_EQ(right_.size(), after_stop) << "commands streamed after stop";
   EXPECT_EQ(gripper_.size(), 0u);
   fabl_idl::msg::BridgeCommand reset;

@@ -13,12 +13,12 @@
 
 #include <Eigen/Cholesky>
 
-#include "fabl_core/baxter_reader.hpp"
-#include "fabl_core/histogram_features.hpp"
-#include "fabl_core/joint_layout.hpp"
-#include "fabl_core/pyramid_features.hpp"
-#include "fabl_core/streaming_recognizer.hpp"
-#include "fabl_core/training.hpp"
+#include "fabl_core/datasets/baxter_reader.hpp"
+#include "fabl_core/features/histogram_features.hpp"
+#include "fabl_core/skeleton/joint_layout.hpp"
+#include "fabl_core/features/pyramid_features.hpp"
+#include "fabl_core/streaming/streaming_recognizer.hpp"
+#include "fabl_core/learning/training.hpp"
 
 namespace
 {
@@ -121,6 +121,8 @@ void BM_Classify(benchmark::State & state)
     k = (k + 1) % f.X_test.cols();
   }
   state.SetItemsProcessed(state.iterations());
+  state.counters["features"] = static_cast<double>(f.model.weights.rows());
+  state.counters["classes"] = static_cast<double>(f.model.weights.cols());
 }
 
 /// Baseline: the same scores by a plain double loop, no Eigen.
@@ -279,10 +281,7 @@ void BM_StreamingFrame(benchmark::State & state, bool recording_ranges)
 
 /// The default recipe (temporal pyramid, standardised), kept incrementally per segment. Same stream and
 /// window; random weights. @p selection: the model's body-part selection (layout joints), empty: all 20.
-/// @p fused: StreamingSettings::fused_step (false: the portable path, the baseline of the fused step in
-/// the same run; on a CPU without AVX-512 both are the portable path). @p quantized:
-/// StreamingSettings::quantized_weights (the default; false: float weights, its baseline).
-void BM_StreamingFramePyramidModel(benchmark::State & state, std::vector<int> selection, bool fused, bool quantized)
+void BM_StreamingFramePyramidModel(benchmark::State & state, std::vector<int> selection)
 {
   const auto & f = stream_fixture();
   auto model = std::make_shared<fabl_core::FablModel>(*f.model);
@@ -296,8 +295,6 @@ void BM_StreamingFramePyramidModel(benchmark::State & state, std::vector<int> se
   fabl_core::StreamingSettings settings;
   settings.window_frames = 45;
   settings.stride = static_cast<int>(state.range(0));
-  settings.fused_step = fused;
-  settings.quantized_weights = quantized;
   fabl_core::StreamingRecognizer r(model, settings);
   fabl_core::Decision dec;
   const auto & P = f.sequence.positions;
@@ -364,15 +361,11 @@ int main(int argc, char ** argv)
   benchmark::RegisterBenchmark("Streaming/frame_20_joints_recording_ranges", BM_StreamingFrame, true)->Arg(1)
   ->Unit(benchmark::kNanosecond);
   benchmark::RegisterBenchmark("Streaming/frame_20_joints_pyramid_model", BM_StreamingFramePyramidModel,
-    std::vector<int>{}, true, true)->Arg(1)->Arg(3)->Arg(1000000)->Unit(benchmark::kNanosecond);
-  benchmark::RegisterBenchmark("Streaming/frame_20_joints_pyramid_model_float_weights_baseline", BM_StreamingFramePyramidModel,
-    std::vector<int>{}, true, false)->Arg(1)->Arg(3)->Unit(benchmark::kNanosecond);
-  benchmark::RegisterBenchmark("Streaming/frame_20_joints_pyramid_model_portable_baseline", BM_StreamingFramePyramidModel,
-    std::vector<int>{}, false, false)->Arg(1)->Arg(3)->Unit(benchmark::kNanosecond);
+    std::vector<int>{})->Arg(1)->Arg(3)->Arg(1000000)->Unit(benchmark::kNanosecond);
   // The 10 joints (of 20) that `fabl train --dataset msr --subjects 1,3,5,7,9 --gamma-joint 10 --keep-joints 10`
   // keeps: right shoulder, spine (the torso), hip centre, both elbows, wrists and hands, head.
   benchmark::RegisterBenchmark("Streaming/frame_20_joints_pyramid_model_10_joints", BM_StreamingFramePyramidModel,
-    std::vector<int>{1, 3, 6, 7, 8, 9, 10, 11, 12, 19}, true, true)->Arg(1)->Arg(3)->Unit(benchmark::kNanosecond);
+    std::vector<int>{1, 3, 6, 7, 8, 9, 10, 11, 12, 19})->Arg(1)->Arg(3)->Unit(benchmark::kNanosecond);
   benchmark::RegisterBenchmark("Streaming/pyramid_scores_product_only/float", BM_PyramidScoresProductOnly<float>)
   ->Unit(benchmark::kNanosecond);
   benchmark::RegisterBenchmark("Streaming/pyramid_scores_product_only/double_baseline", BM_PyramidScoresProductOnly<double>)

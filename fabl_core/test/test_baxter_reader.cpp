@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "fabl_core/baxter_reader.hpp"
+#include "fabl_core/datasets/baxter_reader.hpp"
 #include "fabl_core/errors.hpp"
 #include "fabl_core/testing/synthetic_data.hpp"
 

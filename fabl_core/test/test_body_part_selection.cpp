@@ -7,11 +7,11 @@
 #include <string>
 
 #include "fabl_core/errors.hpp"
-#include "fabl_core/evaluation.hpp"
-#include "fabl_core/model_io.hpp"
-#include "fabl_core/pyramid_features.hpp"
+#include "fabl_core/evaluation/evaluation.hpp"
+#include "fabl_core/model/model_io.hpp"
+#include "fabl_core/features/pyramid_features.hpp"
 #include "fabl_core/testing/synthetic_data.hpp"
-#include "fabl_core/training.hpp"
+#include "fabl_core/learning/training.hpp"
 
 namespace
 {

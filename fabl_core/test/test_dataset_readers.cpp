@@ -5,10 +5,10 @@
 #include <filesystem>
 #include <fstream>
 
-#include "fabl_core/cad60_reader.hpp"
+#include "fabl_core/datasets/cad60_reader.hpp"
 #include "fabl_core/errors.hpp"
-#include "fabl_core/generic_reader.hpp"
-#include "fabl_core/joint_layout.hpp"
+#include "fabl_core/datasets/generic_reader.hpp"
+#include "fabl_core/skeleton/joint_layout.hpp"
 
 namespace
 {

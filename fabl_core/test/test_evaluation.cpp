@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "fabl_core/errors.hpp"
-#include "fabl_core/evaluation.hpp"
+#include "fabl_core/evaluation/evaluation.hpp"
 #include "fabl_core/testing/synthetic_data.hpp"
 
 namespace

@@ -8,7 +8,7 @@
 #include <fstream>
 
 #include "fabl_core/errors.hpp"
-#include "fabl_core/histogram_features.hpp"
+#include "fabl_core/features/histogram_features.hpp"
 #include "fabl_core/testing/synthetic_data.hpp"
 
 namespace

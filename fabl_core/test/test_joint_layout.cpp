@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "fabl_core/errors.hpp"
-#include "fabl_core/joint_layout.hpp"
+#include "fabl_core/skeleton/joint_layout.hpp"
 
 namespace
 {

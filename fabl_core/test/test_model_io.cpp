@@ -9,8 +9,8 @@
 #include <random>
 
 #include "fabl_core/errors.hpp"
-#include "fabl_core/model_io.hpp"
-#include "fabl_core/training.hpp"
+#include "fabl_core/model/model_io.hpp"
+#include "fabl_core/learning/training.hpp"
 #include "fabl_core/testing/synthetic_data.hpp"
 
 namespace

@@ -6,8 +6,8 @@
 #include <fstream>
 
 #include "fabl_core/errors.hpp"
-#include "fabl_core/joint_layout.hpp"
-#include "fabl_core/msr_reader.hpp"
+#include "fabl_core/skeleton/joint_layout.hpp"
+#include "fabl_core/datasets/msr_reader.hpp"
 
 namespace
 {

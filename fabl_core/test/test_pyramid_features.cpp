@@ -3,12 +3,12 @@
 #include <gtest/gtest.h>
 
 #include "fabl_core/errors.hpp"
-#include "fabl_core/evaluation.hpp"
-#include "fabl_core/model_io.hpp"
-#include "fabl_core/pyramid_features.hpp"
-#include "fabl_core/streaming_recognizer.hpp"
+#include "fabl_core/evaluation/evaluation.hpp"
+#include "fabl_core/model/model_io.hpp"
+#include "fabl_core/features/pyramid_features.hpp"
+#include "fabl_core/streaming/streaming_recognizer.hpp"
 #include "fabl_core/testing/synthetic_data.hpp"
-#include "fabl_core/training.hpp"
+#include "fabl_core/learning/training.hpp"
 
 namespace
 {
@@ -108,9 +108,6 @@ TEST(PyramidFeatures, streaming_window_matches_batch)
   const auto m = std::make_shared<const fabl_core::FablModel>(pyramid_model());
   fabl_core::StreamingSettings st;
   st.window_frames = 15;
-  // Float weights, to compare scores with classify() to float rounding (quantized weights, the default,
-  // have tests of their own in test_streaming_recognizer and test_pyramid_step).
-  st.quantized_weights = false;
   fabl_core::StreamingRecognizer r(m, st);
   const auto s = fabl_core::testing::synthetic_skeleton(2, 3, 2);
   fabl_core::Decision d;

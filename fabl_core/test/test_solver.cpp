@@ -7,7 +7,7 @@
 #include <Eigen/Cholesky>
 
 #include "fabl_core/errors.hpp"
-#include "fabl_core/fabl_solver.hpp"
+#include "fabl_core/learning/fabl_solver.hpp"
 #include "fabl_core/testing/synthetic_data.hpp"
 
 namespace

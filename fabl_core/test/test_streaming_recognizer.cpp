@@ -7,8 +7,8 @@
 #include <string>
 
 #include "fabl_core/errors.hpp"
-#include "fabl_core/streaming_recognizer.hpp"
-#include "fabl_core/training.hpp"
+#include "fabl_core/streaming/streaming_recognizer.hpp"
+#include "fabl_core/learning/training.hpp"
 #include "fabl_core/testing/synthetic_data.hpp"
 
 namespace
@@ -31,15 +31,6 @@ constexpr double kScoreTolerance = 1e-9;
 // double): their scores carry float rounding of every product, ~2e-6 here for scores of order 1.
 constexpr double kPyramidFeatureTolerance = 1e-10;
 constexpr double kPyramidScoreTolerance = 2e-5;
-
-/// Settings for comparing scores with FablModel::classify(): float weights. (The default, weights
-/// quantized to 16 bits, moves scores by up to what quantized_weights_decide_as_float_weights bounds.)
-StreamingSettings float_weights()
-{
-  StreamingSettings s;
-  s.quantized_weights = false;
-  return s;
-}
 
 std::shared_ptr<const fabl_core::FablModel> model()
 {
@@ -254,7 +245,7 @@ TEST(StreamingRecognizer, twenty_joints_in_a_seconds_window_equal_the_batch)
 TEST(StreamingRecognizer, pyramid_windows_equal_the_batch_features)
 {
   // Long enough to slide far past several rebuilds of the running sums (every 128 frames).
-  StreamingSettings s = float_weights();
+  StreamingSettings s;
   s.window_frames = 20;
   StreamingRecognizer r(pyramid_model(), s);
   auto seq = stream(3);
@@ -271,7 +262,7 @@ TEST(StreamingRecognizer, pyramid_windows_of_every_short_length_equal_the_batch_
 {
   // Lengths 2 and 3 make segments of one frame and windows whose both ends are one-sided differences.
   for (int window : {2, 3, 5, 8}) {
-    StreamingSettings s = float_weights();
+    StreamingSettings s;
     s.window_frames = window;
     s.stride = window % 2 + 1;
     StreamingRecognizer r(pyramid_model(), s);
@@ -287,7 +278,6 @@ TEST(StreamingRecognizer, pyramids_of_every_depth_equal_the_batch_features)
   for (int levels : {1, 2, 4}) {
     SCOPED_TRACE("levels " + std::to_string(levels));
     for (int window : {3, 20}) {
-      // The default settings: only 3-level pyramids have their weights quantized.
       StreamingSettings s;
       s.window_frames = window;
       StreamingRecognizer r(make_pyramid_model(levels), s);
@@ -301,7 +291,7 @@ TEST(StreamingRecognizer, pyramid_decisions_while_the_window_fills_equal_the_bat
 {
   // Decisions from the second frame on: windows of every length up to the full one, before and after the
   // finest segments alone are followed (4 frames with 3 levels), then full windows.
-  StreamingSettings s = float_weights();
+  StreamingSettings s;
   s.window_frames = 20;
   s.min_frames = 2;
   StreamingRecognizer r(pyramid_model(), s);
@@ -345,90 +335,40 @@ fabl_core::SkeletonSequence moving_joints(int joints, int frames)
   return s;
 }
 
-/// Frame @p t of @p seq into both recognisers as person 1; whether they decided (they must agree).
-bool push_both(StreamingRecognizer & r1, StreamingRecognizer & r2, const fabl_core::SkeletonSequence & seq, int t,
-  Decision & d1, Decision & d2)
+TEST(StreamingRecognizer, raw_pyramid_models_of_any_size_score_as_the_batch)
 {
-  const Eigen::VectorXd x = seq.positions.row(t).transpose();
-  const double stamp = seq.timestamps[static_cast<std::size_t>(t)];
-  const bool decided = r1.push(1, stamp, x, d1).decided;
-  EXPECT_EQ(decided, r2.push(1, stamp, x, d2).decided) << "frame " << t;
-  return decided;
-}
-
-TEST(StreamingRecognizer, fused_step_decisions_equal_the_portable_path)
-{
-  // Both paths keep the same double statistics; the fused step reads and scores them in one pass. Joint
-  // counts with much and little padding of the 16-column blocks, one and three groups of 8 classes, the
-  // shortest window it takes and the default one, past several rebuilds of the statistics; with float
-  // weights and with the default quantized ones (both paths then use the same rounded weights).
-  for (bool quantized : {false, true}) {
-    for (int joints : {3, 20}) {
-      for (int classes : {8, 20}) {
-        for (int window : {12, 45}) {
-          SCOPED_TRACE(std::string(quantized ? "quantized weights, " : "float weights, ") + std::to_string(joints) +
-            " joints, " + std::to_string(classes) + " classes, window " + std::to_string(window));
-          const auto m = random_pyramid_model(joints, classes);
-          StreamingSettings fused_settings, portable_settings;
-          fused_settings.quantized_weights = portable_settings.quantized_weights = quantized;
-          fused_settings.window_frames = portable_settings.window_frames = window;
-          portable_settings.fused_step = false;
-          StreamingRecognizer fused(m, fused_settings), portable(m, portable_settings);
-          EXPECT_FALSE(portable.fused_step_active());
-          if (!fused.fused_step_active()) {GTEST_SKIP() << "this CPU has no AVX-512: the fused step is not used";}
-          const auto seq = moving_joints(joints, 400);
-          Decision a, b;
-          int decisions = 0;
-          for (int t = 0; t < seq.frames(); ++t) {
-            if (!push_both(fused, portable, seq, t, a, b)) {continue;}
-            ++decisions;
-            ASSERT_EQ(a.best_class, b.best_class) << "frame " << t;
-            // Random weights on raw features make scores of order 100 here: float rounding relative to them.
-            ASSERT_LT((a.scores - b.scores).cwiseAbs().maxCoeff(), kPyramidScoreTolerance * std::max(1.0, b.scores.cwiseAbs().maxCoeff()))
-              << "frame " << t;
-            // Raw features here (no standardisation): the tolerance is relative to their size.
-            const Eigen::VectorXd fa = fused.window_features(1), fb = portable.window_features(1);
-            ASSERT_LT((fa - fb).cwiseAbs().maxCoeff(), kPyramidFeatureTolerance * std::max(1.0, fb.cwiseAbs().maxCoeff()))
-              << "frame " << t;
-          }
-          EXPECT_EQ(decisions, seq.frames() - window + 1);
-        }
-      }
-    }
-  }
-}
-
-TEST(StreamingRecognizer, quantized_weights_decide_as_float_weights)
-{
-  // Quantized weights (the default) each lie within 2^-14 of the largest weight of their row
-  // (pyramid_step.hpp); folded full-window weights are at most 1 + 1/2 + 1/4 times the model's largest, so
-  // a score moves by at most 2 max|W| 2^-14 times the sum of |x| over the features. The features
-  // themselves do not move.
+  // Joint and class counts that are and are not multiples of a vector width, the shortest window that
+  // combines segments and the default one, 400 frames: past three rebuilds of the statistics and three
+  // jumps of every joint. Whatever kernel the CPU dispatches to, a decision scores the batch features.
   for (int joints : {3, 20}) {
-    for (int classes : {8, 20}) {
-      SCOPED_TRACE(std::to_string(joints) + " joints, " + std::to_string(classes) + " classes");
-      const auto m = random_pyramid_model(joints, classes);
-      StreamingSettings quantized_settings, float_settings = float_weights();
-      ASSERT_TRUE(quantized_settings.quantized_weights);
-      StreamingRecognizer quantized(m, quantized_settings), exact(m, float_settings);
-      const auto seq = moving_joints(joints, 300);
-      const double largest = m->weights.cwiseAbs().maxCoeff();
-      Decision a, b;
-      int decisions = 0, moved = 0;
-      for (int t = 0; t < seq.frames(); ++t) {
-        if (!push_both(quantized, exact, seq, t, a, b)) {continue;}
-        ++decisions;
-        const Eigen::VectorXd features = exact.window_features(1);
-        ASSERT_EQ((quantized.window_features(1) - features).cwiseAbs().maxCoeff(), 0.0) << "frame " << t;
-        const double bound = 2.0 * largest / 16384.0 * features.cwiseAbs().sum() +
-          kPyramidScoreTolerance * std::max(1.0, b.scores.cwiseAbs().maxCoeff());
-        const double apart = (a.scores - b.scores).cwiseAbs().maxCoeff();
-        ASSERT_LE(apart, bound) << "frame " << t;
-        moved += apart > 0.0;
-        if (b.margin > 2.0 * bound) {ASSERT_EQ(a.best_class, b.best_class) << "frame " << t;}
+    for (int classes : {8, 21}) {
+      for (int window : {4, 45}) {
+        SCOPED_TRACE(std::to_string(joints) + " joints, " + std::to_string(classes) + " classes, window " +
+          std::to_string(window));
+        const auto m = random_pyramid_model(joints, classes);
+        StreamingSettings settings;
+        settings.window_frames = window;
+        StreamingRecognizer r(m, settings);
+        const auto seq = moving_joints(joints, 400);
+        Decision d;
+        int decisions = 0;
+        for (int t = 0; t < seq.frames(); ++t) {
+          const Eigen::VectorXd x = seq.positions.row(t).transpose();
+          if (!r.push(1, seq.timestamps[static_cast<std::size_t>(t)], x, d).decided) {continue;}
+          ++decisions;
+          const int first = std::max(0, t - window + 1);
+          fabl_core::SkeletonSequence w;
+          w.joint_count = joints;
+          w.positions = seq.positions.middleRows(first, t - first + 1);
+          w.timestamps.assign(seq.timestamps.begin() + first, seq.timestamps.begin() + t + 1);
+          const auto expected = m->classify(w);
+          // Random weights on raw features make scores of order 100 here: float rounding relative to them.
+          ASSERT_LT((d.scores - expected.scores).cwiseAbs().maxCoeff(),
+            kPyramidScoreTolerance * std::max(1.0, expected.scores.cwiseAbs().maxCoeff())) << "frame " << t;
+          ASSERT_EQ(d.best_class, expected.label) << "frame " << t;
+        }
+        EXPECT_EQ(decisions, seq.frames() - window + 1);
       }
-      EXPECT_EQ(decisions, seq.frames() - quantized_settings.window_frames + 1);
-      EXPECT_GT(moved, 0);   // the rounding is real: the two are different weights
     }
   }
 }
@@ -455,12 +395,12 @@ TEST(StreamingRecognizer, body_part_selection_windows_equal_the_batch_features)
   }
   for (int t = 0; t < seq.positions.rows(); ++t) {seq.timestamps.push_back(t / 30.0);}
   for (int window : {20, 45}) {
-    StreamingSettings s = float_weights();
+    StreamingSettings s;
     s.window_frames = window;
     StreamingRecognizer r(m, s);
     expect_matches_batch(r, 9, seq, seq.timestamps, s);
   }
-  StreamingSettings s = float_weights();
+  StreamingSettings s;
   s.window_seconds = 1.0;
   StreamingRecognizer r(m, s);
   expect_matches_batch(r, 10, seq, seq.timestamps, s);

@@ -50,10 +50,10 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 
-#include "fabl_core/baxter_reader.hpp"
-#include "fabl_core/joint_layout.hpp"
-#include "fabl_core/model_io.hpp"
-#include "fabl_core/training.hpp"
+#include "fabl_core/datasets/baxter_reader.hpp"
+#include "fabl_core/skeleton/joint_layout.hpp"
+#include "fabl_core/model/model_io.hpp"
+#include "fabl_core/learning/training.hpp"
 #include "fabl_dds_node/conversions.hpp"
 #include "fabl_dds_node/participant_setup.hpp"
 #include "fabl_dds_node/recognizer_node.hpp"

@@ -69,8 +69,6 @@ const std::map<std::string, Key> & keys()
         [](NodeConfig & c, const YAML::Node & v) {c.streaming.min_score = scalar<double>(v, "min_score", "a number");}}},
     {"min_margin", {"reject when best minus second-best score is below this",
         [](NodeConfig & c, const YAML::Node & v) {c.streaming.min_margin = scalar<double>(v, "min_margin", "a number");}}},
-    {"quantized_weights", {"3-level pyramid models, full windows: weights as 16-bit integers (faster; each moves by <= 2^-14 of the largest of its row); false: float",
-        [](NodeConfig & c, const YAML::Node & v) {c.streaming.quantized_weights = scalar<bool>(v, "quantized_weights", "true or false");}}},
     {"person_timeout", {"seconds without frames after which a person is forgotten",
         [](NodeConfig & c, const YAML::Node & v) {c.streaming.person_timeout = scalar<double>(v, "person_timeout", "a number");}}},
     {"qos.skeletons.reliability", {"reliable | best_effort",

@@ -5,7 +5,7 @@
 #include <CLI/CLI.hpp>
 
 #include "fabl_core/errors.hpp"
-#include "fabl_core/model_io.hpp"
+#include "fabl_core/model/model_io.hpp"
 #include "fabl_dds_node/recognizer_node.hpp"
 #include "fabl_dds_node/shutdown_signals.hpp"
 
@@ -36,8 +36,7 @@ int main(int argc, char ** argv)
     fabl_dds_node::RecognizerNode node(config, m, participant);
     std::cerr << "[fabl_dds_node] domain " << participant.domain_id << (participant.localhost_only ? " (localhost only)" : "")
               << ": " << config.skeleton_topic << " -> " << config.behavior_topic << ", model " << config.model << " ("
-              << m->class_count() << " classes, layout " << m->layout.name << "; decisions by "
-              << (node.fused_step_active() ? "the fused AVX-512 step" : "the portable path") << ")" << std::endl;
+              << m->class_count() << " classes, layout " << m->layout.name << ")" << std::endl;
     constexpr double kTickSeconds = 0.05;   // timeouts and statistics are checked this often
     while (!shutdown.wait(kTickSeconds)) {node.tick();}
     std::cerr << "[fabl_dds_node] shutting down: " << node.counters().summary() << std::endl;

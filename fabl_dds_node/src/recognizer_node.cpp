@@ -190,7 +190,8 @@ void RecognizerNode::call_sink()
   try {
     sink_(behavior_msg_);
   } catch (const std::exception & e) {
-    if ((++sink_failures_ & (sink_failures_ - 1)) == 0) {
+    const auto failures = ++sink_failures_;
+    if ((failures & (failures - 1)) == 0) {
       log_("[fabl_dds_node] warning: the behaviour sink failed (" + std::to_string(sink_failures_) + " so far): " + e.what());
     }
   }

@@ -14,9 +14,9 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
-#include "fabl_core/baxter_reader.hpp"
+#include "fabl_core/datasets/baxter_reader.hpp"
 #include "fabl_core/errors.hpp"
-#include "fabl_core/msr_reader.hpp"
+#include "fabl_core/datasets/msr_reader.hpp"
 #include "fabl_dds_node/conversions.hpp"
 #include "fabl_dds_node/participant_setup.hpp"
 #include "fabl_dds_node/shutdown_signals.hpp"

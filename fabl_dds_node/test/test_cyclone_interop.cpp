@@ -16,9 +16,9 @@
 
 #include <dds/dds.h>
 
-#include "fabl_core/model_io.hpp"
+#include "fabl_core/model/model_io.hpp"
 #include "fabl_core/testing/synthetic_data.hpp"
-#include "fabl_core/training.hpp"
+#include "fabl_core/learning/training.hpp"
 #include "fabl_idl/msg/Behavior.h"        // Cyclone's C types (idlc), not Fast DDS's
 #include "fabl_idl/msg/SkeletonArray.h"
 

@@ -41,7 +41,6 @@ TEST(NodeConfig, shipped_parameter_file_loads_with_ros2_qos_profiles)
   EXPECT_EQ(c.skeleton_qos.depth, 5);
   EXPECT_EQ(c.behavior_qos.reliability, "reliable");
   EXPECT_EQ(c.behavior_qos.depth, 10);
-  EXPECT_TRUE(c.streaming.quantized_weights);
   // The model is left to the command line.
   expect_config_error([&] {c.validate();}, "key 'model'");
   fabl_dds_node::apply_override(c, "model:=/tmp/m.yaml");
@@ -55,14 +54,11 @@ TEST(NodeConfig, overrides_take_ros2_and_plain_syntax)
   fabl_dds_node::apply_override(c, "qos.skeletons.depth=7");
   fabl_dds_node::apply_override(c, "min_score:=-0.5");
   fabl_dds_node::apply_override(c, "publish_rejected:=false");
-  EXPECT_TRUE(c.streaming.quantized_weights);
-  fabl_dds_node::apply_override(c, "quantized_weights:=false");
   EXPECT_EQ(c.streaming.window_frames, 30);
   EXPECT_EQ(c.skeleton_qos.depth, 7);
   EXPECT_DOUBLE_EQ(c.streaming.min_score, -0.5);
   EXPECT_FALSE(c.publish_rejected);
-  EXPECT_FALSE(c.streaming.quantized_weights);
-  expect_config_error([&] {fabl_dds_node::apply_override(c, "quantized_weights:=sometimes");}, "quantized_weights");
+  expect_config_error([&] {fabl_dds_node::apply_override(c, "publish_rejected:=sometimes");}, "publish_rejected");
 }
 
 TEST(NodeConfig, unknown_keys_are_errors_naming_the_key)

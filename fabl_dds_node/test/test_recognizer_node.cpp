@@ -18,7 +18,7 @@
 #include <fastdds/dds/topic/Topic.hpp>
 
 #include "fabl_core/testing/synthetic_data.hpp"
-#include "fabl_core/training.hpp"
+#include "fabl_core/learning/training.hpp"
 #include "fabl_dds_node/conversions.hpp"
 #include "fabl_dds_node/recognizer_node.hpp"
 #include "fabl_dds_node/testing/inbox.hpp"

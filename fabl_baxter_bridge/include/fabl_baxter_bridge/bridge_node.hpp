@@ -50,6 +50,10 @@ public:
   /// publishes the status. Call at the task's command_rate_hz.
   void tick();
   BridgeStatus status() const;
+  /// Ticks run and behaviours handed over (by the reader or deliver()) so far: what the bridge has
+  /// processed, so that a caller can wait for it rather than for time.
+  std::uint64_t ticks() const;
+  std::uint64_t behaviors_received() const;
   /// One behaviour, as the behaviour reader hands it over; for a recogniser in this process. Thread-safe.
   void deliver(const fabl_idl::msg::Behavior & behavior);
 
@@ -74,6 +78,7 @@ private:
   std::optional<Motion> motion_;
   ArmPose left_pose_{}, right_pose_{};
   std::uint32_t sequence_{0};
+  std::uint64_t ticks_{0}, behaviors_received_{0};
   double next_status_{0.0};
   std::string last_status_key_;
   std::chrono::steady_clock::time_point start_{std::chrono::steady_clock::now()};

@@ -7,8 +7,8 @@
 
 #include <Eigen/Core>
 
-#include "fabl_core/joint_layout.hpp"
-#include "fabl_core/streaming_recognizer.hpp"
+#include "fabl_core/skeleton/joint_layout.hpp"
+#include "fabl_core/streaming/streaming_recognizer.hpp"
 #include "fabl_dds_node/input_counters.hpp"
 #include "fabl_idl/msg/Behavior.h"
 #include "fabl_idl/msg/RecognizerStatistics.h"

@@ -6,7 +6,7 @@
 #include <utility>
 #include <vector>
 
-#include "fabl_core/streaming_recognizer.hpp"
+#include "fabl_core/streaming/streaming_recognizer.hpp"
 
 namespace fabl_dds_node
 {

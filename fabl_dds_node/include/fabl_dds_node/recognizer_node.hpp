@@ -14,8 +14,8 @@
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 
-#include "fabl_core/fabl_model.hpp"
-#include "fabl_core/streaming_recognizer.hpp"
+#include "fabl_core/model/fabl_model.hpp"
+#include "fabl_core/streaming/streaming_recognizer.hpp"
 #include "fabl_dds_node/input_counters.hpp"
 #include "fabl_dds_node/node_config.hpp"
 #include "fabl_dds_node/participant_setup.hpp"
@@ -56,8 +56,6 @@ public:
   void set_behavior_sink(BehaviorSink sink);
   InputCounters counters() const;
   std::size_t person_count() const;
-  /// Whether full windows are decided by fabl_core's fused AVX-512 step (fixed at construction, so no lock).
-  bool fused_step_active() const {return recognizer_.fused_step_active();}
 
 private:
   void on_data_available(eprosima::fastdds::dds::DataReader * reader) override;

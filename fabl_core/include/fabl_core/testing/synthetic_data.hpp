@@ -9,9 +9,9 @@
 
 #include <Eigen/Core>
 
-#include "fabl_core/dataset.hpp"
-#include "fabl_core/group_structure.hpp"
-#include "fabl_core/training.hpp"
+#include "fabl_core/datasets/dataset.hpp"
+#include "fabl_core/features/group_structure.hpp"
+#include "fabl_core/learning/training.hpp"
 
 namespace fabl_core::testing
 {

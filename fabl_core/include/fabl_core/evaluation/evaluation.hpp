@@ -1,0 +1,109 @@
+#pragma once
+/// @file evaluation.hpp
+/// Subject-wise cross-validation and the accuracy figures the paper reports.
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "fabl_core/datasets/dataset.hpp"
+#include "fabl_core/learning/training.hpp"
+
+namespace fabl_core
+{
+
+/// counts(t, p): test samples of true class t predicted as p.
+struct ConfusionMatrix
+{
+  Eigen::MatrixXi counts;
+
+  explicit ConfusionMatrix(int classes = 0) : counts(Eigen::MatrixXi::Zero(classes, classes)) {}
+  void add(int truth, int predicted) {counts(truth, predicted) += 1;}
+  int total() const {return counts.sum();}
+  /// Rows divided by their sums (rows without samples stay zero).
+  Eigen::MatrixXd row_normalized() const;
+  /// Mean of the row-normalised diagonal over the classes that have test samples, in percent; the paper's figure.
+  double mean_class_accuracy() const;
+  /// Correct / all, in percent.
+  double overall_accuracy() const;
+};
+
+/// Candidate hyperparameters, tried by cross-validation inside the training data of each fold.
+struct HyperparameterGrid
+{
+  std::vector<double> gamma_modality{0.01, 0.1, 1.0, 10.0};
+  std::vector<double> gamma_joint{0.01, 0.1, 1.0, 10.0};
+  std::vector<int> levels{2, 3, 4};   ///< pyramid recipe only
+  /// Body-part selections tried once the others are chosen, with those fixed (pyramid recipe only;
+  /// 0: all joints; counts at or above the layout's joint count are skipped). Ties go to the later,
+  /// smaller selection: the cheaper model.
+  std::vector<int> keep_joints{0, 12, 10, 8};
+  /// Inner folds when the training data hold a single subject (then split by sequence).
+  int single_subject_folds{4};
+};
+
+/// What the inner cross-validation chose for one outer fold.
+struct Selection
+{
+  double gamma_modality{0.0};
+  double gamma_joint{0.0};
+  int levels{0};
+  int keep_joints{0};           ///< body-part selection, 0: all joints
+  double inner_accuracy{0.0};   ///< mean class accuracy of the choice in the inner folds, percent
+  int candidates{0};
+
+  /// @p options with this choice: the gammas, the pyramid levels and the body-part selection.
+  TrainingOptions applied_to(TrainingOptions options) const
+  {
+    options.solver.gamma_modality = gamma_modality;
+    options.solver.gamma_joint = gamma_joint;
+    options.pyramid.levels = levels;
+    options.keep_joints = keep_joints;
+    return options;
+  }
+};
+
+struct FoldResult
+{
+  std::vector<int> test_subjects;
+  std::optional<Selection> selection;   ///< set when hyperparameters were selected
+  int training_samples{0};
+  int test_samples{0};
+  int iterations{0};
+  bool converged{false};
+  ConfusionMatrix confusion;
+};
+
+struct EvaluationResult
+{
+  std::vector<std::string> class_names;
+  std::vector<FoldResult> folds;
+  ConfusionMatrix confusion;    ///< pooled over all folds, as the authors pool their two folds
+};
+
+/// Progress of a long evaluation: fold index (0-based), fold count, what is happening.
+using ProgressCallback = std::function<void(int fold, int folds, const std::string & stage)>;
+
+/// For each entry of @p test_subject_folds: trains on every other subject, tests on these.
+/// @throws InvalidInput when a fold has no training or no test sequences.
+/// With @p grid, each fold first selects gamma_modality, gamma_joint (and levels) by cross-validation on
+/// its training sequences only (leave one training subject out; by sequence when there is one subject);
+/// the test subjects are never used for any choice.
+EvaluationResult cross_validate(
+  const Dataset & dataset, const std::vector<std::vector<int>> & test_subject_folds,
+  const TrainingOptions & options, const ProgressCallback & progress = nullptr,
+  const HyperparameterGrid * grid = nullptr);
+
+/// The inner cross-validation on its own: picks the best candidate of @p grid for @p training.
+/// @throws InvalidInput for fewer than two sequences.
+Selection select_hyperparameters(
+  const std::vector<const LabeledSequence *> & training, const JointLayout & layout,
+  const std::vector<std::string> & class_names, const TrainingOptions & options, const HyperparameterGrid & grid);
+
+/// One fold per subject (leave one subject out); for two subjects the paper's 2-fold protocol.
+std::vector<std::vector<int>> leave_one_subject_out(const Dataset & dataset);
+
+}  // namespace fabl_core

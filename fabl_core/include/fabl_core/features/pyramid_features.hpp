@@ -1,0 +1,42 @@
+#pragma once
+/// @file pyramid_features.hpp
+/// The project's default recipe: the same four modalities as FABL's, normalised by body size and
+/// summarised over a temporal pyramid (the whole sequence, its halves, its quarters, ...) by the mean and
+/// the spread of every value, so that the order of motion in time counts. The vector keeps FABL's
+/// modality x joint structure, so the structured norms still select modalities and body parts.
+///
+/// Per frame t and joint j, with s the body size (median over frames of the mean joint distance to the torso):
+///  (1) pose            (p_j(t) - p_torso(t)) / s
+///  (2) velocity        (p_j(t+1) - p_j(t-1)) / (2 s), one-sided at the ends
+///  (3) displacement    (p_j(t) - p_j(0)) / s
+///  (4) reach           |p_j(t) - p_torso(t)| / s
+/// Layout: modality, joint, axis, segment (level by level), then mean and standard deviation.
+
+#include <Eigen/Core>
+
+#include "fabl_core/features/group_structure.hpp"
+#include "fabl_core/skeleton/skeleton_sequence.hpp"
+
+namespace fabl_core
+{
+
+/// Below this median body size (metres) the skeleton is degenerate (all joints on the torso): no scaling then.
+constexpr double kPyramidMinBodySize = 1e-6;
+
+struct PyramidRecipe
+{
+  int levels{3};   ///< 3: 1 + 2 + 4 = 7 segments
+
+  /// @throws ConfigError naming the setting.
+  void validate() const;
+  int segments() const {return (1 << levels) - 1;}
+  /// joints * (3 + 3 + 3 + 1) * segments * 2
+  int dimension(int joints) const;
+};
+
+/// @throws InvalidInput for an empty or invalid sequence.
+Eigen::VectorXd pyramid_features(const SkeletonSequence & sequence, int torso, const PyramidRecipe & recipe);
+
+GroupStructure pyramid_feature_groups(const PyramidRecipe & recipe, int joints);
+
+}  // namespace fabl_core

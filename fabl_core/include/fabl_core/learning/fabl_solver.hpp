@@ -1,0 +1,97 @@
+#pragma once
+/// @file fabl_solver.hpp
+/// Simultaneous feature and body-part learning: a linear multi-class model with two structured-sparsity
+/// norms, fitted by the authors' iteratively reweighted least squares (IRLS).
+///
+/// Objective, for X [d x n] (one column per sample), one-hot Y [n x c], W [d x c], b [c]:
+///   1/2 |X^T W + 1 b^T - Y|_F^2 + gamma_mod sum_i sum_m |w_{m,i}|_2 + gamma_joint sum_i sum_j |w_{j,i}|_2
+///   (+ ridge/2 |W|_F^2, only when a ridge is set or both gammas are zero)
+/// where w_{m,i} are class i's weights of feature modality m and w_{j,i} its weights of joint j in all
+/// modalities. Each IRLS step solves per class (X X^T + gamma_joint D_joint + gamma_mod D_mod) w_i = X r_i
+/// with D = 1/(|w_g| + epsilon) from the previous iterate; it majorises the objective, which therefore
+/// never increases.
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "fabl_core/features/group_structure.hpp"
+
+namespace fabl_core
+{
+
+/// How the bias b is obtained.
+enum class InterceptMode
+{
+  fitted,   ///< X and Y centred, b = mean(Y) - W^T mean(X): b minimises the objective jointly with W
+  paper,    ///< the authors' code: b = class frequencies, X not centred
+};
+
+/// Which linear system each IRLS step solves; both give the same W.
+enum class SolveForm
+{
+  automatic,  ///< samples when n < d, features otherwise
+  samples,    ///< n x n by the push-through (Woodbury) identity: w = A^-1 X (I + X^T A^-1 X)^-1 r
+  features,   ///< d x d by Cholesky: (X X^T + A) w = X r
+};
+
+/// Ridge used when both gammas are zero, so that the system stays positive definite
+/// (the unregularised least-squares problem is singular when n < d).
+constexpr double kAblationRidge = 1e-6;
+/// Matlab's eps, which the authors add to every group norm before inverting it.
+constexpr double kMatlabEps = 2.220446049250313e-16;
+
+struct SolverSettings
+{
+  double gamma_modality{1.0};    ///< weight of the norm over feature modalities (the authors' lambda_view)
+  double gamma_joint{0.1};       ///< weight of the norm over body parts (the authors' lambda_joint)
+  InterceptMode intercept{InterceptMode::fitted};
+  int max_iterations{50};
+  double tolerance{1e-4};        ///< stop when the objective changes by at most this (absolute) value
+  double epsilon{kMatlabEps};    ///< added to group norms before inverting them
+  double ridge{0.0};             ///< extra ridge; kAblationRidge is used when this and both gammas are 0
+  SolveForm form{SolveForm::automatic};
+
+  /// @throws ConfigError naming the setting and its value.
+  void validate() const;
+  /// The ridge the solver actually adds.
+  double effective_ridge() const;
+};
+
+struct FablFit
+{
+  Eigen::MatrixXd weights;         ///< [d x c]
+  Eigen::VectorXd bias;            ///< [c]
+  std::vector<double> objective;   ///< value after each iteration
+  int iterations{0};
+  bool converged{false};           ///< false when max_iterations ended it
+  SolveForm form{SolveForm::samples};  ///< the form that was used
+};
+
+/// Fits W and b. X is [d x n], Y [n x c] (one-hot rows, or any real targets).
+/// @throws InvalidInput on shape mismatch, non-finite input or an invalid group structure;
+/// @throws ConfigError on invalid settings.
+FablFit fit_fabl(
+  const Eigen::Ref<const Eigen::MatrixXd> & X, const Eigen::Ref<const Eigen::MatrixXd> & Y,
+  const GroupStructure & groups, const SolverSettings & settings);
+
+/// The objective above at (W, b), with X and Y as given (not centred).
+double fabl_objective(
+  const Eigen::Ref<const Eigen::MatrixXd> & X, const Eigen::Ref<const Eigen::MatrixXd> & Y,
+  const Eigen::Ref<const Eigen::MatrixXd> & W, const Eigen::Ref<const Eigen::VectorXd> & b,
+  const GroupStructure & groups, const SolverSettings & settings);
+
+/// Per class, the L2 norm of each modality's weights: [modalities x c].
+Eigen::MatrixXd modality_norms(const Eigen::Ref<const Eigen::MatrixXd> & W, const GroupStructure & groups);
+/// Per class, the L2 norm of each joint's weights (all modalities): [joints x c].
+Eigen::MatrixXd joint_norms(const Eigen::Ref<const Eigen::MatrixXd> & W, const GroupStructure & groups);
+
+/// One-hot targets [n x classes] for labels in 0..classes-1.
+/// @throws InvalidInput for a label out of range.
+Eigen::MatrixXd one_hot(const std::vector<int> & labels, int classes);
+
+const char * to_string(InterceptMode mode);
+const char * to_string(SolveForm form);
+
+}  // namespace fabl_core

@@ -1,0 +1,52 @@
+#pragma once
+/// @file training.hpp
+/// From labelled sequences to a FablModel: histogram ranges, features, the solver.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "fabl_core/model/fabl_model.hpp"
+#include "fabl_core/skeleton/skeleton_sequence.hpp"
+
+namespace fabl_core
+{
+
+struct TrainingOptions
+{
+  FeatureKind kind{FeatureKind::histogram};
+  HistogramRecipe recipe;             ///< histogram kind; recipe.name names the recipe of either kind
+  PyramidRecipe pyramid;              ///< pyramid kind
+  /// Standardise every feature with the training mean and standard deviation (pyramid features mix
+  /// scales; the authors' histograms are already normalised and are left as they are by default).
+  bool standardize{false};
+  SolverSettings solver;
+  /// Ranges to use as they are (the authors published theirs); when empty they are fitted on the
+  /// training sequences only, so that nothing is learned from test subjects.
+  std::optional<HistogramRanges> fixed_ranges;
+  /// Body-part selection (pyramid kind): > 0 keeps this many joints, the torso and the most important
+  /// others (FABL's joint norms of a model trained on all joints, summed over the classes), and trains
+  /// the model again on them alone. 0, or at least the layout's joint count: all joints.
+  int keep_joints{0};
+  /// The joints to train on as they are (layout indices, ascending, with the torso); what keep_joints
+  /// chooses. Empty: all (or keep_joints' choice).
+  std::vector<int> selected_joints;
+};
+
+/// The joints a body-part selection keeps: the torso and the @p count - 1 joints whose weights in
+/// @p model (trained on all joints) have the largest norm over all classes and modalities; ascending.
+/// @throws InvalidInput for a count below 2.
+std::vector<int> most_important_joints(const FablModel & model, int count);
+
+/// Feature matrix [d x n] of @p sequences, one column each.
+Eigen::MatrixXd feature_matrix(const FablModel & model, const std::vector<const LabeledSequence *> & sequences);
+
+/// Trains a model on @p training. @p fit, when given, receives the solver's report.
+/// @throws InvalidInput for no sequences, labels outside class_names, sequences that do not fit the layout.
+FablModel train_model(
+  const std::vector<const LabeledSequence *> & training, const JointLayout & layout,
+  const std::vector<std::string> & class_names, const TrainingOptions & options, FablFit * fit = nullptr);
+
+}  // namespace fabl_core

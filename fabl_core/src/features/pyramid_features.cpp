@@ -1,0 +1,104 @@
+#include "fabl_core/features/pyramid_features.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "fabl_core/errors.hpp"
+#include "fabl_core/features/histogram_features.hpp"
+
+namespace fabl_core
+{
+
+namespace
+{
+
+constexpr int kValuesPerJoint = 3 + 3 + 3 + 1;
+constexpr int kMaxLevels = 6;
+
+double body_size(const SkeletonSequence & s, int torso)
+{
+  std::vector<double> per_frame;
+  per_frame.reserve(static_cast<std::size_t>(s.frames()));
+  for (int t = 0; t < s.frames(); ++t) {
+    const Eigen::Vector3d c = s.position(t, torso);
+    double sum = 0.0;
+    for (int j = 0; j < s.joint_count; ++j) {sum += (s.position(t, j) - c).norm();}
+    per_frame.push_back(sum / s.joint_count);
+  }
+  std::nth_element(per_frame.begin(), per_frame.begin() + per_frame.size() / 2, per_frame.end());
+  const double m = per_frame[per_frame.size() / 2];
+  return m > kPyramidMinBodySize ? m : 1.0;
+}
+
+}  // namespace
+
+void PyramidRecipe::validate() const
+{
+  if (levels < 1 || levels > kMaxLevels) {
+    throw ConfigError("pyramid recipe: levels = " + std::to_string(levels) + ", expected 1.." + std::to_string(kMaxLevels));
+  }
+}
+
+int PyramidRecipe::dimension(int joints) const {return joints * kValuesPerJoint * segments() * 2;}
+
+Eigen::VectorXd pyramid_features(const SkeletonSequence & s, int torso, const PyramidRecipe & recipe)
+{
+  s.validate();
+  if (s.frames() == 0) {throw InvalidInput("cannot compute features of a sequence without frames");}
+  if (torso < 0 || torso >= s.joint_count) {throw InvalidInput("torso index out of range");}
+  const int T = s.frames(), J = s.joint_count;
+  const double scale = 1.0 / body_size(s, torso);
+
+  // Per-frame values, modality-major as in histogram_features(): [T x (J * axes)] per modality.
+  auto v = modality_values(s, torso);
+  // Velocity by central differences instead of the one-sided step: less tracker jitter.
+  for (int t = 0; t < T; ++t) {
+    const int a = std::max(0, t - 1), b = std::min(T - 1, t + 1);
+    v[1].row(t) = b > a ? Eigen::RowVectorXd((s.positions.row(b) - s.positions.row(a)) / (b - a)) :
+      Eigen::RowVectorXd::Zero(3 * J);
+  }
+  for (auto & m : v) {m *= scale;}
+
+  Eigen::VectorXd f(recipe.dimension(J));
+  int offset = 0;
+  for (int m = 0; m < kModalityCount; ++m) {
+    const auto & values = v[static_cast<std::size_t>(m)];
+    for (int col = 0; col < values.cols(); ++col) {
+      for (int level = 0; level < recipe.levels; ++level) {
+        const int parts = 1 << level;
+        for (int p = 0; p < parts; ++p) {
+          // Segment p of 2^level; a short sequence repeats frames rather than leaving a segment empty.
+          const int begin = std::min(T - 1, p * T / parts);
+          const int end = std::max(begin + 1, (p + 1) * T / parts);
+          const auto seg = values.col(col).segment(begin, end - begin);
+          const double mean = seg.mean();
+          const double var = (seg.array() - mean).square().mean();
+          f(offset++) = mean;
+          f(offset++) = std::sqrt(var);
+        }
+      }
+    }
+  }
+  return f;
+}
+
+GroupStructure pyramid_feature_groups(const PyramidRecipe & recipe, int joints)
+{
+  GroupStructure g;
+  g.modality_count = kModalityCount;
+  g.joint_count = joints;
+  const int per_value = recipe.segments() * 2;
+  for (int m = 0; m < kModalityCount; ++m) {
+    for (int j = 0; j < joints; ++j) {
+      for (int k = 0; k < axes_of(m) * per_value; ++k) {
+        g.modality_of.push_back(m);
+        g.joint_of.push_back(j);
+      }
+    }
+  }
+  return g;
+}
+
+}  // namespace fabl_core

@@ -1,0 +1,113 @@
+#include "fabl_core/learning/training.hpp"
+
+#include <algorithm>
+#include <string>
+#include <utility>
+
+#include "fabl_core/errors.hpp"
+
+namespace fabl_core
+{
+
+/// A training feature whose spread is below this is constant: it is not scaled.
+constexpr double kMinFeatureScale = 1e-9;
+
+Eigen::MatrixXd feature_matrix(const FablModel & model, const std::vector<const LabeledSequence *> & sequences)
+{
+  Eigen::MatrixXd X(model.expected_dimension(), static_cast<Eigen::Index>(sequences.size()));
+  for (std::size_t s = 0; s < sequences.size(); ++s) {
+    try {
+      X.col(static_cast<Eigen::Index>(s)) = model.features(sequences[s]->skeleton);
+    } catch (const InvalidInput & e) {
+      throw InvalidInput("sequence '" + sequences[s]->id + "': " + e.what());
+    }
+  }
+  return X;
+}
+
+std::vector<int> most_important_joints(const FablModel & model, int count)
+{
+  if (count < 2) {throw InvalidInput("a body-part selection keeps at least 2 joints (the torso and one more)");}
+  const Eigen::MatrixXd norms = joint_norms(model.weights, model.feature_groups());   // [feature joints x classes]
+  std::vector<std::pair<double, int>> ranked;
+  for (int k = 0; k < model.feature_joint_count(); ++k) {
+    const int j = model.layout_joint(k);
+    if (j != model.layout.torso) {ranked.emplace_back(norms.row(k).norm(), j);}
+  }
+  // Largest norm first; equal norms by layout order, so that the choice does not depend on the sort.
+  std::sort(ranked.begin(), ranked.end(), [](const auto & a, const auto & b) {
+      return a.first != b.first ? a.first > b.first : a.second < b.second;
+    });
+  std::vector<int> keep{model.layout.torso};
+  for (std::size_t i = 0; i < ranked.size() && static_cast<int>(keep.size()) < count; ++i) {keep.push_back(ranked[i].second);}
+  std::sort(keep.begin(), keep.end());
+  return keep;
+}
+
+FablModel train_model(
+  const std::vector<const LabeledSequence *> & training, const JointLayout & layout,
+  const std::vector<std::string> & class_names, const TrainingOptions & options, FablFit * fit_out)
+{
+  if (training.empty()) {throw InvalidInput("no training sequences");}
+  if (options.keep_joints < 0) {throw InvalidInput("keep_joints must be >= 0 (0: all joints)");}
+  if (options.keep_joints > 0 && options.keep_joints < layout.size()) {
+    if (options.kind != FeatureKind::pyramid) {throw InvalidInput("a body-part selection (keep_joints) needs the pyramid recipe");}
+    // FABL's joint norms of the model on all joints rank the body parts; the selected ones are trained
+    // on again alone, so that their weights (and standardisation) are fitted without the others.
+    TrainingOptions all = options;
+    all.keep_joints = 0;
+    const FablModel full = train_model(training, layout, class_names, all);
+    TrainingOptions selected = all;
+    selected.selected_joints = most_important_joints(full, options.keep_joints);
+    return train_model(training, layout, class_names, selected, fit_out);
+  }
+  options.recipe.validate();
+  options.pyramid.validate();
+  options.solver.validate();
+  layout.validate();
+
+  FablModel model;
+  model.layout = layout;
+  model.kind = options.kind;
+  model.recipe = options.recipe;
+  model.pyramid = options.pyramid;
+  model.solver = options.solver;
+  model.class_names = class_names;
+  model.feature_joints = options.selected_joints;
+  model.validate_feature_joints();
+  if (options.kind == FeatureKind::pyramid) {
+    model.ranges.joint_count = layout.size();   // unused by this kind
+  } else if (options.fixed_ranges) {
+    model.ranges = *options.fixed_ranges;
+  } else {
+    std::vector<const SkeletonSequence *> skeletons;
+    for (const auto * s : training) {skeletons.push_back(&s->skeleton);}
+    model.ranges = fit_histogram_ranges(skeletons, layout.torso);
+  }
+  if (model.ranges.joint_count != layout.size()) {
+    throw InvalidInput("histogram ranges are for " + std::to_string(model.ranges.joint_count) +
+            " joints, layout '" + layout.name + "' has " + std::to_string(layout.size()));
+  }
+
+  std::vector<int> labels;
+  for (const auto * s : training) {labels.push_back(s->label);}
+  Eigen::MatrixXd X = feature_matrix(model, training);
+  if (options.standardize) {
+    // Fitted on the training sequences only; a constant feature keeps scale 1 (it is centred to 0).
+    model.feature_mean = X.rowwise().mean();
+    X.colwise() -= model.feature_mean;
+    model.feature_scale = (X.array().square().rowwise().mean().sqrt()).matrix();
+    for (Eigen::Index k = 0; k < model.feature_scale.size(); ++k) {
+      if (!(model.feature_scale(k) > kMinFeatureScale)) {model.feature_scale(k) = 1.0;}
+    }
+    X.array().colwise() /= model.feature_scale.array();
+  }
+  const Eigen::MatrixXd Y = one_hot(labels, static_cast<int>(class_names.size()));
+  FablFit fit = fit_fabl(X, Y, model.feature_groups(), options.solver);
+  model.weights = std::move(fit.weights);
+  model.bias = std::move(fit.bias);
+  if (fit_out) {*fit_out = std::move(fit);}
+  return model;
+}
+
+}  // namespace fabl_core

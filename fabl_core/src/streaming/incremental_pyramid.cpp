@@ -1,0 +1,472 @@
+#include "streaming/incremental_pyramid.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "fabl_core/features/histogram_features.hpp"
+#include "common/cpu_dispatch.hpp"
+
+namespace fabl_core
+{
+namespace detail
+{
+
+namespace
+{
+
+/// First ring capacity; it doubles whenever the window (and the frames not yet taken out of the
+/// statistics) would not fit.
+constexpr int kInitialCapacity = 16;
+
+/// Segment p of 2^level of a window of T frames, in window positions, as pyramid_features() cuts it
+/// (a short window repeats frames rather than leaving a segment empty).
+void segment_bounds(int T, int level, int p, int & begin, int & end)
+{
+  const int parts = 1 << level;
+  begin = std::min(T - 1, p * T / parts);
+  end = std::max(begin + 1, (p + 1) * T / parts);
+}
+
+/// Welford's update of a mean and a sum of squared deviations by one value in or out of n.
+inline void add_value(double x, double inv_count, double & mean, double & m2)
+{
+  const double delta = x - mean;
+  mean += delta * inv_count;   // inv_count: 1 / (n + 1)
+  m2 += delta * (x - mean);
+}
+
+inline void remove_value(double x, double inv_count, double & mean, double & m2)
+{
+  const double delta = x - mean;
+  mean -= delta * inv_count;   // inv_count: 1 / (n - 1)
+  m2 -= delta * (x - mean);
+}
+
+/// Both at once, the common case of a window sliding by one frame: x_in replaces x_out in a sample of n.
+inline void replace_value(double x_in, double x_out, double inv_count, double & mean, double & m2)
+{
+  const double delta = x_in - x_out;
+  const double old_mean = mean;
+  mean = old_mean + delta * inv_count;   // inv_count: 1 / n
+  m2 += delta * ((x_in - mean) + (x_out - old_mean));
+}
+
+}  // namespace
+
+IncrementalPyramid::IncrementalPyramid(int joints, int torso, const PyramidRecipe & recipe, int rebuild_interval)
+: joints_(joints), torso_(torso), j3_(3 * joints), width_(7 * joints), values_per_segment_(width_ + j3_),
+  recipe_(recipe), rebuild_interval_(rebuild_interval), segment_count_(recipe.segments()), capacity_(kInitialCapacity)
+{
+  const auto S = static_cast<std::size_t>(segment_count_);
+  values_.assign(static_cast<std::size_t>(capacity_) * width_, 0.0);
+  velocity_.assign(static_cast<std::size_t>(capacity_) * j3_, 0.0);
+  body_.assign(static_cast<std::size_t>(capacity_), 0.0);
+  stamp_.assign(static_cast<std::size_t>(capacity_), 0.0);
+  have_.resize(S);
+  have_core_.resize(S);
+  mean_.assign(S * width_, 0.0);
+  m2_.assign(S * width_, 0.0);
+  vmean_.assign(S * j3_, 0.0);
+  vm2_.assign(S * j3_, 0.0);
+}
+
+FABL_DISPATCH void IncrementalPyramid::frame_values(const double * x, double * row, double & body) const
+{
+  // modality_values()' and body_size()'s expressions, so that each value is the same number up to the
+  // contraction of the squared norm; the square roots in one loop of their own, which vectorises.
+  const double cx = x[3 * torso_], cy = x[3 * torso_ + 1], cz = x[3 * torso_ + 2];
+  double * __restrict rel = row;
+  double * __restrict distance = row + 2 * j3_;
+  for (int j = 0; j < joints_; ++j) {
+    const double dx = x[3 * j] - cx, dy = x[3 * j + 1] - cy, dz = x[3 * j + 2] - cz;
+    rel[3 * j] = dx;
+    rel[3 * j + 1] = dy;
+    rel[3 * j + 2] = dz;
+    distance[j] = dx * dx + dy * dy + dz * dz;
+  }
+  std::copy_n(x, j3_, row + j3_);
+  for (int j = 0; j < joints_; ++j) {distance[j] = std::sqrt(distance[j]);}
+  double sum = 0.0;
+  for (int j = 0; j < joints_; ++j) {sum += distance[j];}
+  body = sum / joints_;
+}
+
+namespace
+{
+
+/// Where @p x goes into (or is, for removal) the ascending @p sorted: the count of values below it (or at
+/// most it). A count rather than a binary search: ~45 values, no mispredicted branches, and it vectorises.
+std::size_t rank(const std::vector<double> & sorted, double x, bool or_equal)
+{
+  std::size_t n = 0;
+  for (const double v : sorted) {n += or_equal ? (v <= x) : (v < x);}
+  return n;
+}
+
+}  // namespace
+
+long IncrementalPyramid::oldest_needed() const
+{
+  // The window and any frame the statistics have not let go of yet (cores lie inside their segments).
+  long oldest = start_;
+  for (const auto & r : have_) {if (r.end > r.begin) {oldest = std::min(oldest, r.begin);}}
+  return oldest;
+}
+
+void IncrementalPyramid::grow()
+{
+  const long oldest = std::min(oldest_needed(), std::max(0L, frames_ - 2));
+  const int cap = 2 * capacity_;
+  std::vector<double> values(static_cast<std::size_t>(cap) * width_);
+  std::vector<double> velocity(static_cast<std::size_t>(cap) * j3_);
+  std::vector<double> body(static_cast<std::size_t>(cap)), stamp(static_cast<std::size_t>(cap));
+  for (long f = oldest; f < frames_; ++f) {
+    const auto from = static_cast<std::size_t>(slot(f)), to = static_cast<std::size_t>(f % cap);
+    std::copy_n(&values_[from * width_], width_, &values[to * width_]);
+    std::copy_n(&velocity_[from * j3_], j3_, &velocity[to * j3_]);
+    body[to] = body_[from];
+    stamp[to] = stamp_[from];
+  }
+  values_.swap(values);
+  velocity_.swap(velocity);
+  body_.swap(body);
+  stamp_.swap(stamp);
+  capacity_ = cap;
+}
+
+void IncrementalPyramid::push(double stamp, const double * x)
+{
+  // Before the new frame may overwrite a slot: let the statistics follow the window as it is now (after
+  // any pop_oldest()), while the frames that left are still in the ring.
+  if (frames_ > start_ && !statistics_current_) {follow_window();}
+  // The new frame takes the slot of frame frames_ - capacity_, which must be older than every frame
+  // still needed, and the central difference below reads frame frames_ - 2.
+  if (frames_ + 1 - std::min(oldest_needed(), std::max(0L, frames_ - 2)) > capacity_) {grow();}
+  const long f = frames_;
+  const auto s = static_cast<std::size_t>(slot(f));
+  double body = 0.0;
+  frame_values(x, &values_[s * static_cast<std::size_t>(width_)], body);
+  // The previous frame's central difference, now that its successor is here (pyramid_features():
+  // (p(t + 1) - p(t - 1)) / 2 inside the window).
+  if (f >= 2) {
+    const double * before = values(f - 2) + j3_;
+    double * v = &velocity_[static_cast<std::size_t>(slot(f - 1)) * j3_];
+    for (int k = 0; k < j3_; ++k) {v[k] = (x[k] - before[k]) / 2;}
+  }
+  body_[s] = body;
+  stamp_[s] = stamp;
+  sorted_body_.insert(sorted_body_.begin() + static_cast<std::ptrdiff_t>(rank(sorted_body_, body, true)), body);
+  ++frames_;
+  ++since_rebuild_;
+  statistics_current_ = false;
+}
+
+void IncrementalPyramid::pop_oldest()
+{
+  // Any one of equal values will do: they are the same number.
+  const double body = body_[static_cast<std::size_t>(slot(start_))];
+  sorted_body_.erase(sorted_body_.begin() + static_cast<std::ptrdiff_t>(rank(sorted_body_, body, false)));
+  ++start_;
+  statistics_current_ = false;
+}
+
+template<typename RowOf>
+FABL_DISPATCH void IncrementalPyramid::move_range(
+  Range & have, Range want, bool rebuild, int columns, const RowOf & row_of, double * mean, double * m2)
+{
+  const long steps = std::abs(want.begin - have.begin) + std::abs(want.end - have.end);
+  const bool overlap = have.begin < have.end && want.begin < want.end && want.begin < have.end && have.begin < want.end;
+  if (want.begin >= want.end) {   // empty (a core of a window of one or two frames)
+    have = want;
+    return;
+  }
+  if (rebuild || !overlap || steps >= want.end - want.begin) {
+    // From scratch, two-pass as pyramid_features(): a new range, a jump, or a rebuild.
+    std::fill(mean, mean + columns, 0.0);
+    std::fill(m2, m2 + columns, 0.0);
+    for (long t = want.begin; t < want.end; ++t) {
+      const double * __restrict row = row_of(t);
+      for (int k = 0; k < columns; ++k) {mean[k] += row[k];}
+    }
+    const double inv = 1.0 / static_cast<double>(want.end - want.begin);
+    for (int k = 0; k < columns; ++k) {mean[k] *= inv;}
+    for (long t = want.begin; t < want.end; ++t) {
+      const double * __restrict row = row_of(t);
+      for (int k = 0; k < columns; ++k) {
+        const double d = row[k] - mean[k];
+        m2[k] += d * d;
+      }
+    }
+    have = want;
+    return;
+  }
+  long n = have.end - have.begin;
+  if (want.begin == have.begin + 1 && want.end == have.end + 1) {   // slid by one frame: one pass
+    const double * __restrict in = row_of(have.end);
+    const double * __restrict out = row_of(have.begin);
+    const double inv = 1.0 / static_cast<double>(n);
+    for (int k = 0; k < columns; ++k) {replace_value(in[k], out[k], inv, mean[k], m2[k]);}
+    have = want;
+    return;
+  }
+  // Values in before values out, so that the count never reaches zero.
+  const auto add = [&](long t) {
+      const double * __restrict row = row_of(t);
+      const double inv = 1.0 / static_cast<double>(++n);
+      for (int k = 0; k < columns; ++k) {add_value(row[k], inv, mean[k], m2[k]);}
+    };
+  const auto remove = [&](long t) {
+      const double * __restrict row = row_of(t);
+      const double inv = 1.0 / static_cast<double>(--n);
+      for (int k = 0; k < columns; ++k) {remove_value(row[k], inv, mean[k], m2[k]);}
+    };
+  while (have.end < want.end) {add(have.end++);}
+  while (have.begin > want.begin) {add(--have.begin);}
+  while (have.begin < want.begin) {remove(have.begin++);}
+  while (have.end > want.end) {remove(--have.end);}
+}
+
+namespace
+{
+
+/// Segments above the finest level: they are numbered first, 0 .. coarse_segments() - 1.
+int coarse_segments(const PyramidRecipe & recipe) {return (1 << (recipe.levels - 1)) - 1;}
+
+}  // namespace
+
+bool IncrementalPyramid::combines(const PyramidRecipe & recipe, int frames)
+{
+  // From this length (the finest level's segment count) on the segments of each level are exactly the
+  // unions of two of the next level's.
+  return recipe.levels > 1 && frames >= coarse_segments(recipe) + 1;
+}
+
+bool IncrementalPyramid::finest_only() const {return combines(recipe_, size());}
+
+Eigen::MatrixXd IncrementalPyramid::fold_coarse_means(
+  const Eigen::MatrixXd & weights, int joints, const PyramidRecipe & recipe, int frames)
+{
+  const int F = 10 * joints, coarse = coarse_segments(recipe), finest_level = recipe.levels - 1;
+  const int skip = coarse * F;
+  Eigen::MatrixXd folded = weights.bottomRows(weights.rows() - skip);
+  const auto bounds = [&](int i, int & b, int & e) {
+      int level = 0;
+      while ((2 << level) - 1 <= i) {++level;}
+      segment_bounds(frames, level, i - ((1 << level) - 1), b, e);
+    };
+  for (int i = 0; i < coarse; ++i) {
+    int b = 0, e = 0;
+    bounds(i, b, e);
+    for (int p = 0; p < (1 << finest_level); ++p) {
+      int fb = 0, fe = 0;
+      segment_bounds(frames, finest_level, p, fb, fe);
+      if (fb < b || fe > e) {continue;}
+      // Row block of finest segment p's means in the folded rows: it follows the coarse segments' means.
+      const double share = static_cast<double>(fe - fb) / static_cast<double>(e - b);
+      folded.middleRows(static_cast<Eigen::Index>(p) * F, F) += share * weights.middleRows(static_cast<Eigen::Index>(i) * F, F);
+    }
+  }
+  return folded;
+}
+
+void IncrementalPyramid::follow_window()
+{
+  const int T = size();
+  const bool rebuild = since_rebuild_ >= rebuild_interval_;
+  if (rebuild) {since_rebuild_ = 0;}
+  const bool finest = finest_only();
+  const int first_finest = coarse_segments(recipe_);
+  int i = 0;
+  for (int level = 0; level < recipe_.levels; ++level) {
+    for (int p = 0; p < (1 << level); ++p, ++i) {
+      if (finest && i < first_finest) {
+        // Combined from the finest segments when read (combine_coarse_segments()); an empty range here
+        // holds no frame in the ring and makes a later direct update start from scratch.
+        have_[static_cast<std::size_t>(i)] = have_core_[static_cast<std::size_t>(i)] = Range{};
+        continue;
+      }
+      int b = 0, e = 0;
+      segment_bounds(T, level, p, b, e);
+      const auto k = static_cast<std::size_t>(i);
+      move_range(have_[k], {start_ + b, start_ + e}, rebuild, width_, [&](long t) {return values(t);},
+        &mean_[k * width_], &m2_[k * width_]);
+      // Central differences exist for window positions 1 .. T-2.
+      move_range(have_core_[k], {start_ + std::max(b, 1), start_ + std::min(e, T - 1)}, rebuild, j3_,
+        [&](long t) {return velocity(t);}, &vmean_[k * j3_], &vm2_[k * j3_]);
+    }
+  }
+  statistics_current_ = true;
+}
+
+namespace
+{
+
+/// Chan et al.'s pairwise combination of the means and sums of squared deviations of two disjoint samples
+/// of na and nb values (na + nb > 0; a sample of no values has no meaningful mean).
+FABL_DISPATCH void combine_statistics(
+  long na, const double * __restrict mean_a, const double * __restrict m2_a,
+  long nb, const double * __restrict mean_b, const double * __restrict m2_b,
+  int columns, double * __restrict mean, double * __restrict m2)
+{
+  if (na == 0 || nb == 0) {
+    std::copy_n(na == 0 ? mean_b : mean_a, columns, mean);
+    std::copy_n(na == 0 ? m2_b : m2_a, columns, m2);
+    return;
+  }
+  const double n = static_cast<double>(na + nb);
+  const double wb = static_cast<double>(nb) / n, cross = static_cast<double>(na) * static_cast<double>(nb) / n;
+  for (int k = 0; k < columns; ++k) {
+    const double d = mean_b[k] - mean_a[k];
+    mean[k] = mean_a[k] + d * wb;
+    m2[k] = m2_a[k] + m2_b[k] + d * d * cross;
+  }
+}
+
+}  // namespace
+
+void IncrementalPyramid::combine_coarse_segments()
+{
+  // Segment i's halves are segments 2i + 1 and 2i + 2 (level by level numbering); children first.
+  const auto length = [](const Range & r) {return std::max(0L, r.end - r.begin);};
+  // The union of two adjacent ranges, either possibly empty.
+  const auto join = [&](const Range & x, const Range & y) {return length(x) == 0 ? y : length(y) == 0 ? x : Range{x.begin, y.end};};
+  for (int i = coarse_segments(recipe_) - 1; i >= 0; --i) {
+    const auto k = static_cast<std::size_t>(i), a = 2 * k + 1, b = 2 * k + 2;
+    const std::size_t vs = width_, cs = j3_;
+    combine_statistics(length(have_[a]), &mean_[a * vs], &m2_[a * vs], length(have_[b]), &mean_[b * vs],
+      &m2_[b * vs], width_, &mean_[k * vs], &m2_[k * vs]);
+    have_[k] = join(have_[a], have_[b]);
+    const long ca = length(have_core_[a]), cb = length(have_core_[b]);
+    if (ca + cb > 0) {
+      combine_statistics(ca, &vmean_[a * cs], &vm2_[a * cs], cb, &vmean_[b * cs], &vm2_[b * cs], j3_,
+        &vmean_[k * cs], &vm2_[k * cs]);
+    }
+    have_core_[k] = join(have_core_[a], have_core_[b]);
+  }
+}
+
+std::vector<int> IncrementalPyramid::feature_order(int joints, const PyramidRecipe & recipe)
+{
+  // pyramid_features(): modality (pose, velocity, displacement, reach), coordinate, segment, then mean and
+  // deviation. Here: mean or deviation, segment, then [pose 3J | displacement 3J | reach J | velocity 3J].
+  const int S = recipe.segments(), j3 = 3 * joints, F = 10 * joints;
+  const int pose = 0, velocity = j3 * 2 * S, displacement = 2 * j3 * 2 * S, reach = 3 * j3 * 2 * S;
+  std::vector<int> order(static_cast<std::size_t>(2 * S * F));
+  auto k = order.begin();
+  for (int stat = 0; stat < 2; ++stat) {
+    for (int i = 0; i < S; ++i) {
+      for (int o = 0; o < F; ++o) {
+        const int base = o < j3 ? pose : o < 2 * j3 ? displacement : o < 2 * j3 + joints ? reach : velocity;
+        const int column = o < j3 ? o : o < 2 * j3 ? o - j3 : o < 2 * j3 + joints ? o - 2 * j3 : o - 2 * j3 - joints;
+        *k++ = base + column * 2 * S + 2 * i + stat;
+      }
+    }
+  }
+  return order;
+}
+
+void IncrementalPyramid::features(Eigen::Ref<Eigen::VectorXd> out)
+{
+  const auto order = feature_order(joints_, recipe_);
+  unordered_.resize(order.size());
+  unordered_features(unordered_.data());
+  for (std::size_t k = 0; k < order.size(); ++k) {out[order[k]] = unordered_[k];}
+}
+
+template<typename Out>
+void IncrementalPyramid::unordered_features(Out * out, bool coarse_means)
+{
+  follow_window();
+  const int T = size();
+  const double m = median_body_size();
+  const double scale = 1.0 / (m > kPyramidMinBodySize ? m : 1.0);
+  const double * first = values(start_) + j3_;   // positions of the window's first frame
+  const double * second = values(start_ + std::min(1, T - 1)) + j3_;
+  const double * last = values(frames_ - 1) + j3_;
+  const double * before_last = values(frames_ - 1 - std::min(1, T - 1)) + j3_;
+  // The window's end frames have one-sided differences, (p(1) - p(0)) / 1 and (p(T-1) - p(T-2)) / 1
+  // (zero for a window of one frame), joined to the statistics of the central differences between them.
+  ends_.resize(static_cast<std::size_t>(2 * j3_));
+  double * head = ends_.data();
+  double * tail = head + j3_;
+  for (int k = 0; k < j3_; ++k) {
+    head[k] = T > 1 ? (second[k] - first[k]) / 1 : 0.0;
+    tail[k] = T > 1 ? (last[k] - before_last[k]) / 1 : 0.0;
+  }
+  // (The coarse ranges set here are let go at the next push(), before any slot of the ring is reused.)
+  if (finest_only()) {combine_coarse_segments();}
+  const int F = values_per_segment_, all = segment_count_ * F;
+  const int unread = coarse_means ? 0 : coarse_segments(recipe_);
+  for (int i = 0; i < segment_count_; ++i) {
+    read_segment(i, scale, first, head, tail, i < unread ? nullptr : out + i * F, out + all + i * F);
+  }
+}
+
+template void IncrementalPyramid::unordered_features<double>(double * out, bool coarse_means);
+template void IncrementalPyramid::unordered_features<float>(float * out, bool coarse_means);
+
+template<typename Out>
+FABL_DISPATCH void IncrementalPyramid::read_segment(int i, double scale, const double * first, const double * head,
+  const double * tail, Out * __restrict mean, Out * __restrict deviation) const
+{
+  const auto & r = have_[static_cast<std::size_t>(i)];
+  const long n = r.end - r.begin;
+  const int j3 = j3_, j6 = 2 * j3_, w = width_;
+  const auto scale_out = static_cast<Out>(scale);
+  // The standard deviation of a variance, scaled; rounded to Out before the square root, so that float
+  // read-outs take float square roots (this file is compiled without errno and FP-exception semantics,
+  // so that these loops vectorise).
+  const auto spread = [scale_out](double variance) {
+      return scale_out * std::sqrt(std::max(Out(0), static_cast<Out>(variance)));
+    };
+  Out * __restrict vdeviation = deviation + w;   // the velocities follow the values kept per frame
+  const bool at_head = r.begin == start_, at_tail = r.end == frames_;
+  if (n == 1) {   // one value: exactly it, deviation 0
+    if (mean) {
+      const double * v = values(r.begin);
+      for (int k = 0; k < j3; ++k) {mean[k] = static_cast<Out>(scale * v[k]);}
+      for (int k = j3; k < j6; ++k) {mean[k] = static_cast<Out>(scale * (v[k] - first[k - j3]));}
+      for (int k = j6; k < w; ++k) {mean[k] = static_cast<Out>(scale * v[k]);}
+      const double * one = at_head ? head : at_tail ? tail : velocity(r.begin);
+      for (int k = 0; k < j3; ++k) {mean[w + k] = static_cast<Out>(scale * one[k]);}
+    }
+    std::fill(deviation, deviation + w + j3, Out(0));
+    return;
+  }
+  const double inv_n = 1.0 / static_cast<double>(n);
+  const double * __restrict mu = &mean_[static_cast<std::size_t>(i) * width_];
+  const double * __restrict m2 = &m2_[static_cast<std::size_t>(i) * width_];
+  // Torso displacement and distance as they are; p(t) - p(first): the mean moves with the first frame,
+  // the deviation stays.
+  if (mean) {
+    for (int k = 0; k < j3; ++k) {mean[k] = static_cast<Out>(scale * mu[k]);}
+    for (int k = j3; k < j6; ++k) {mean[k] = static_cast<Out>(scale * (mu[k] - first[k - j3]));}
+    for (int k = j6; k < w; ++k) {mean[k] = static_cast<Out>(scale * mu[k]);}
+  }
+  for (int k = 0; k < w; ++k) {deviation[k] = spread(m2[k] * inv_n);}
+  // Velocity: the central differences inside the segment (its core), joined with the one-sided value of
+  // a window end the segment touches: mean = (n_c mean_c + sum x) / n, M2 = M2_c + n_c (mean_c - mean)^2 +
+  // sum (x - mean)^2 (deviations from the final mean: stable).
+  const auto & c = have_core_[static_cast<std::size_t>(i)];
+  const long nc = std::max(0L, c.end - c.begin);
+  const double * __restrict cmu = &vmean_[static_cast<std::size_t>(i) * j3_];
+  const double * __restrict cm2 = &vm2_[static_cast<std::size_t>(i) * j3_];
+  if (nc == n) {   // a segment inside the window: its core is all of it
+    if (mean) {for (int k = 0; k < j3; ++k) {mean[w + k] = static_cast<Out>(scale * cmu[k]);}}
+    for (int k = 0; k < j3; ++k) {vdeviation[k] = spread(cm2[k] * inv_n);}
+    return;
+  }
+  const double dnc = static_cast<double>(nc);
+  const double use_head = at_head ? 1.0 : 0.0, use_tail = at_tail ? 1.0 : 0.0;
+  for (int k = 0; k < j3; ++k) {
+    const double mean_c = nc > 0 ? cmu[k] : 0.0, m2_c = nc > 0 ? cm2[k] : 0.0;
+    const double x0 = use_head * head[k], x1 = use_tail * tail[k];
+    const double average = (dnc * mean_c + x0 + x1) * inv_n;
+    const double dc = mean_c - average, d0 = x0 - average, d1 = x1 - average;
+    if (mean) {mean[w + k] = static_cast<Out>(scale * average);}
+    vdeviation[k] = spread((m2_c + dnc * dc * dc + use_head * d0 * d0 + use_tail * d1 * d1) * inv_n);
+  }
+}
+
+}  // namespace detail
+}  // namespace fabl_core

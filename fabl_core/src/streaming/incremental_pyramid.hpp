@@ -1,0 +1,134 @@
+#pragma once
+/// @file incremental_pyramid.hpp
+/// Internal to fabl_core: one person's sliding window of the default (temporal pyramid) recipe, kept up
+/// to date frame by frame. Used by StreamingRecognizer for windows in frames and in seconds.
+///
+/// pyramid_features() takes, per modality coordinate and per segment of a temporal pyramid, the mean and
+/// the standard deviation of the values, all scaled by 1 / the window's median body size. Each segment
+/// covers window positions [p T / parts, (p + 1) T / parts); when the window slides (or grows, or shrinks)
+/// a segment's ends move by a frame or so, and only the frames that enter or leave it change its running
+/// statistics. O(segments x coordinates) per frame, no pass over the window:
+///  - torso displacement, torso distance: per-frame values;
+///  - first-frame displacement p(t) - p(first): its mean is the mean of p minus p(first) and its standard
+///    deviation that of p, so the statistics are of positions and the first frame enters only at the end;
+///  - velocity (central differences): a frame's value is known once the next frame is there; the two
+///    one-sided values at the window's ends are joined when the features are read;
+///  - the body size is a median of the window's per-frame numbers, kept sorted as frames enter and leave;
+///  - each segment keeps the mean and the sum of squared deviations of its values, updated in Welford's
+///    stable form (rounding relative to the deviations, so a coordinate far from zero that barely moves
+///    keeps its digits); a segment of one frame reads its value directly (deviation exactly 0); all are
+///    rebuilt two-pass from the window every rebuild_interval frames, so rounding cannot accumulate;
+///  - once the window has at least as many frames as the finest level has segments, every coarser segment
+///    is exactly the union of two finer ones: only the finest are followed frame by frame, and the others
+///    are combined from them (Chan et al.'s pairwise formula) when the features are read.
+/// The features equal pyramid_features() of the same frames up to rounding (see the tests' tolerance).
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "fabl_core/features/pyramid_features.hpp"
+
+namespace fabl_core
+{
+namespace detail
+{
+
+class IncrementalPyramid
+{
+public:
+  /// @p rebuild_interval: frames between two-pass rebuilds of the statistics.
+  IncrementalPyramid(int joints, int torso, const PyramidRecipe & recipe, int rebuild_interval);
+
+  int size() const {return static_cast<int>(frames_ - start_);}
+  double oldest_stamp() const {return stamp_[static_cast<std::size_t>(slot(start_))];}
+
+  /// Adds one frame [3 * joints], metres, taken at @p stamp (both checked finite by the caller).
+  void push(double stamp, const double * frame);
+  /// Removes the oldest frame (size() > 0).
+  void pop_oldest();
+  /// pyramid_features() of the window (size() > 0), before any standardisation of the model:
+  /// [recipe.dimension(joints)]. For tests and diagnostics; decisions use unordered_features().
+  void features(Eigen::Ref<Eigen::VectorXd> out);
+  /// The same values in the window's own order, the order its statistics are kept in (so that every
+  /// loop that makes them runs over contiguous memory): @p out [recipe.dimension(joints)] holds feature
+  /// feature_order()[k] of pyramid_features() at k. A model whose weights are permuted by feature_order()
+  /// scores them directly. Out: double (features()) or float (decisions: the statistics stay in double, only
+  /// the values read out are rounded to float, so that the square roots and the product move half the bytes).
+  /// @p coarse_means false leaves the coarse segments' means (the values before the rows of
+  /// fold_coarse_means()) unwritten: a product with folded weights does not read them.
+  template<typename Out>
+  void unordered_features(Out * out, bool coarse_means = true);
+  /// unordered_features() index -> pyramid_features() index, for @p joints joints and @p recipe.
+  static std::vector<int> feature_order(int joints, const PyramidRecipe & recipe);
+
+  /// Whether a window of @p frames frames follows only the finest segments (see finest_only()).
+  static bool combines(const PyramidRecipe & recipe, int frames);
+  /// In a window of @p frames frames for which combines() holds, a coarse segment's mean is a fixed
+  /// combination of the finest segments' means (each weighted by its share of the frames). So the product
+  /// of @p weights [unordered_features() rows x classes] with unordered_features() equals that of the rows
+  /// returned here with the vector's last rows() values (all but the coarse segments' means, which come
+  /// first): the coarse means' weights moved onto the finest means, 3/7 fewer means to multiply with 3 levels.
+  static Eigen::MatrixXd fold_coarse_means(
+    const Eigen::MatrixXd & weights, int joints, const PyramidRecipe & recipe, int frames);
+
+private:
+  /// The frames [begin, end) one set of running statistics describes.
+  struct Range
+  {
+    long begin{0}, end{0};
+  };
+
+  int slot(long frame) const {return static_cast<int>(frame % capacity_);}
+  const double * values(long frame) const {return &values_[static_cast<std::size_t>(slot(frame)) * width_];}
+  const double * velocity(long frame) const {return &velocity_[static_cast<std::size_t>(slot(frame)) * j3_];}
+  void frame_values(const double * x, double * row, double & body) const;
+  /// The oldest frame the window or the statistics still need.
+  long oldest_needed() const;
+  /// Doubles the ring, keeping frames oldest_needed() (and frames_ - 2) to frames_.
+  void grow();
+  /// Moves every segment's statistics onto the segments of the current window (only the finest level's
+  /// when finest_only()).
+  void follow_window();
+  /// Whether only the finest segments are followed, the coarser ones combined from them when read: each
+  /// frame then updates 2^(levels-1) segments rather than 2^levels - 1.
+  bool finest_only() const;
+  /// The coarser segments' statistics and ranges from their two halves each (finest_only() windows).
+  void combine_coarse_segments();
+  /// Moves statistics @p mean, @p m2 [columns] of frames @p have onto frames @p want (from scratch when
+  /// @p rebuild, when they do not overlap, or when that is less work).
+  template<typename RowOf>
+  void move_range(Range & have, Range want, bool rebuild, int columns, const RowOf & row_of, double * mean, double * m2);
+  /// Median body size of the window: the element body_size()'s nth_element selects.
+  double median_body_size() const {return sorted_body_[sorted_body_.size() / 2];}
+  /// Segment i's means into @p mean (none when null) and standard deviations into @p deviation, both
+  /// scaled, [values_per_segment_] each. @p first: positions of the window's first frame; @p head, @p tail:
+  /// the one-sided velocities at the window's ends [3J].
+  template<typename Out>
+  void read_segment(int i, double scale, const double * first, const double * head, const double * tail,
+    Out * mean, Out * deviation) const;
+
+  int joints_, torso_, j3_, width_;   // width_: values kept per frame, [rel 3J | position 3J | distance J]
+  int values_per_segment_;          // width_ + 3J: a segment's means, [rel | position - first | distance | velocity]
+  PyramidRecipe recipe_;
+  int rebuild_interval_;
+  int segment_count_;
+  long start_{0}, frames_{0};       // the window is frames [start_, frames_); frame f lives in slot f % capacity_
+  int capacity_{0};
+  std::vector<double> values_;      // [cap x width]
+  std::vector<double> velocity_;    // [cap x 3J], central difference of each frame once its successor is in
+  std::vector<double> body_;        // [cap] per-frame body size
+  std::vector<double> sorted_body_; // the window's body sizes in ascending order (its median in O(1))
+  std::vector<double> stamp_;       // [cap]
+  std::vector<Range> have_, have_core_;   // [segments] frames the statistics below describe
+  std::vector<double> mean_, m2_;   // [segments x width] mean and sum of squared deviations (Welford)
+  std::vector<double> vmean_, vm2_; // [segments x 3J], of the central-difference velocities inside the window
+  int since_rebuild_{0};           // frames since the statistics were last computed from scratch
+  std::vector<double> ends_, unordered_;   // ends_: [head 3J | tail 3J]
+  /// The statistics describe the window as it is (set by follow_window(), cleared
+  /// by push() and pop_oldest()): push() then need not follow it again.
+  bool statistics_current_{false};
+};
+
+}  // namespace detail
+}  // namespace fabl_core

@@ -1,0 +1,183 @@
+#include "cli_common.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+
+#include "fabl_core/datasets/baxter_reader.hpp"
+#include "fabl_core/datasets/cad60_reader.hpp"
+#include "fabl_core/datasets/generic_reader.hpp"
+#include "fabl_core/datasets/msr_reader.hpp"
+#include "fabl_core/errors.hpp"
+
+namespace fabl_cli
+{
+
+bool g_quiet = false;
+
+void progress(const std::string & line)
+{
+  if (!g_quiet) {std::cerr << "fabl: " << line << std::endl;}
+}
+
+void add_data_options(CLI::App & app, DataOptions & o)
+{
+  app.add_option("--dataset", o.dataset,
+    "Data set format: baxter (FABL robot data), msr (MSR Action3D), cad60 (Cornell CAD-60), generic (manifest CSV)")
+  ->check(CLI::IsMember({"baxter", "msr", "cad60", "generic"}))->capture_default_str();
+  app.add_option("--subjects", o.subjects,
+    "Use only these subjects' recordings, e.g. 1,3,5 (eval: a development protocol on training subjects only)");
+  app.add_option("--map-to", o.map_to,
+    "Down-sample every sequence onto this layout (e.g. openni15) by the recorded layout's maps_to entry");
+  app.add_option("--data", o.data,
+    "Recordings (baxter: folder of s{S}_a{A}_e{E}.txt; msr: the msr_action3d folder or its "
+    "MSRAction3DSkeletonReal3D folder; cad60: the folder holding data1..data4; generic: the manifest CSV)")->required();
+  app.add_option("--layout", o.layout,
+    "Joint layout: a YAML file or a name in config/layouts (default: openni15 for baxter and generic, "
+    "kinect_v1_20 for msr, cad60_15 for cad60)");
+  app.add_option("--sequences", o.sequences, "msr: 'all' usable files, or '557' (files_557.txt, the list most papers use)")
+  ->check(CLI::IsMember({"all", "557"}))->capture_default_str();
+}
+
+void add_model_options(CLI::App & app, ModelOptions & o)
+{
+  app.add_option("--recipe", o.recipe,
+    "Feature recipe: 'paper' (the authors' histograms), 'pyramid' (body-size-normalised temporal-pyramid "
+    "statistics of the same four modalities, standardised) or 'default' (= pyramid)")
+  ->check(CLI::IsMember({"paper", "pyramid", "default"}))->capture_default_str();
+  app.add_option("--levels", o.levels, "Temporal pyramid levels of the pyramid recipe (3: 1 + 2 + 4 segments)")
+  ->check(CLI::Range(1, 6))->capture_default_str();
+  app.add_option("--keep-joints", o.keep_joints,
+    "Body-part selection (pyramid recipe): keep the torso and the K-1 joints FABL's joint norms rank highest, "
+    "retrain on them; the model then ignores the others (faster streaming). 0: all joints")
+  ->check(CLI::NonNegativeNumber)->capture_default_str();
+  app.add_option("--ranges", o.ranges_csv,
+    "Histogram ranges from a CSV in the authors' format; default: fitted on the training subjects only")
+  ->check(CLI::ExistingFile);
+  app.add_option("--gamma-modality", o.gamma_modality, "Weight of the norm over feature modalities")
+  ->check(CLI::NonNegativeNumber)->capture_default_str();
+  app.add_option("--gamma-joint", o.gamma_joint, "Weight of the norm over body parts (joints)")
+  ->check(CLI::NonNegativeNumber)->capture_default_str();
+  app.add_option("--intercept", o.intercept,
+    "'fitted' (centre X, b = mean(Y) - W^T mean(X)) or 'paper' (b = class frequencies, X not centred)")
+  ->check(CLI::IsMember({"fitted", "paper"}))->capture_default_str();
+  app.add_option("--max-iterations", o.max_iterations, "IRLS iteration limit")
+  ->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--tolerance", o.tolerance, "Stop when the objective changes by at most this")
+  ->check(CLI::NonNegativeNumber)->capture_default_str();
+  app.add_option("--solve-form", o.form,
+    "Linear systems: 'samples' (n x n), 'features' (d x d) or 'automatic' (the smaller)")
+  ->check(CLI::IsMember({"automatic", "samples", "features"}))->capture_default_str();
+}
+
+std::vector<std::string> layout_search_dirs()
+{
+  std::vector<std::string> dirs;
+  if (const char * env = std::getenv("FABL_LAYOUT_PATH")) {
+    std::stringstream ss(env);
+    for (std::string d; std::getline(ss, d, ':'); ) {
+      if (!d.empty()) {dirs.push_back(d);}
+    }
+  }
+  std::error_code ec;
+  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) {dirs.push_back((exe.parent_path().parent_path() / FABL_SHARE_DIR / "layouts").string());}
+  dirs.push_back(std::string(FABL_CONFIG_SOURCE_DIR) + "/layouts");
+  return dirs;
+}
+
+fabl_core::JointLayout resolve_layout(const std::string & name_or_path)
+{
+  return fabl_core::find_joint_layout(name_or_path, layout_search_dirs());
+}
+
+fabl_core::Dataset load_dataset(const DataOptions & o)
+{
+  const bool msr = o.dataset == "msr";
+  const std::string default_layout = msr ? "kinect_v1_20" : o.dataset == "cad60" ? "cad60_15" : "openni15";
+  const auto layout = resolve_layout(!o.layout.empty() ? o.layout : default_layout);
+  progress("reading " + o.dataset + " recordings from " + o.data);
+  fabl_core::Dataset ds;
+  if (msr) {
+    namespace fs = std::filesystem;
+    const fs::path root(o.data);
+    const fs::path skeletons = fs::is_directory(root / "MSRAction3DSkeletonReal3D") ? root / "MSRAction3DSkeletonReal3D" : root;
+    std::string list;
+    if (o.sequences == "557") {
+      list = (fs::is_regular_file(root / "files_557.txt") ? root : skeletons.parent_path()) / "files_557.txt";
+    }
+    std::vector<std::string> skipped;
+    ds = fabl_core::read_msr_dataset(skeletons.string(), layout, list, &skipped);
+    for (const auto & id : skipped) {progress("skipped " + id + ": no frame with data (all zeros)");}
+  } else if (o.dataset == "cad60") {
+    std::vector<std::string> skipped;
+    ds = fabl_core::read_cad60_dataset(o.data, layout, {}, &skipped);
+    for (const auto & s : skipped) {progress("skipped " + s);}
+  } else if (o.dataset == "generic") {
+    ds = fabl_core::read_generic_dataset(o.data, layout, [](const std::string & name) {return resolve_layout(name);});
+  } else {
+    ds = fabl_core::read_baxter_dataset(o.data, layout);
+  }
+  if (!o.subjects.empty()) {
+    const auto keep = parse_subject_list(o.subjects, "--subjects");
+    ds.sequences.erase(std::remove_if(ds.sequences.begin(), ds.sequences.end(), [&](const auto & s) {
+        return std::find(keep.begin(), keep.end(), s.subject) == keep.end();}), ds.sequences.end());
+    if (ds.sequences.empty()) {throw fabl_core::ConfigError("--subjects " + o.subjects + ": no recordings of these subjects");}
+  }
+  if (!o.map_to.empty()) {
+    const auto target = resolve_layout(o.map_to);
+    for (auto & s : ds.sequences) {s.skeleton = fabl_core::map_to_layout(s.skeleton, ds.layout, target);}
+    progress("mapped " + std::to_string(ds.sequences.size()) + " sequences from " + ds.layout.name + " onto " + target.name);
+    ds.layout = target;
+  }
+  progress("read " + std::to_string(ds.sequences.size()) + " sequences of " +
+    std::to_string(ds.subjects().size()) + " subjects");
+  return ds;
+}
+
+fabl_core::TrainingOptions make_training_options(const ModelOptions & o, const fabl_core::JointLayout & layout)
+{
+  fabl_core::TrainingOptions t;
+  t.recipe = fabl_core::HistogramRecipe{};
+  t.recipe.name = o.recipe == "default" ? "pyramid" : o.recipe;
+  if (t.recipe.name == "pyramid") {
+    t.kind = fabl_core::FeatureKind::pyramid;
+    t.pyramid.levels = o.levels;
+    t.standardize = true;
+  }
+  t.keep_joints = o.keep_joints;
+  t.solver.gamma_modality = o.gamma_modality;
+  t.solver.gamma_joint = o.gamma_joint;
+  t.solver.intercept = o.intercept == "paper" ? fabl_core::InterceptMode::paper : fabl_core::InterceptMode::fitted;
+  t.solver.max_iterations = o.max_iterations;
+  t.solver.tolerance = o.tolerance;
+  t.solver.form = o.form == "samples" ? fabl_core::SolveForm::samples :
+    o.form == "features" ? fabl_core::SolveForm::features : fabl_core::SolveForm::automatic;
+  if (!o.ranges_csv.empty()) {
+    t.fixed_ranges = fabl_core::load_histogram_ranges_csv(o.ranges_csv, layout.size());
+  }
+  return t;
+}
+
+std::vector<int> parse_subject_list(const std::string & text, const std::string & option)
+{
+  std::vector<int> out;
+  std::stringstream ss(text);
+  for (std::string tok; std::getline(ss, tok, ','); ) {
+    try {
+      std::size_t used = 0;
+      out.push_back(std::stoi(tok, &used));
+      if (used != tok.size()) {throw std::invalid_argument(tok);}
+    } catch (const std::exception &) {
+      throw fabl_core::ConfigError(option + ": '" + tok + "' is not a subject number (expected e.g. 1,3,5)");
+    }
+  }
+  if (out.empty()) {throw fabl_core::ConfigError(option + ": no subjects given");}
+  return out;
+}
+
+}  // namespace fabl_cli

@@ -1,0 +1,233 @@
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <iostream>
+#include <map>
+#include <memory>
+
+#include <nlohmann/json.hpp>
+
+#include "cli_common.hpp"
+#include "commands.hpp"
+#include "fabl_core/errors.hpp"
+#include "fabl_core/evaluation/evaluation.hpp"
+#include "json_report.hpp"
+#include "report.hpp"
+
+namespace fabl_cli
+{
+
+namespace
+{
+
+struct EvalArgs
+{
+  DataOptions data;
+  ModelOptions model;
+  std::string protocol;
+  bool json{false};
+  bool ablations{false};
+  bool select{false};
+  std::string test_subjects;
+  std::string report;
+};
+
+/// One evaluation of a protocol: a name, the sequences it uses, the test subjects of each fold.
+struct Run
+{
+  std::string name;
+  fabl_core::Dataset dataset;
+  std::vector<std::vector<int>> folds;
+};
+
+// The MSR Action3D protocol of Li et al. (CVPRW 2010): cross-subject with the odd subjects training,
+// and three 8-action subsets.
+const std::vector<int> kMsrTestSubjects = {2, 4, 6, 8, 10};
+const std::map<std::string, std::vector<int>> kMsrSubsets = {
+  {"as1", {2, 3, 5, 6, 10, 13, 18, 20}},
+  {"as2", {1, 4, 7, 8, 9, 11, 12, 14}},
+  {"as3", {6, 14, 15, 16, 17, 18, 19, 20}},
+};
+
+/// The actions of @p ds listed in @p actions (1-based), relabelled 0..k-1.
+fabl_core::Dataset subset(const fabl_core::Dataset & ds, const std::vector<int> & actions)
+{
+  fabl_core::Dataset out = ds;
+  out.sequences.clear();
+  out.class_names.clear();
+  for (int a : actions) {out.class_names.push_back(ds.class_names[static_cast<std::size_t>(a - 1)]);}
+  for (const auto & s : ds.sequences) {
+    const auto it = std::find(actions.begin(), actions.end(), s.label + 1);
+    if (it == actions.end()) {continue;}
+    auto copy = s;
+    copy.label = static_cast<int>(it - actions.begin());
+    out.sequences.push_back(std::move(copy));
+  }
+  return out;
+}
+
+/// @p ds without the classes named in @p names, relabelled.
+fabl_core::Dataset without(const fabl_core::Dataset & ds, const std::vector<std::string> & names)
+{
+  std::vector<int> keep;
+  for (std::size_t c = 0; c < ds.class_names.size(); ++c) {
+    if (std::find(names.begin(), names.end(), ds.class_names[c]) == names.end()) {keep.push_back(static_cast<int>(c) + 1);}
+  }
+  return subset(ds, keep);
+}
+
+std::vector<Run> runs_of(const fabl_core::Dataset & ds, const std::string & protocol, const std::string & test_subjects)
+{
+  if (protocol == "loso") {return {{"loso", ds, fabl_core::leave_one_subject_out(ds)}};}
+  if (protocol == "split") {
+    if (test_subjects.empty()) {throw fabl_core::ConfigError("--protocol split needs --test-subjects, e.g. 2,4");}
+    return {{"split", ds, {parse_subject_list(test_subjects, "--test-subjects")}}};
+  }
+  if (protocol == "loso12") {
+    if (ds.name != "cad60") {throw fabl_core::ConfigError("--protocol loso12 is for --dataset cad60");}
+    const auto twelve = without(ds, {"still", "random"});
+    return {{"loso12", twelve, fabl_core::leave_one_subject_out(twelve)}};
+  }
+  if (ds.name != "msr") {
+    throw fabl_core::ConfigError("--protocol " + protocol + " is for --dataset msr (use loso for " + ds.name + ")");
+  }
+  if (protocol == "cs20") {return {{"cs20", ds, {kMsrTestSubjects}}};}
+  if (protocol == "as") {
+    std::vector<Run> r;
+    for (const auto & [name, actions] : kMsrSubsets) {r.push_back({name, subset(ds, actions), {kMsrTestSubjects}});}
+    return r;
+  }
+  return {{protocol, subset(ds, kMsrSubsets.at(protocol)), {kMsrTestSubjects}}};
+}
+
+std::string describe(const std::string & protocol, const fabl_core::Dataset & ds)
+{
+  if (protocol == "loso") {
+    return fmt::format("{}-fold cross-subject (leave one subject out)", ds.subjects().size());
+  }
+  if (protocol == "loso12") {return "leave one person out, 12 activities (still and random left out)";}
+  if (protocol == "split") {return "subject-wise split (test subjects given)";}
+  const std::string split = "train subjects 1,3,5,7,9, test 2,4,6,8,10";
+  if (protocol == "cs20") {return "cross-subject, all 20 actions (" + split + ")";}
+  if (protocol == "as") {return "cross-subject within AS1, AS2, AS3 and their mean (" + split + ")";}
+  return "cross-subject within " + protocol + " (" + split + ")";
+}
+
+fabl_core::EvaluationResult evaluate(const Run & run, const fabl_core::TrainingOptions & options, bool select)
+{
+  const fabl_core::HyperparameterGrid grid;
+  return fabl_core::cross_validate(run.dataset, run.folds, options,
+           [&](int fold, int folds, const std::string & stage) {
+             progress(fmt::format("{}: fold {}/{}: {}", run.name, fold + 1, folds, stage));
+           }, select ? &grid : nullptr);
+}
+
+void run_eval(const EvalArgs & a)
+{
+  const auto ds = load_dataset(a.data);
+  const auto options = make_training_options(a.model, ds.layout);
+  const std::string protocol = a.protocol.empty() ?
+    (ds.name == "msr" ? "cs20" : ds.name == "generic" && !a.test_subjects.empty() ? "split" : "loso") : a.protocol;
+  const auto runs = runs_of(ds, protocol, a.test_subjects);
+
+  // The paper's ablations: the full model, feature learning only (gamma_joint = 0) and body-part
+  // learning only (gamma_modality = 0), with everything else as given.
+  struct Variant {const char * key; const char * title; double gm; double gj;};
+  std::vector<Variant> variants = {{"fabl", "FABL (both norms)", options.solver.gamma_modality, options.solver.gamma_joint}};
+  if (a.ablations) {
+    variants.push_back({"feature_only", "feature learning only (gamma_joint = 0)", options.solver.gamma_modality, 0.0});
+    variants.push_back({"body_part_only", "body-part learning only (gamma_modality = 0)", 0.0, options.solver.gamma_joint});
+  }
+
+  nlohmann::json out_variants;
+  std::vector<ReportRun> report_runs;
+  std::string table = fmt::format("{:<46} {:>8} {:>16} {:>12}\n", "variant", "run", "mean class (%)", "overall (%)");
+  for (const auto & v : variants) {
+    auto o = options;
+    o.solver.gamma_modality = v.gm;
+    o.solver.gamma_joint = v.gj;
+    nlohmann::json per_run;
+    double mean_sum = 0.0, overall_sum = 0.0;
+    for (const auto & run : runs) {
+      progress(std::string("variant: ") + v.title + ", run " + run.name);
+      const auto r = evaluate(run, o, a.select);
+      if (!a.report.empty() && std::string(v.key) == "fabl") {
+        const bool selected = !r.folds.empty() && r.folds.front().selection;
+        const auto ro = selected ? r.folds.front().selection->applied_to(o) : o;
+        std::vector<const fabl_core::LabeledSequence *> all;
+        for (const auto & sq : run.dataset.sequences) {all.push_back(&sq);}
+        progress("report: training on all " + std::to_string(all.size()) + " sequences of " + run.name + " for the pictures");
+        report_runs.push_back({run.name, run.dataset, r,
+            fabl_core::train_model(all, run.dataset.layout, run.dataset.class_names, ro)});
+      }
+      auto j = evaluation_to_json(r, o);
+      j["protocol"] = run.name;
+      per_run[run.name] = j;
+      mean_sum += r.confusion.mean_class_accuracy();
+      overall_sum += r.confusion.overall_accuracy();
+      table += fmt::format("{:<46} {:>8} {:>16.2f} {:>12.2f}\n", v.title, run.name, r.confusion.mean_class_accuracy(),
+          r.confusion.overall_accuracy());
+      if (!a.ablations && runs.size() == 1 && !a.json && a.report.empty()) {
+        fmt::print("{} on {} ({} sequences), recipe {}, {}, intercept {}, ranges {}\n",
+          describe(protocol, ds), ds.name, run.dataset.sequences.size(), o.recipe.name,
+          a.select ? std::string("gammas selected per fold") :
+          fmt::format("gamma_modality {}, gamma_joint {}", o.solver.gamma_modality, o.solver.gamma_joint),
+          fabl_core::to_string(o.solver.intercept),
+          o.kind == fabl_core::FeatureKind::pyramid ? "n/a (pyramid recipe)" :
+          o.fixed_ranges ? a.model.ranges_csv : "fitted on the training subjects");
+        fmt::print("{}", evaluation_to_text(r));
+        return;
+      }
+    }
+    nlohmann::json vj;
+    if (runs.size() == 1) {
+      vj = per_run[runs.front().name];
+    } else {
+      vj = {{"runs", per_run}, {"mean_class_accuracy", mean_sum / runs.size()}, {"overall_accuracy", overall_sum / runs.size()}};
+      table += fmt::format("{:<46} {:>8} {:>16.2f} {:>12.2f}\n", v.title, "mean", mean_sum / runs.size(),
+          overall_sum / runs.size());
+    }
+    out_variants[v.key] = vj;
+  }
+  if (!a.report.empty()) {
+    write_report(a.report, describe(protocol, ds) + " on " + ds.name + ", recipe " + options.recipe.name, report_runs);
+    progress("report written to " + a.report + "/summary.md");
+  }
+  if (a.json) {
+    nlohmann::json j = a.ablations ? nlohmann::json{{"variants", out_variants}} : out_variants["fabl"];
+    j["dataset"] = ds.name;
+    j["protocol"] = protocol;
+    j["protocol_description"] = describe(protocol, ds);
+    std::cout << j.dump(2) << std::endl;
+  } else {
+    fmt::print("{} on {}, recipe {}\n{}", describe(protocol, ds), ds.name, options.recipe.name, table);
+  }
+}
+
+}  // namespace
+
+void add_eval_command(CLI::App & app)
+{
+  auto args = std::make_shared<EvalArgs>();
+  auto * cmd = app.add_subcommand("eval",
+      "Cross-validate subject-wise (train on the other subjects, test on each) and report accuracy");
+  add_data_options(*cmd, args->data);
+  add_model_options(*cmd, args->model);
+  cmd->add_option("--protocol", args->protocol,
+    "loso (leave one subject out; default for baxter and cad60), split (generic: --test-subjects), loso12 "
+    "(cad60 without still and random), or for msr: cs20 (default), as1, as2, as3, as (all three and their mean)")
+  ->check(CLI::IsMember({"loso", "loso12", "split", "cs20", "as1", "as2", "as3", "as"}));
+  cmd->add_option("--test-subjects", args->test_subjects, "Test subjects of --protocol split, e.g. 2,4");
+  cmd->add_option("--report", args->report,
+    "Write DIR/summary.md with the accuracy table and SVG pictures: confusion matrices, joint importance on the "
+    "skeleton, modality importance");
+  cmd->add_flag("--json", args->json, "Print one JSON object (accuracies in percent, confusion, per-fold figures)");
+  cmd->add_flag("--select", args->select,
+    "Choose gamma_modality, gamma_joint (0.01, 0.1, 1, 10) and the pyramid levels (2, 3, 4) per fold by "
+    "cross-validation inside its training subjects (one subject: by sequence); the test subjects are never used");
+  cmd->add_flag("--ablations", args->ablations,
+    "Also run feature learning only (gamma_joint = 0) and body-part learning only (gamma_modality = 0)");
+  cmd->callback([args]() {run_eval(*args);});
+}
+
+}  // namespace fabl_cli

@@ -1,0 +1,21 @@
+#pragma once
+/// @file selection_text.hpp
+/// How the fabl tool prints a hyperparameter choice (eval's per-fold lines, its report, train --select).
+
+#include <string>
+
+#include <fmt/format.h>
+
+#include "fabl_core/evaluation/evaluation.hpp"
+
+namespace fabl_cli
+{
+
+/// "gamma_modality G, gamma_joint G, levels L, joints K|all".
+inline std::string selection_text(const fabl_core::Selection & s)
+{
+  return fmt::format("gamma_modality {}, gamma_joint {}, levels {}, joints {}", s.gamma_modality, s.gamma_joint, s.levels,
+    s.keep_joints == 0 ? std::string("all") : std::to_string(s.keep_joints));
+}
+
+}  // namespace fabl_cli
