@@ -3,13 +3,21 @@ project(fabl_core VERSION 0.1.0 LANGUAGES CXX)
 
 # Off by default: a package is built on one machine and run on a robot's CPU. The hot kernels dispatch at
 # run time (src/common/cpu_dispatch.hpp), so the portable build needs no native flags to meet its goals.
-option(FABL_NATIVE "Compile fabl_core itself for this machine's CPU (-march=native; never exported)" OFF)
+option(FABL_NATIVE "Compile this project's targets for this machine's CPU (-march=native; never exported)" OFF)
 option(FABL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(BUILD_TESTING "Build the unit tests" ON)
 option(FABL_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+if(FABL_NATIVE)
+  # For every target of this project (library, tools, tests, benchmarks), never in the exported interface.
+  # All of them at once, because Eigen's templates are instantiated on both sides of the library's
+  # boundary and must agree on vector width and alignment; a package built against such a library must
+  # use the same flag. Off, the build runs on any x86-64 and the hot loops still dispatch at run time.
+  add_compile_options(-march=native)
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -70,11 +78,7 @@ target_include_directories(fabl_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_include_directories(fabl_tools PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tools)
 target_link_libraries(fabl_core PUBLIC Eigen3::Eigen PRIVATE yaml-cpp)
 target_link_libraries(fabl_tools PUBLIC fabl_core)
-if(FABL_NATIVE)
-  # PRIVATE: consumers keep their own flags. Eigen's types cross the library boundary, but only
-  # dynamic-size ones (heap storage, no alignment requirement that depends on the vector width).
-  target_compile_options(fabl_core PRIVATE -march=native)
-endif()
+
 if(FABL_SANITIZE)
   foreach(lib fabl_core fabl_tools)
     target_compile_options(${lib} PUBLIC -fsanitize=address,undefined -fno-omit-frame-pointer)

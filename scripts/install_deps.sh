@@ -14,9 +14,9 @@ packages=(
   libfastrtps-dev fastddsgen rosidl-tools cyclonedds-dev cyclonedds-tools
   # tests and benchmarks
   libgtest-dev libgmock-dev googletest libbenchmark-dev
-  # colcon and the extensions this workspace relies on; without recursive-crawl
-  # colcon finds no packages and still exits 0
-  python3-colcon-core python3-colcon-recursive-crawl python3-colcon-cmake
+  # colcon (the command, as ROS users type it) and the extensions this workspace relies on; without
+  # recursive-crawl colcon finds no packages and still exits 0
+  colcon python3-colcon-core python3-colcon-recursive-crawl python3-colcon-cmake
   python3-colcon-ros python3-catkin-pkg
   python3-colcon-test-result python3-colcon-package-selection
   python3-colcon-parallel-executor python3-colcon-defaults python3-colcon-metadata

@@ -18,25 +18,25 @@ struct Vec<float> {typedef float type __attribute__((vector_size(32), aligned(4)
 template<>
 struct Vec<double> {typedef double type __attribute__((vector_size(32), aligned(8)));};
 
-/// Columns c .. c + C - 1 at once: each value of x is loaded once for all of them, and 2C accumulators
-/// are in flight, so that the multiply-adds do not wait for each other (their latency is ~4 cycles).
+/// Columns c .. c + C - 1 at once (C = 1, 2, 4 or 8), each with 8 / C accumulators: each value of x is
+/// loaded once for all of them, and 8 multiply-add chains are in flight, enough that none waits for the
+/// one before (a multiply-add takes ~4 cycles, two start per cycle).
 template<int C, typename T>
 [[gnu::always_inline]] inline void column_block(const T * w, Eigen::Index rows, Eigen::Index c, const T * x, T * out)
 {
-  constexpr int N = 32 / sizeof(T);
-  const Eigen::Index whole = rows / (2 * N) * (2 * N);
+  constexpr int N = 32 / sizeof(T), A = 8 / C, step = A * N;
+  const Eigen::Index whole = rows / step * step;
   using V = typename Vec<T>::type;
-  V a[C] = {}, b[C] = {};
-  for (Eigen::Index k = 0; k < whole; k += 2 * N) {
-    const V x0 = *reinterpret_cast<const V *>(x + k), x1 = *reinterpret_cast<const V *>(x + k + N);
-    for (int j = 0; j < C; ++j) {
-      const T * col = w + (c + j) * rows + k;
-      a[j] += *reinterpret_cast<const V *>(col) * x0;
-      b[j] += *reinterpret_cast<const V *>(col + N) * x1;
+  V acc[C][A] = {};
+  for (Eigen::Index k = 0; k < whole; k += step) {
+    for (int a = 0; a < A; ++a) {
+      const V xv = *reinterpret_cast<const V *>(x + k + a * N);
+      for (int j = 0; j < C; ++j) {acc[j][a] += *reinterpret_cast<const V *>(w + (c + j) * rows + k + a * N) * xv;}
     }
   }
   for (int j = 0; j < C; ++j) {
-    const V s = a[j] + b[j];
+    V s = acc[j][0];
+    for (int a = 1; a < A; ++a) {s += acc[j][a];}
     T sum = 0;
     for (int l = 0; l < N; ++l) {sum += s[l];}
     const T * col = w + (c + j) * rows;
@@ -51,16 +51,10 @@ template<typename T>
 [[gnu::always_inline]] inline void products(const T * w, Eigen::Index rows, Eigen::Index classes, const T * x, T * out)
 {
   Eigen::Index c = 0;
-  // Six columns: 12 accumulators and the 2 values of x in 14 of the 16 AVX registers.
-  for (; c + 6 <= classes; c += 6) {column_block<6>(w, rows, c, x, out);}
-  switch (classes - c) {
-    case 5: column_block<5>(w, rows, c, x, out); break;
-    case 4: column_block<4>(w, rows, c, x, out); break;
-    case 3: column_block<3>(w, rows, c, x, out); break;
-    case 2: column_block<2>(w, rows, c, x, out); break;
-    case 1: column_block<1>(w, rows, c, x, out); break;
-    default: break;
-  }
+  for (; c + 8 <= classes; c += 8) {column_block<8>(w, rows, c, x, out);}
+  if (classes - c >= 4) {column_block<4>(w, rows, c, x, out); c += 4;}
+  if (classes - c >= 2) {column_block<2>(w, rows, c, x, out); c += 2;}
+  if (classes - c >= 1) {column_block<1>(w, rows, c, x, out);}
 }
 
 }  // namespace
