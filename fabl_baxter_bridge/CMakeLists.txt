@@ -31,7 +31,16 @@ target_link_libraries(fabl_baxter_bridge PRIVATE fabl_baxter_bridge_node_lib CLI
 
 include(GNUInstallDirs)
 install(TARGETS fabl_baxter_bridge RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(TARGETS fabl_baxter_bridge_core EXPORT fabl_baxter_bridgeTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS fabl_baxter_bridge_core fabl_baxter_bridge_node_lib EXPORT fabl_baxter_bridgeTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(EXPORT fabl_baxter_bridgeTargets NAMESPACE fabl_baxter_bridge:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/${PROJECT_NAME})
+include(CMakePackageConfigHelpers)
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/fabl_baxter_bridgeConfig.cmake
+  "include(CMakeFindDependencyMacro)\nfind_dependency(fabl_core)\nfind_dependency(fabl_idl)\nfind_dependency(fabl_dds_node)\nfind_dependency(yaml-cpp)\n"
+  "include(\"\${CMAKE_CURRENT_LIST_DIR}/fabl_baxter_bridgeTargets.cmake\")\n")
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/fabl_baxter_bridgeConfigVersion.cmake COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/fabl_baxter_bridgeConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/fabl_baxter_bridgeConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/${PROJECT_NAME})
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/../config/serving_drinks.yaml DESTINATION share/${PROJECT_NAME}/config)
 

@@ -12,6 +12,7 @@
   <depend>fabl_idl</depend>
   <depend>fabl_dds_node</depend>
   <depend>yaml-cpp</depend>
+  <build_depend>libcli11-dev</build_depend>
   <test_depend>gtest</test_depend>
 
   <export>

@@ -142,6 +142,7 @@ if(BUILD_TESTING)
     test_model_io
     test_solver
     test_streaming_recognizer
+    test_streaming_pyramid
     test_pyramid_features
     test_msr_reader
     test_dataset_readers

@@ -11,10 +11,11 @@
   <depend>eigen</depend>
   <depend>yaml-cpp</depend>
   <build_depend>libcli11-dev</build_depend>
-  <build_depend>fmt</build_depend>
+  <depend>fmt</depend>
   <build_depend>nlohmann-json-dev</build_depend>
   <test_depend>gtest</test_depend>
-  <test_depend>benchmark</test_depend>
+  <!-- the benchmark programs are part of the default build (FABL_BUILD_BENCHMARKS) -->
+  <build_depend>benchmark</build_depend>
 
   <export>
     <build_type>cmake</build_type>

@@ -38,13 +38,16 @@ install(EXPORT fabl_dds_nodeTargets NAMESPACE fabl_dds_node:: DESTINATION ${CMAK
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/fabl_dds_nodeConfig.cmake
   "include(CMakeFindDependencyMacro)\nfind_dependency(fabl_core)\nfind_dependency(fabl_idl)\nfind_dependency(fastrtps)\nfind_dependency(yaml-cpp)\n"
   "include(\"\${CMAKE_CURRENT_LIST_DIR}/fabl_dds_nodeTargets.cmake\")\n")
-install(FILES ${CMAKE_CURRENT_BINARY_DIR}/fabl_dds_nodeConfig.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fabl_dds_node)
+include(CMakePackageConfigHelpers)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/fabl_dds_nodeConfigVersion.cmake COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/fabl_dds_nodeConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/fabl_dds_nodeConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fabl_dds_node)
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/../config/ DESTINATION share/${PROJECT_NAME}/config FILES_MATCHING PATTERN "*.yaml")
 
 if(FABL_BUILD_BENCHMARKS)
   set(FABL_DATASETS_DIR ${CMAKE_CURRENT_SOURCE_DIR}/../../shared/datasets CACHE PATH "Folder with the real data sets")
-  add_executable(bench_dds bench/bench_dds.cpp)
+  add_executable(bench_dds bench/bench_dds_main.cpp bench/bench_dds_support.cpp bench/bench_dds_latency.cpp bench/bench_dds_soak.cpp)
   target_link_libraries(bench_dds PRIVATE fabl_dds_node_lib fabl_core::fabl_tools)
   target_compile_definitions(bench_dds PRIVATE FABL_DDS_NODE_EXECUTABLE="$<TARGET_FILE:fabl_dds_node>"
     FABL_DATASETS_DIR="${FABL_DATASETS_DIR}" FABL_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../config")

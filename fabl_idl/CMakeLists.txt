@@ -103,7 +103,10 @@ file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/fabl_idlConfig.cmake
   "include(CMakeFindDependencyMacro)\nfind_dependency(fastcdr)\nfind_dependency(fastrtps)\ninclude(\"\${CMAKE_CURRENT_LIST_DIR}/fabl_idlTargets.cmake\")\n"
   "# The messages' IDL (with include guards), for other IDL compilers such as Cyclone DDS's idlc.\n"
   "get_filename_component(fabl_idl_IDL_DIR \"\${CMAKE_CURRENT_LIST_DIR}/../../../share/fabl_idl/idl\" ABSOLUTE)\n")
-install(FILES ${CMAKE_CURRENT_BINARY_DIR}/fabl_idlConfig.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fabl_idl)
+include(CMakePackageConfigHelpers)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/fabl_idlConfigVersion.cmake COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/fabl_idlConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/fabl_idlConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fabl_idl)
 
 option(BUILD_TESTING "Build the tests" ON)
 if(BUILD_TESTING)

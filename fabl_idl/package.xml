@@ -17,6 +17,7 @@
 
   <build_depend>fastddsgen</build_depend>
   <build_depend>rosidl-tools</build_depend>
+  <depend>fastcdr</depend>
   <depend>fastrtps</depend>
 
   <export>

@@ -33,3 +33,18 @@ if(BUILD_TESTING)
   set_tests_properties(end_to_end_demo_composed PROPERTIES TIMEOUT 300
     ENVIRONMENT "FABL_DEMO_NO_BUILD=1;FABL_DEMO_COMPOSED=1;ROS_LOCALHOST_ONLY=1;ROS_DOMAIN_ID=92")
 endif()
+
+# A user's CMake project (test/consumer) built against the installed packages by find_package alone.
+if(BUILD_TESTING)
+  get_filename_component(FABL_INSTALL_ROOT "${fabl_core_DIR}/../../../.." ABSOLUTE)
+  add_test(NAME consumer_project COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer_project.sh ${FABL_INSTALL_ROOT})
+  set_tests_properties(consumer_project PROPERTIES TIMEOUT 600)
+endif()
+
+# The default build on an older CPU (qemu -cpu Westmere, no AVX) and no -march=native in installed files.
+if(BUILD_TESTING)
+  set(FABL_DATASETS_DIR ${CMAKE_CURRENT_SOURCE_DIR}/../../shared/datasets CACHE PATH "Folder with the real data sets")
+  add_test(NAME portable_cpu COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/portable_cpu.sh ${FABL_INSTALL_ROOT} ${FABL_DATASETS_DIR})
+  set_tests_properties(portable_cpu PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
+endif()
+

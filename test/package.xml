@@ -8,8 +8,15 @@
   <license>Apache-2.0</license>
 
   <buildtool_depend>cmake</buildtool_depend>
-  <test_depend>gtest</test_depend>
   <depend>fabl_core</depend>
+  <!-- the demo tests run the node, the replay tool and the bridge; the consumer test builds against them -->
+  <test_depend>fabl_idl</test_depend>
+  <test_depend>fabl_dds_node</test_depend>
+  <test_depend>fabl_baxter_bridge</test_depend>
+  <test_depend>nlohmann-json-dev</test_depend>
+  <test_depend>gtest</test_depend>
+  <test_depend>cmake</test_depend>
+  <test_depend>qemu-user</test_depend>
 
   <export>
     <build_type>cmake</build_type>

@@ -1,3 +1,8 @@
+// IncrementalHistograms: one histogram model's sliding window (incremental_histograms.hpp says how).
+// One file past 400 lines because it is one data structure: its bins, first-frame extremes and running
+// score terms are updated together on every frame, and splitting the class's methods over files would
+// only scatter the invariants they keep between them.
+
 #include "streaming/incremental_histograms.hpp"
 
 #include <algorithm>

@@ -1,3 +1,8 @@
+// IncrementalPyramid: one pyramid model's sliding window (incremental_pyramid.hpp says how).
+// One file past 400 lines because it is one data structure: the ring of per-frame values, the segments'
+// running statistics and their read-out keep one set of invariants (which frames each statistic
+// describes), and they are easier to check side by side.
+
 #include "streaming/incremental_pyramid.hpp"
 
 #include <algorithm>

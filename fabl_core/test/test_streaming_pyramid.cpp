@@ -1,0 +1,185 @@
+// The streaming recogniser with pyramid models (the default recipe): windows and decisions equal the batch.
+
+#include <gtest/gtest.h>
+
+#include <random>
+#include <string>
+
+#include "fabl_core/errors.hpp"
+#include "streaming_test_support.hpp"
+
+namespace
+{
+
+using namespace streaming_test;
+
+TEST(StreamingRecognizer, pyramid_windows_equal_the_batch_features)
+{
+  // Long enough to slide far past several rebuilds of the running sums (every 128 frames).
+  StreamingSettings s;
+  s.window_frames = 20;
+  StreamingRecognizer r(pyramid_model(), s);
+  auto seq = stream(3);
+  const auto again = stream(5);
+  const int first = seq.frames();
+  seq.positions.conservativeResize(first + again.frames(), Eigen::NoChange);
+  seq.positions.bottomRows(again.frames()) = again.positions;
+  for (int t = 0; t < again.frames(); ++t) {seq.timestamps.push_back((first + t) / 30.0);}
+  ASSERT_GT(seq.frames(), 300);
+  expect_matches_batch(r, 7, seq, seq.timestamps, s);
+}
+
+TEST(StreamingRecognizer, pyramid_windows_of_every_short_length_equal_the_batch_features)
+{
+  // Lengths 2 and 3 make segments of one frame and windows whose both ends are one-sided differences.
+  for (int window : {2, 3, 5, 8}) {
+    StreamingSettings s;
+    s.window_frames = window;
+    s.stride = window % 2 + 1;
+    StreamingRecognizer r(pyramid_model(), s);
+    const auto seq = stream(2);
+    expect_matches_batch(r, 1, seq, seq.timestamps, s);
+  }
+}
+
+TEST(StreamingRecognizer, pyramids_of_every_depth_equal_the_batch_features)
+{
+  // `fabl eval --select` chooses 2, 3 or 4 levels; 1 is the whole window alone. Windows shorter than the
+  // finest level's segment count repeat frames across segments.
+  for (int levels : {1, 2, 4}) {
+    SCOPED_TRACE("levels " + std::to_string(levels));
+    for (int window : {3, 20}) {
+      StreamingSettings s;
+      s.window_frames = window;
+      StreamingRecognizer r(make_pyramid_model(levels), s);
+      const auto seq = stream(2);
+      expect_matches_batch(r, 1, seq, seq.timestamps, s);
+    }
+  }
+}
+
+TEST(StreamingRecognizer, pyramid_decisions_while_the_window_fills_equal_the_batch)
+{
+  // Decisions from the second frame on: windows of every length up to the full one, before and after the
+  // finest segments alone are followed (4 frames with 3 levels), then full windows.
+  StreamingSettings s;
+  s.window_frames = 20;
+  s.min_frames = 2;
+  StreamingRecognizer r(pyramid_model(), s);
+  const auto seq = stream(1);
+  expect_matches_batch(r, 1, seq, seq.timestamps, s);
+}
+
+/// A raw (unstandardised) pyramid model of @p joints joints and @p classes classes with random weights.
+std::shared_ptr<const fabl_core::FablModel> random_pyramid_model(int joints, int classes)
+{
+  auto m = std::make_shared<fabl_core::FablModel>();
+  m->kind = fabl_core::FeatureKind::pyramid;
+  m->recipe.name = "pyramid";
+  m->layout.name = "random";
+  for (int j = 0; j < joints; ++j) {m->layout.joints.push_back({"j" + std::to_string(j), j == 0 ? -1 : 0});}
+  m->layout.torso = 0;
+  for (int c = 0; c < classes; ++c) {m->class_names.push_back("c" + std::to_string(c));}
+  std::mt19937 rng(static_cast<unsigned>(17 * joints + classes));
+  std::uniform_real_distribution<double> w(-1.0, 1.0);
+  m->weights = Eigen::MatrixXd::NullaryExpr(m->pyramid.dimension(joints), classes, [&]() {return w(rng);});
+  m->bias = Eigen::VectorXd::NullaryExpr(classes, [&]() {return w(rng);});
+  return m;
+}
+
+/// @p joints joints moving at different speeds, with a jump every 130 frames, 30 Hz.
+fabl_core::SkeletonSequence moving_joints(int joints, int frames)
+{
+  fabl_core::SkeletonSequence s;
+  s.joint_count = joints;
+  s.positions.resize(frames, 3 * joints);
+  std::mt19937 rng(23);
+  std::normal_distribution<double> noise(0.0, 0.004);
+  for (int t = 0; t < frames; ++t) {
+    for (int j = 0; j < joints; ++j) {
+      for (int a = 0; a < 3; ++a) {
+        s.positions(t, 3 * j + a) = (t / 130) * 0.35 + 0.1 * j + 0.2 * std::sin((j % 4) * 0.7 * t / 30.0 + a) + noise(rng);
+      }
+    }
+    s.timestamps.push_back(t / 30.0);
+  }
+  return s;
+}
+
+TEST(StreamingRecognizer, raw_pyramid_models_of_any_size_score_as_the_batch)
+{
+  // Joint and class counts that are and are not multiples of a vector width, the shortest window that
+  // combines segments and the default one, 400 frames: past three rebuilds of the statistics and three
+  // jumps of every joint. Whatever kernel the CPU dispatches to, a decision scores the batch features.
+  for (int joints : {3, 20}) {
+    for (int classes : {8, 21}) {
+      for (int window : {4, 45}) {
+        SCOPED_TRACE(std::to_string(joints) + " joints, " + std::to_string(classes) + " classes, window " +
+          std::to_string(window));
+        const auto m = random_pyramid_model(joints, classes);
+        StreamingSettings settings;
+        settings.window_frames = window;
+        StreamingRecognizer r(m, settings);
+        const auto seq = moving_joints(joints, 400);
+        Decision d;
+        int decisions = 0;
+        for (int t = 0; t < seq.frames(); ++t) {
+          const Eigen::VectorXd x = seq.positions.row(t).transpose();
+          if (!r.push(1, seq.timestamps[static_cast<std::size_t>(t)], x, d).decided) {continue;}
+          ++decisions;
+          const int first = std::max(0, t - window + 1);
+          fabl_core::SkeletonSequence w;
+          w.joint_count = joints;
+          w.positions = seq.positions.middleRows(first, t - first + 1);
+          w.timestamps.assign(seq.timestamps.begin() + first, seq.timestamps.begin() + t + 1);
+          const auto expected = m->classify(w);
+          // Random weights on raw features make scores of order 100 here: float rounding relative to them.
+          ASSERT_LT((d.scores - expected.scores).cwiseAbs().maxCoeff(),
+            kPyramidScoreTolerance * std::max(1.0, expected.scores.cwiseAbs().maxCoeff())) << "frame " << t;
+          ASSERT_EQ(d.best_class, expected.label) << "frame " << t;
+        }
+        EXPECT_EQ(decisions, seq.frames() - window + 1);
+      }
+    }
+  }
+}
+
+TEST(StreamingRecognizer, body_part_selection_windows_equal_the_batch_features)
+{
+  // A 5-joint layout of which the model keeps 3: frames carry all 5, the window follows the 3.
+  const auto ds = fabl_core::testing::synthetic_dataset_with_distractors(2, 3);
+  std::vector<const fabl_core::LabeledSequence *> train;
+  for (const auto & q : ds.sequences) {train.push_back(&q);}
+  fabl_core::TrainingOptions o;
+  o.kind = fabl_core::FeatureKind::pyramid;
+  o.recipe.name = "pyramid";
+  o.standardize = true;
+  o.keep_joints = 3;
+  const auto m = std::make_shared<const fabl_core::FablModel>(fabl_core::train_model(train, ds.layout, ds.class_names, o));
+  ASSERT_EQ(m->feature_joint_count(), 3);
+  fabl_core::SkeletonSequence seq;
+  seq.joint_count = 5;
+  for (const auto & q : ds.sequences) {
+    const auto & k = q.skeleton;
+    seq.positions.conservativeResize(seq.positions.rows() + k.frames(), 15);
+    seq.positions.bottomRows(k.frames()) = k.positions;
+  }
+  for (int t = 0; t < seq.positions.rows(); ++t) {seq.timestamps.push_back(t / 30.0);}
+  for (int window : {20, 45}) {
+    StreamingSettings s;
+    s.window_frames = window;
+    StreamingRecognizer r(m, s);
+    expect_matches_batch(r, 9, seq, seq.timestamps, s);
+  }
+  StreamingSettings s;
+  s.window_seconds = 1.0;
+  StreamingRecognizer r(m, s);
+  expect_matches_batch(r, 10, seq, seq.timestamps, s);
+}
+
+TEST(StreamingRecognizer, pyramid_windows_in_seconds_equal_the_batch_features)
+{
+  expect_seconds_windows_match(pyramid_model());
+}
+
+}  // namespace
