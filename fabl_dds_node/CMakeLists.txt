@@ -16,6 +16,8 @@ add_library(fabl_dds_node_lib
   src/node_config.cpp
   src/participant_setup.cpp
   src/recognizer_node.cpp
+  src/ros_arguments.cpp
+  src/ros_graph.cpp
 )
 add_library(fabl_dds_node::fabl_dds_node_lib ALIAS fabl_dds_node_lib)
 target_compile_features(fabl_dds_node_lib PUBLIC cxx_std_17)

@@ -82,6 +82,21 @@ endforeach()
 foreach(m ${BAXTER_MESSAGES})
   fabl_generate(baxter_core_msgs ${m} ${deps}/baxter_core_msgs)
 endforeach()
+# ROS 2's graph messages (rmw_dds_common), so that this workspace's executables appear in `ros2 node list`.
+# Gid's size differs between distributions: 16 bytes from Iron on (the default, Jazzy), 24 in Humble.
+set(FABL_ROS_GID_SIZE 16 CACHE STRING "Bytes of rmw_dds_common/msg/Gid: 16 (Iron, Jazzy and later) or 24 (Humble)")
+set_property(CACHE FABL_ROS_GID_SIZE PROPERTY STRINGS 16 24)
+if(NOT FABL_ROS_GID_SIZE MATCHES "^(16|24)$")
+  message(FATAL_ERROR "FABL_ROS_GID_SIZE=${FABL_ROS_GID_SIZE}: expected 16 (Iron, Jazzy) or 24 (Humble)")
+endif()
+set(rmw_src ${CMAKE_CURRENT_BINARY_DIR}/rmw_dds_common_msg)
+configure_file(${deps}/rmw_dds_common/msg/Gid.msg.in ${rmw_src}/msg/Gid.msg @ONLY)
+foreach(m NodeEntitiesInfo ParticipantEntitiesInfo)
+  configure_file(${deps}/rmw_dds_common/msg/${m}.msg ${rmw_src}/msg/${m}.msg COPYONLY)
+endforeach()
+foreach(m Gid NodeEntitiesInfo ParticipantEntitiesInfo)
+  fabl_generate(rmw_dds_common ${m} ${rmw_src})
+endforeach()
 
 add_library(fabl_idl ${generated_sources})
 add_library(fabl_idl::fabl_idl ALIAS fabl_idl)
@@ -102,7 +117,8 @@ install(EXPORT fabl_idlTargets NAMESPACE fabl_idl:: DESTINATION ${CMAKE_INSTALL_
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/fabl_idlConfig.cmake
   "include(CMakeFindDependencyMacro)\nfind_dependency(fastcdr)\nfind_dependency(fastrtps)\ninclude(\"\${CMAKE_CURRENT_LIST_DIR}/fabl_idlTargets.cmake\")\n"
   "# The messages' IDL (with include guards), for other IDL compilers such as Cyclone DDS's idlc.\n"
-  "get_filename_component(fabl_idl_IDL_DIR \"\${CMAKE_CURRENT_LIST_DIR}/../../../share/fabl_idl/idl\" ABSOLUTE)\n")
+  "get_filename_component(fabl_idl_IDL_DIR \"\${CMAKE_CURRENT_LIST_DIR}/../../../share/fabl_idl/idl\" ABSOLUTE)\n"
+  "set(fabl_idl_ROS_GID_SIZE ${FABL_ROS_GID_SIZE})\n")
 include(CMakePackageConfigHelpers)
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/fabl_idlConfigVersion.cmake COMPATIBILITY SameMajorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/fabl_idlConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/fabl_idlConfigVersion.cmake

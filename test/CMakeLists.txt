@@ -48,3 +48,33 @@ if(BUILD_TESTING)
   set_tests_properties(portable_cpu PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
 endif()
 
+# The ROS 2 graph as an independent participant sees it: Cyclone DDS (C types by idlc from fabl_idl's
+# IDL of rmw_dds_common) reads ros_discovery_info and the built-in endpoint topics while fabl_dds_node,
+# fabl_replay and fabl_baxter_bridge run as processes.
+if(BUILD_TESTING)
+  enable_language(C)
+  find_package(fabl_idl REQUIRED)
+  find_package(CycloneDDS REQUIRED)
+  find_program(CYCLONE_IDLC idlc REQUIRED)   # Debian: cyclonedds-tools
+  set(cyclone_gen ${CMAKE_CURRENT_BINARY_DIR}/cyclone_types)
+  set(cyclone_sources "")
+  foreach(idl rmw_dds_common/msg/Gid rmw_dds_common/msg/NodeEntitiesInfo rmw_dds_common/msg/ParticipantEntitiesInfo)
+    get_filename_component(dir ${idl} DIRECTORY)
+    add_custom_command(OUTPUT ${cyclone_gen}/${idl}.c ${cyclone_gen}/${idl}.h
+      COMMAND ${CMAKE_COMMAND} -E make_directory ${cyclone_gen}/${dir}
+      COMMAND ${CYCLONE_IDLC} -t -W no-implicit-extensibility -I ${fabl_idl_IDL_DIR} -o ${cyclone_gen}/${dir} ${fabl_idl_IDL_DIR}/${idl}.idl
+      DEPENDS ${fabl_idl_IDL_DIR}/${idl}.idl
+      COMMENT "idlc ${idl}.idl"
+      VERBATIM)
+    list(APPEND cyclone_sources ${cyclone_gen}/${idl}.c)
+  endforeach()
+  add_executable(test_ros_graph test_ros_graph.cpp ${cyclone_sources})
+  target_compile_features(test_ros_graph PRIVATE cxx_std_17)
+  target_include_directories(test_ros_graph PRIVATE ${cyclone_gen})
+  target_link_libraries(test_ros_graph PRIVATE CycloneDDS::ddsc GTest::gtest GTest::gtest_main)
+  target_compile_definitions(test_ros_graph PRIVATE
+    FABL_INSTALL_ROOT="${FABL_INSTALL_ROOT}" FABL_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../config"
+    FABL_ROS_GID_SIZE=${fabl_idl_ROS_GID_SIZE})
+  gtest_discover_tests(test_ros_graph DISCOVERY_TIMEOUT 60)
+endif()
+

@@ -9,12 +9,21 @@
 #include "fabl_core/errors.hpp"
 #include "fabl_core/model/model_io.hpp"
 #include "fabl_dds_node/recognizer_node.hpp"
+#include "fabl_dds_node/ros_arguments.hpp"
 #include "fabl_dds_node/shutdown_signals.hpp"
 
 int main(int argc, char ** argv)
 {
+  fabl_dds_node::RosArguments ros;
+  try {
+    ros = fabl_dds_node::parse_ros_arguments(argc, argv, {"fabl_baxter_bridge", "/"});
+  } catch (const fabl_core::FablError & e) {
+    std::cerr << "fabl_baxter_bridge: error: " << e.what() << std::endl;
+    return 2;
+  }
   CLI::App app{"fabl_baxter_bridge - recognised behaviours in (/fabl/behaviors), Baxter joint and gripper commands out.\n"
-    "Domain from ROS_DOMAIN_ID; ROS_LOCALHOST_ONLY=1 keeps all traffic on 127.0.0.1."};
+    "Domain from ROS_DOMAIN_ID; ROS_LOCALHOST_ONLY=1 keeps all traffic on 127.0.0.1.\n"
+    "ROS 2 arguments after --ros-args: -r __node:=NAME, -r __ns:=/NS, -r /topic:=/other, -e ENCLAVE."};
   std::string task_file;
   fabl_baxter_bridge::BridgeOptions o;
   app.add_option("-t,--task", task_file, "Task file (e.g. config/serving_drinks.yaml)")->required()->check(CLI::ExistingFile);
@@ -33,7 +42,8 @@ int main(int argc, char ** argv)
   app.add_option("--recognizer-param", recognizer_params, "Override a recogniser parameter: key:=value (repeatable)")
     ->needs(recognizer_opt);
   app.get_option("--behavior-topic")->excludes(recognizer_opt);
-  CLI11_PARSE(app, argc, argv);
+  const auto program_argv = ros.program_argv();
+  CLI11_PARSE(app, static_cast<int>(program_argv.size()), program_argv.data());
 
   const fabl_dds_node::ShutdownSignals shutdown;   // before Fast DDS starts its threads
   try {
@@ -47,8 +57,11 @@ int main(int argc, char ** argv)
       o.behavior_topic = composed->behavior_topic;
       o.subscribe_behaviors = false;
     }
-    fabl_baxter_bridge::BridgeNode node(std::move(task), o,
-      fabl_dds_node::participant_options_from_environment("fabl_baxter_bridge"));
+    for (auto * topic : {&o.behavior_topic, &o.command_topic, &o.status_topic}) {*topic = ros.resolve_topic(*topic);}
+    auto participant = fabl_dds_node::participant_options_from_environment("fabl_baxter_bridge");
+    participant.node = ros.node;
+    if (!ros.enclave.empty()) {participant.enclave = ros.enclave;}
+    fabl_baxter_bridge::BridgeNode node(std::move(task), o, participant);
     std::unique_ptr<fabl_dds_node::RecognizerNode> recognizer;
     if (composed) {
       auto model = std::make_shared<const fabl_core::FablModel>(fabl_core::load_model(composed->model));

@@ -99,7 +99,11 @@ BridgeNode::BridgeNode(Task task, const BridgeOptions & options, const fabl_dds_
         dds::TypeSupport(new fabl_idl::msg::BehaviorPubSubType())), fabl_dds_node::reader_qos(*sub, ros_default),
         listener_.get()), "behaviour reader");
     }
+    graph_ = std::make_unique<fabl_dds_node::RosGraphNode>(participant_, participant.node);
+    for (auto * w : {left_joints_, right_joints_, left_gripper_, right_gripper_, status_writer_}) {graph_->add(w);}
+    for (auto * r : {command_reader_, behavior_reader_}) {if (r) {graph_->add(r);}}
   } catch (...) {
+    graph_.reset();
     participant_->delete_contained_entities();
     dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
     throw;
@@ -110,6 +114,7 @@ BridgeNode::~BridgeNode()
 {
   if (behavior_reader_) {behavior_reader_->set_listener(nullptr);}
   if (command_reader_) {command_reader_->set_listener(nullptr);}
+  graph_.reset();   // leaves the graph while its writer still exists
   participant_->delete_contained_entities();
   dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
 }

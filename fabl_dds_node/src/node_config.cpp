@@ -154,7 +154,7 @@ void NodeConfig::validate() const
   }
 }
 
-NodeConfig load_node_config(const std::string & path, const std::string & node_name)
+NodeConfig load_node_config(const std::string & path, const NodeName & node)
 {
   YAML::Node root;
   try {
@@ -164,9 +164,16 @@ NodeConfig load_node_config(const std::string & path, const std::string & node_n
   } catch (const YAML::ParserException & e) {
     throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) + ": malformed YAML: " + e.msg);
   }
-  const YAML::Node params = root[node_name] ? root[node_name]["ros__parameters"] : YAML::Node();
+  YAML::Node params;
+  for (const std::string & key : {node.fully_qualified(), node.name, std::string("/**")}) {
+    if (root.IsMap() && root[key]) {
+      params = root[key]["ros__parameters"];
+      break;
+    }
+  }
   if (!params || !params.IsMap()) {
-    throw ConfigError(path + ": expected '" + node_name + ": ros__parameters: {...}'");
+    throw ConfigError(path + ": expected '" + node.name + ": ros__parameters: {...}' (or " + node.fully_qualified() +
+      " or /**)");
   }
   NodeConfig c;
   std::vector<std::pair<std::string, YAML::Node>> flat;
@@ -209,9 +216,10 @@ void apply_override(NodeConfig & c, const std::string & assignment)
 }
 
 NodeConfig resolve_node_config(
-  const std::string & config_file, const std::vector<std::string> & overrides, const std::string & model)
+  const std::string & config_file, const std::vector<std::string> & overrides, const std::string & model,
+  const NodeName & node)
 {
-  NodeConfig config = config_file.empty() ? NodeConfig{} : load_node_config(config_file);
+  NodeConfig config = config_file.empty() ? NodeConfig{} : load_node_config(config_file, node);
   for (const auto & o : overrides) {apply_override(config, o);}
   if (!model.empty()) {config.model = model;}
   config.validate();

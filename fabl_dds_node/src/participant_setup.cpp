@@ -2,6 +2,7 @@
 
 #include <cstdlib>
 #include <memory>
+#include <vector>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
@@ -41,6 +42,7 @@ ParticipantOptions participant_options_from_environment(const std::string & name
 {
   ParticipantOptions o;
   o.name = name;
+  o.node.name = name;
   if (const char * d = std::getenv("ROS_DOMAIN_ID"); d && *d) {
     char * end = nullptr;
     const long v = std::strtol(d, &end, 10);
@@ -50,6 +52,10 @@ ParticipantOptions participant_options_from_environment(const std::string & name
     o.domain_id = static_cast<int>(v);
   }
   if (const char * l = std::getenv("ROS_LOCALHOST_ONLY")) {o.localhost_only = std::string(l) == "1";}
+  if (const char * e = std::getenv("ROS_SECURITY_ENCLAVE_OVERRIDE"); e && *e) {
+    if (e[0] != '/') {throw fabl_core::ConfigError(std::string("ROS_SECURITY_ENCLAVE_OVERRIDE='") + e + "': an enclave name starts with /");}
+    o.enclave = e;
+  }
   return o;
 }
 
@@ -58,6 +64,9 @@ dds::DomainParticipant * create_participant(const ParticipantOptions & o)
   auto * factory = dds::DomainParticipantFactory::get_instance();
   dds::DomainParticipantQos qos = factory->get_default_participant_qos();
   qos.name(o.name);
+  // As rmw_fastrtps writes it: ROS 2's graph tools read the participant's enclave from here.
+  const std::string user_data = "enclave=" + o.enclave + ";";
+  qos.user_data().data_vec(std::vector<eprosima::fastrtps::rtps::octet>(user_data.begin(), user_data.end()));
   if (o.localhost_only) {
     qos.transport().use_builtin_transports = false;
     qos.transport().user_transports.clear();

@@ -69,7 +69,12 @@ RecognizerNode::RecognizerNode(
     // The reader last: its listener may fire as soon as it exists.
     reader_ = check(subscriber->create_datareader(skeletons, reader_qos(*subscriber, config_.skeleton_qos), this),
         "skeleton reader");
+    graph_ = std::make_unique<RosGraphNode>(participant_, participant.node);
+    graph_->add(behavior_writer_);
+    graph_->add(statistics_writer_);
+    graph_->add(reader_);
   } catch (...) {
+    graph_.reset();
     participant_->delete_contained_entities();
     dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
     throw;
@@ -82,6 +87,7 @@ RecognizerNode::~RecognizerNode()
   if (participant_) {
     // Stop callbacks before the members they use go away.
     if (reader_) {reader_->set_listener(nullptr);}
+    graph_.reset();   // leaves the graph while its writer still exists
     participant_->delete_contained_entities();
     dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
   }

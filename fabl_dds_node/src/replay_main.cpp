@@ -19,6 +19,8 @@
 #include "fabl_core/datasets/msr_reader.hpp"
 #include "fabl_dds_node/conversions.hpp"
 #include "fabl_dds_node/participant_setup.hpp"
+#include "fabl_dds_node/ros_arguments.hpp"
+#include "fabl_dds_node/ros_graph.hpp"
 #include "fabl_dds_node/shutdown_signals.hpp"
 #include "fabl_idl/msg/SkeletonArrayPubSubTypes.h"
 
@@ -26,8 +28,16 @@ namespace fdds = eprosima::fastdds::dds;
 
 int main(int argc, char ** argv)
 {
+  fabl_dds_node::RosArguments ros;
+  try {
+    ros = fabl_dds_node::parse_ros_arguments(argc, argv, {"fabl_replay", "/"});
+  } catch (const fabl_core::FablError & e) {
+    std::fprintf(stderr, "fabl_replay: error: %s\n", e.what());
+    return 2;
+  }
   CLI::App app{"fabl_replay - publish recorded skeleton sequences on a DDS topic, one person per file, "
-    "all persons at once.\nDomain from ROS_DOMAIN_ID; ROS_LOCALHOST_ONLY=1 keeps all traffic on 127.0.0.1."};
+    "all persons at once.\nDomain from ROS_DOMAIN_ID; ROS_LOCALHOST_ONLY=1 keeps all traffic on 127.0.0.1.\n"
+    "ROS 2 arguments after --ros-args: -r __node:=NAME, -r __ns:=/NS, -r /topic:=/other, -e ENCLAVE."};
   std::vector<std::string> files;
   std::string format{"baxter"}, layout, topic{"/fabl/skeletons"}, frame_id{"camera"};
   double rate = 30.0, speed = 1.0, wait_timeout = 10.0;
@@ -49,13 +59,16 @@ int main(int argc, char ** argv)
   app.add_option("--wait-for-subscribers", wait_for, "Wait until this many readers match before publishing")
   ->capture_default_str();
   app.add_option("--wait-timeout", wait_timeout, "Give up waiting after this many seconds")->capture_default_str();
-  CLI11_PARSE(app, argc, argv);
+  const auto program_argv = ros.program_argv();
+  CLI11_PARSE(app, static_cast<int>(program_argv.size()), program_argv.data());
+  topic = ros.resolve_topic(topic);
   if (layout.empty()) {layout = format == "msr" ? "kinect_v1_20" : "openni15";}
 
   const fabl_dds_node::ShutdownSignals shutdown;   // before Fast DDS starts its threads
   auto interrupted = [&shutdown] {return shutdown.wait(0.0);};
 
   fdds::DomainParticipant * participant = nullptr;
+  std::unique_ptr<fabl_dds_node::RosGraphNode> graph;   // this node on the ROS 2 graph
   try {
     std::vector<fabl_core::SkeletonSequence> persons;
     for (const auto & arg : files) {
@@ -72,7 +85,11 @@ int main(int argc, char ** argv)
       for (std::size_t t = 0; t < rows.size(); ++t) {joined.positions.row(static_cast<Eigen::Index>(t)) = rows[t];}
       persons.push_back(std::move(joined));
     }
-    participant = fabl_dds_node::create_participant(fabl_dds_node::participant_options_from_environment("fabl_replay"));
+    auto options = fabl_dds_node::participant_options_from_environment("fabl_replay");
+    options.node = ros.node;
+    if (!ros.enclave.empty()) {options.enclave = ros.enclave;}
+    participant = fabl_dds_node::create_participant(options);
+    graph = std::make_unique<fabl_dds_node::RosGraphNode>(participant, options.node);
     fdds::TypeSupport type(new fabl_idl::msg::SkeletonArrayPubSubType());
     type.register_type(participant);
     auto * t = participant->create_topic(fabl_dds_node::dds_topic_name(topic), type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
@@ -81,6 +98,7 @@ int main(int argc, char ** argv)
     const fabl_dds_node::TopicQos sensor_data{"best_effort", "volatile", 5};
     auto * writer = pub->create_datawriter(t, fabl_dds_node::writer_qos(*pub, sensor_data));
     if (!writer) {throw fabl_core::FablError("could not create the writer");}
+    graph->add(writer);
 
     const auto wait_start = std::chrono::steady_clock::now();
     fdds::PublicationMatchedStatus matched;
@@ -132,6 +150,7 @@ int main(int argc, char ** argv)
               << std::endl;
   } catch (const fabl_core::FablError & e) {
     std::cerr << "fabl_replay: error: " << e.what() << std::endl;
+    graph.reset();
     if (participant) {
       participant->delete_contained_entities();
       fdds::DomainParticipantFactory::get_instance()->delete_participant(participant);
@@ -140,6 +159,7 @@ int main(int argc, char ** argv)
   }
   // Best-effort samples still in the send queue would be lost by an immediate teardown.
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  graph.reset();
   participant->delete_contained_entities();
   fdds::DomainParticipantFactory::get_instance()->delete_participant(participant);
   return 0;

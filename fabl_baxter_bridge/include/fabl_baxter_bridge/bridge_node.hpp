@@ -17,6 +17,7 @@
 
 #include "fabl_baxter_bridge/arm_trajectory.hpp"
 #include "fabl_baxter_bridge/task_state_machine.hpp"
+#include "fabl_dds_node/ros_graph.hpp"
 #include "fabl_dds_node/participant_setup.hpp"
 #include "fabl_idl/msg/Behavior.h"
 
@@ -93,6 +94,7 @@ private:
   eprosima::fastdds::dds::DataWriter * left_gripper_{nullptr};
   eprosima::fastdds::dds::DataWriter * right_gripper_{nullptr};
   eprosima::fastdds::dds::DataWriter * status_writer_{nullptr};
+  std::unique_ptr<fabl_dds_node::RosGraphNode> graph_;   // this node on the ROS 2 graph
 };
 
 }  // namespace fabl_baxter_bridge

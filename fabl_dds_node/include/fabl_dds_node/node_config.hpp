@@ -8,6 +8,8 @@
 
 #include "fabl_core/streaming/streaming_recognizer.hpp"
 
+#include "fabl_dds_node/node_name.hpp"
+
 namespace fabl_dds_node
 {
 
@@ -39,10 +41,11 @@ struct NodeConfig
   void validate() const;
 };
 
-/// Reads `<node_name>: ros__parameters: {...}` from @p path. Nested maps are flattened into dotted
+/// Reads `<node>: ros__parameters: {...}` from @p path, where <node> is, as in ROS 2, the node's fully
+/// qualified name (/ns/name), its name, or the wildcard /** (the first of them the file has). Nested maps are flattened into dotted
 /// keys (qos.skeletons.depth) as ROS 2 does; every key must be known.
 /// @throws fabl_core::ConfigError naming the file, line and key.
-NodeConfig load_node_config(const std::string & path, const std::string & node_name = "fabl_dds_node");
+NodeConfig load_node_config(const std::string & path, const NodeName & node = {"fabl_dds_node", "/"});
 
 /// Applies "key:=value" (ROS 2's syntax) or "key=value"; the value is parsed as YAML.
 /// @throws fabl_core::ConfigError naming the key.
@@ -54,7 +57,8 @@ void apply_override(NodeConfig & config, const std::string & assignment);
 /// (fabl_baxter_bridge --recognizer).
 /// @throws fabl_core::ConfigError naming the file, line or key.
 NodeConfig resolve_node_config(
-  const std::string & config_file, const std::vector<std::string> & overrides, const std::string & model = "");
+  const std::string & config_file, const std::vector<std::string> & overrides, const std::string & model = "",
+  const NodeName & node = {"fabl_dds_node", "/"});
 
 /// Every key the node understands, with a one-line description, for --help and the README.
 std::vector<std::pair<std::string, std::string>> node_config_keys();

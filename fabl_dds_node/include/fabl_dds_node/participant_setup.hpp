@@ -12,6 +12,7 @@
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 
 #include "fabl_dds_node/node_config.hpp"
+#include "fabl_dds_node/node_name.hpp"
 
 namespace fabl_dds_node
 {
@@ -20,10 +21,15 @@ struct ParticipantOptions
 {
   int domain_id{0};
   bool localhost_only{false};   ///< all traffic on 127.0.0.1: UDP whitelist, unicast discovery, shared memory
-  std::string name{"fabl_dds_node"};
+  std::string name{"fabl_dds_node"};   ///< the participant's name
+  /// The ROS node this participant holds (ros_graph.hpp): by default the executable's name in "/".
+  NodeName node{"fabl_dds_node", "/"};
+  /// The security enclave, as ROS 2 names it; in the participant's user data as `enclave=<enclave>;`,
+  /// where ROS 2 tools look for it. ROS_SECURITY_ENCLAVE_OVERRIDE sets it; default "/".
+  std::string enclave{"/"};
 };
 
-/// ROS_DOMAIN_ID (default 0, 0..232) and ROS_LOCALHOST_ONLY (1 = on).
+/// ROS_DOMAIN_ID (default 0, 0..232), ROS_LOCALHOST_ONLY (1 = on), ROS_SECURITY_ENCLAVE_OVERRIDE.
 /// @throws fabl_core::ConfigError for a value that is not a valid domain.
 ParticipantOptions participant_options_from_environment(const std::string & name);
 

@@ -19,6 +19,7 @@
 #include "fabl_dds_node/input_counters.hpp"
 #include "fabl_dds_node/node_config.hpp"
 #include "fabl_dds_node/participant_setup.hpp"
+#include "fabl_dds_node/ros_graph.hpp"
 #include "fabl_idl/msg/Behavior.h"
 #include "fabl_idl/msg/RecognizerStatistics.h"
 #include "fabl_idl/msg/SkeletonArray.h"
@@ -88,6 +89,7 @@ private:
   eprosima::fastdds::dds::DataReader * reader_{nullptr};
   eprosima::fastdds::dds::DataWriter * behavior_writer_{nullptr};
   eprosima::fastdds::dds::DataWriter * statistics_writer_{nullptr};
+  std::unique_ptr<RosGraphNode> graph_;       // this node on the ROS 2 graph
 };
 
 }  // namespace fabl_dds_node
