@@ -1,5 +1,6 @@
 #include "fabl_dds_node/node_config.hpp"
 
+
 #include <cmath>
 #include <fstream>
 #include <functional>
@@ -87,8 +88,48 @@ const std::map<std::string, Key> & keys()
   return k;
 }
 
+/// ROS 2's form, qos_overrides.<topic>.<publisher|subscription>.<policy>, for this node's two
+/// configurable endpoints (the statistics share the behaviours' QoS, as they share qos.behaviors).
+/// Returns false for any other key.
+bool set_qos_override(NodeConfig & c, const std::string & key, const YAML::Node & value)
+{
+  const std::string prefix = "qos_overrides.";
+  if (key.rfind(prefix, 0) != 0) {return false;}
+  // A ROS topic name has no dots, so the last two dots end the topic and the entity kind.
+  const std::string rest = key.substr(prefix.size());
+  const auto p2 = rest.rfind('.');
+  const auto p1 = p2 == std::string::npos || p2 == 0 ? std::string::npos : rest.rfind('.', p2 - 1);
+  if (p1 == std::string::npos) {
+    throw ConfigError("key '" + key + "': expected qos_overrides.<topic>.<publisher|subscription>.<policy>");
+  }
+  const std::string topic = rest.substr(0, p1), entity = rest.substr(p1 + 1, p2 - p1 - 1), policy = rest.substr(p2 + 1);
+  TopicQos * q = nullptr;
+  if (topic == c.skeleton_topic && entity == "subscription") {
+    q = &c.skeleton_qos;
+  } else if (topic == c.behavior_topic && entity == "publisher") {
+    q = &c.behavior_qos;
+  } else {
+    throw ConfigError("key '" + key + "': this node's endpoints are the subscription " + c.skeleton_topic +
+      " and the publisher " + c.behavior_topic + " (the statistics publisher shares its QoS)");
+  }
+  if (policy == "reliability") {
+    q->reliability = scalar<std::string>(value, key, "reliable or best_effort");
+  } else if (policy == "durability") {
+    q->durability = scalar<std::string>(value, key, "volatile or transient_local");
+  } else if (policy == "depth") {
+    q->depth = scalar<int>(value, key, "an integer");
+  } else if (policy == "history") {
+    const auto h = scalar<std::string>(value, key, "keep_last");
+    if (h != "keep_last") {throw ConfigError("key '" + key + "': '" + h + "': only keep_last is supported");}
+  } else {
+    throw ConfigError("key '" + key + "': unknown policy '" + policy + "' (known: reliability, durability, history, depth)");
+  }
+  return true;
+}
+
 void set_key(NodeConfig & c, const std::string & key, const YAML::Node & value)
 {
+  if (set_qos_override(c, key, value)) {return;}
   const auto it = keys().find(key);
   if (it == keys().end()) {
     std::string known;
@@ -178,11 +219,16 @@ NodeConfig load_node_config(const std::string & path, const NodeName & node)
   NodeConfig c;
   std::vector<std::pair<std::string, YAML::Node>> flat;
   flatten(params, "", flat);
-  for (const auto & [key, value] : flat) {
-    try {
-      set_key(c, key, value);
-    } catch (const ConfigError & e) {
-      throw ConfigError(path + ":" + std::to_string(value.Mark().line + 1) + ": " + e.what());
+  // qos_overrides name topics: after the topics themselves are set, wherever they stand in the file. (Two
+  // passes rather than a reordering: assigning a YAML::Node writes into the node it refers to.)
+  for (const bool overrides : {false, true}) {
+    for (const auto & [key, value] : flat) {
+      if ((key.rfind("qos_overrides.", 0) == 0) != overrides) {continue;}
+      try {
+        set_key(c, key, value);
+      } catch (const ConfigError & e) {
+        throw ConfigError(path + ":" + std::to_string(value.Mark().line + 1) + ": " + e.what());
+      }
     }
   }
   // A relative model path is relative to the parameter file, so that a config folder can travel.
@@ -230,6 +276,10 @@ std::vector<std::pair<std::string, std::string>> node_config_keys()
 {
   std::vector<std::pair<std::string, std::string>> out;
   for (const auto & kv : keys()) {out.emplace_back(kv.first, kv.second.description);}
+  out.emplace_back("qos_overrides.<skeleton_topic>.subscription.<policy>",
+    "ROS 2's form of the qos.skeletons keys; policy: reliability, durability, history (keep_last), depth");
+  out.emplace_back("qos_overrides.<behavior_topic>.publisher.<policy>",
+    "ROS 2's form of the qos.behaviors keys (the statistics share them)");
   return out;
 }
 

@@ -1,5 +1,6 @@
 #include "fabl_dds_node/participant_setup.hpp"
 
+#include <algorithm>
 #include <cstdlib>
 #include <memory>
 #include <vector>
@@ -27,14 +28,20 @@ constexpr uint32_t kMaxInitialPeersRange = 32;
 constexpr uint32_t kSocketBufferBytes = 4u << 20;
 constexpr uint32_t kShmPortQueueCapacity = 4096;
 
-eprosima::fastrtps::rtps::Locator_t loopback_locator()
+/// A UDPv4 locator of @p address; port 0: Fast DDS fills in the well-known ports of the domain.
+eprosima::fastrtps::rtps::Locator_t udp_locator(const std::string & address)
 {
   eprosima::fastrtps::rtps::Locator_t loc;
   loc.kind = LOCATOR_KIND_UDPv4;
-  eprosima::fastrtps::rtps::IPLocator::setIPv4(loc, 127, 0, 0, 1);
-  loc.port = 0;   // 0: Fast DDS fills in the well-known ports of the domain
+  eprosima::fastrtps::rtps::IPLocator::setIPv4(loc, address);
+  loc.port = 0;
   return loc;
 }
+
+eprosima::fastrtps::rtps::Locator_t loopback_locator() {return udp_locator("127.0.0.1");}
+
+/// RTPS's default multicast address of discovery.
+constexpr const char * kDiscoveryMulticast = "239.255.0.1";
 
 }  // namespace
 
@@ -51,7 +58,41 @@ ParticipantOptions participant_options_from_environment(const std::string & name
     }
     o.domain_id = static_cast<int>(v);
   }
-  if (const char * l = std::getenv("ROS_LOCALHOST_ONLY")) {o.localhost_only = std::string(l) == "1";}
+  const char * range = std::getenv("ROS_AUTOMATIC_DISCOVERY_RANGE");
+  if (range && *range) {
+    const std::string r = range;
+    if (r == "LOCALHOST") {
+      o.localhost_only = true;
+    } else if (r == "SUBNET") {
+      o.discovery = DiscoveryRange::subnet;
+    } else if (r == "OFF") {
+      o.discovery = DiscoveryRange::off;
+    } else if (r == "SYSTEM_DEFAULT") {
+      o.discovery = DiscoveryRange::system_default;
+    } else {
+      throw fabl_core::ConfigError("ROS_AUTOMATIC_DISCOVERY_RANGE='" + r + "': expected SUBNET, LOCALHOST, OFF or SYSTEM_DEFAULT");
+    }
+  } else if (const char * l = std::getenv("ROS_LOCALHOST_ONLY")) {
+    o.localhost_only = std::string(l) == "1";
+  }
+  if (const char * peers = std::getenv("ROS_STATIC_PEERS"); peers && *peers) {
+    std::string list = peers;
+    for (std::size_t start = 0; start <= list.size(); ) {
+      const auto end = std::min(list.find(';', start), list.size());
+      std::string peer = list.substr(start, end - start);
+      start = end + 1;
+      if (peer.empty()) {continue;}
+      if (peer == "localhost") {peer = "127.0.0.1";}
+      if (!eprosima::fastrtps::rtps::IPLocator::isIPv4(peer)) {
+        throw fabl_core::ConfigError("ROS_STATIC_PEERS: '" + peer + "' is not an IPv4 address");
+      }
+      if (o.localhost_only && peer.rfind("127.", 0) != 0) {
+        throw fabl_core::ConfigError("ROS_STATIC_PEERS: '" + peer + "' cannot be reached with the discovery range "
+          "LOCALHOST (ROS_LOCALHOST_ONLY=1): this host only");
+      }
+      o.static_peers.push_back(peer);
+    }
+  }
   if (const char * e = std::getenv("ROS_SECURITY_ENCLAVE_OVERRIDE"); e && *e) {
     if (e[0] != '/') {throw fabl_core::ConfigError(std::string("ROS_SECURITY_ENCLAVE_OVERRIDE='") + e + "': an enclave name starts with /");}
     o.enclave = e;
@@ -88,6 +129,23 @@ dds::DomainParticipant * create_participant(const ParticipantOptions & o)
     qos.wire_protocol().default_unicast_locator_list.clear();
     qos.wire_protocol().default_multicast_locator_list.clear();
     qos.wire_protocol().default_unicast_locator_list.push_back(loopback_locator());
+    for (const auto & peer : o.static_peers) {
+      if (peer != "127.0.0.1") {builtin.initialPeersList.push_back(udp_locator(peer));}
+    }
+  } else if (o.discovery == DiscoveryRange::off) {
+    // Only the static peers: no multicast locator to listen on or announce to. A unicast metatraffic
+    // locator on any address keeps Fast DDS from adding its multicast default.
+    auto & builtin = qos.wire_protocol().builtin;
+    builtin.metatrafficMulticastLocatorList.clear();
+    builtin.metatrafficUnicastLocatorList.clear();
+    builtin.metatrafficUnicastLocatorList.push_back(udp_locator("0.0.0.0"));
+    builtin.initialPeersList.clear();
+    for (const auto & peer : o.static_peers) {builtin.initialPeersList.push_back(udp_locator(peer));}
+  } else if (o.discovery == DiscoveryRange::subnet && !o.static_peers.empty()) {
+    // Initial peers replace the multicast default: keep announcing there too.
+    auto & builtin = qos.wire_protocol().builtin;
+    builtin.initialPeersList.push_back(udp_locator(kDiscoveryMulticast));
+    for (const auto & peer : o.static_peers) {builtin.initialPeersList.push_back(udp_locator(peer));}
   }
   auto * p = factory->create_participant(static_cast<dds::DomainId_t>(o.domain_id), qos);
   if (!p) {throw fabl_core::FablError("Fast DDS could not create a participant on domain " + std::to_string(o.domain_id));}

@@ -126,4 +126,42 @@ TEST(NodeConfig, ros_topics_map_to_dds_topics_with_rt_prefix)
   EXPECT_THROW(fabl_dds_node::dds_topic_name("/fabl//x"), fabl_core::ConfigError);
 }
 
+TEST(NodeConfig, qos_overrides_in_ros2_form_set_the_endpoints_qos)
+{
+  // Nested as ROS 2 writes them, before the topic they name is set: applied after it, wherever it stands.
+  const auto path = write(
+    "fabl_dds_node:\n  ros__parameters:\n    model: m.yaml\n"
+    "    qos_overrides:\n      /camera/skeletons:\n        subscription:\n          reliability: reliable\n          depth: 50\n"
+    "    skeleton_topic: /camera/skeletons\n");
+  auto c = fabl_dds_node::load_node_config(path);
+  EXPECT_EQ(c.skeleton_qos.reliability, "reliable");
+  EXPECT_EQ(c.skeleton_qos.depth, 50);
+  fabl_dds_node::apply_override(c, "qos_overrides./fabl/behaviors.publisher.durability:=transient_local");
+  EXPECT_EQ(c.behavior_qos.durability, "transient_local");
+  expect_config_error([&] {fabl_dds_node::apply_override(c, "qos_overrides./other.publisher.depth:=3");},
+    "the subscription /camera/skeletons and the publisher /fabl/behaviors");
+  expect_config_error([&] {fabl_dds_node::apply_override(c, "qos_overrides./fabl/behaviors.subscription.depth:=3");},
+    "this node's endpoints");
+  expect_config_error([&] {fabl_dds_node::apply_override(c, "qos_overrides./fabl/behaviors.publisher.deadline:=3");},
+    "unknown policy 'deadline'");
+  expect_config_error([&] {fabl_dds_node::apply_override(c, "qos_overrides./fabl/behaviors.publisher.history:=keep_all");},
+    "only keep_last");
+  expect_config_error([&] {fabl_dds_node::apply_override(c, "qos_overrides.depth:=3");}, "expected qos_overrides.<topic>");
+  c.behavior_qos.depth = 0;
+  expect_config_error([&] {c.validate();}, "depth");
+}
+
+TEST(NodeConfig, parameter_files_are_found_by_full_name_name_or_wildcard)
+{
+  const fabl_dds_node::NodeName renamed{"recognizer", "/perception"};
+  auto c = fabl_dds_node::load_node_config(write("/perception/recognizer:\n  ros__parameters:\n    stride: 4\n"), renamed);
+  EXPECT_EQ(c.streaming.stride, 4);
+  c = fabl_dds_node::load_node_config(write("recognizer:\n  ros__parameters:\n    stride: 5\n"), renamed);
+  EXPECT_EQ(c.streaming.stride, 5);
+  c = fabl_dds_node::load_node_config(write("/**:\n  ros__parameters:\n    stride: 6\n"), renamed);
+  EXPECT_EQ(c.streaming.stride, 6);
+  expect_config_error([&] {fabl_dds_node::load_node_config(write("fabl_dds_node:\n  ros__parameters: {}\n"), renamed);},
+    "expected 'recognizer: ros__parameters");
+}
+
 }  // namespace

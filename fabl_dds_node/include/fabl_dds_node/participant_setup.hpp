@@ -4,6 +4,7 @@
 /// with ROS_LOCALHOST_ONLY=1, ROS 2's QoS profiles set explicitly (Fast DDS's defaults differ).
 
 #include <string>
+#include <vector>
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
@@ -17,10 +18,23 @@
 namespace fabl_dds_node
 {
 
+/// ROS 2's ROS_AUTOMATIC_DISCOVERY_RANGE (Iron and later).
+enum class DiscoveryRange
+{
+  subnet,           ///< Fast DDS's multicast discovery on every interface (ROS 2's default)
+  localhost,        ///< this host only: loopback transports and unicast discovery on 127.0.0.1
+  off,              ///< no automatic discovery: only ROS_STATIC_PEERS are contacted
+  system_default,   ///< Fast DDS's settings as they are (XML profiles, ROS_DISCOVERY_SERVER)
+};
+
 struct ParticipantOptions
 {
   int domain_id{0};
   bool localhost_only{false};   ///< all traffic on 127.0.0.1: UDP whitelist, unicast discovery, shared memory
+  /// Without localhost_only; ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST sets localhost_only instead.
+  DiscoveryRange discovery{DiscoveryRange::subnet};
+  /// ROS_STATIC_PEERS: IPv4 addresses contacted for discovery beside (or, with off, instead of) the range's.
+  std::vector<std::string> static_peers;
   std::string name{"fabl_dds_node"};   ///< the participant's name
   /// The ROS node this participant holds (ros_graph.hpp): by default the executable's name in "/".
   NodeName node{"fabl_dds_node", "/"};
@@ -29,7 +43,9 @@ struct ParticipantOptions
   std::string enclave{"/"};
 };
 
-/// ROS_DOMAIN_ID (default 0, 0..232), ROS_LOCALHOST_ONLY (1 = on), ROS_SECURITY_ENCLAVE_OVERRIDE.
+/// ROS_DOMAIN_ID (default 0, 0..232); ROS_AUTOMATIC_DISCOVERY_RANGE (SUBNET, LOCALHOST, OFF, SYSTEM_DEFAULT)
+/// and ROS_STATIC_PEERS (addresses separated by ;), Jazzy's discovery variables; ROS_LOCALHOST_ONLY (1 = on,
+/// Humble's, used when ROS_AUTOMATIC_DISCOVERY_RANGE is unset); ROS_SECURITY_ENCLAVE_OVERRIDE.
 /// @throws fabl_core::ConfigError for a value that is not a valid domain.
 ParticipantOptions participant_options_from_environment(const std::string & name);
 
