@@ -12,8 +12,9 @@ packages=(
   # fabl_idl and fabl_dds_node: Fast DDS, its code generator and ROS 2's message translator;
   # Cyclone DDS (and its idlc) as the second vendor of the interoperability test
   libfastrtps-dev fastddsgen rosidl-tools cyclonedds-dev cyclonedds-tools
-  # tests and benchmarks; qemu-user runs the portable build on an older CPU model (no AVX)
-  libgtest-dev libgmock-dev googletest libbenchmark-dev qemu-user
+  # tests and benchmarks; qemu-user runs the portable build on an older CPU model (no AVX); iproute2
+  # makes the multi-host test's network namespaces, fastdds-tools its discovery server
+  libgtest-dev libgmock-dev googletest libbenchmark-dev qemu-user iproute2 fastdds-tools
   # colcon (the command, as ROS users type it) and the extensions this workspace relies on; without
   # recursive-crawl colcon finds no packages and still exits 0
   colcon python3-colcon-core python3-colcon-recursive-crawl python3-colcon-cmake

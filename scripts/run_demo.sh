@@ -9,12 +9,17 @@
 #   (FABL_DEMO_SPEED=2 replays twice as fast, but the robot's motions keep their own speed, so the person
 #   then gestures while the arm still moves and the task falls behind: the bridge ignores those triggers
 #   and pauses at step 3 of 6, exit 1; FABL_DEMO_NO_BUILD=1 skips the build; FABL_DEMO_COMPOSED=1 runs the
-#   recogniser inside fabl_baxter_bridge, `--recognizer`, instead of as a fabl_dds_node process)
+#   recogniser inside fabl_baxter_bridge, `--recognizer`, instead of as a fabl_dds_node process;
+#   FABL_DEMO_CAMERA, FABL_DEMO_PERCEPTION, FABL_DEMO_ROBOT: command prefixes that run the replay, the
+#   node and the bridge on hosts of their own, e.g. "ip netns exec camera", as test/multi_host.sh does;
+#   FABL_DEMO_NETWORK=hosts then leaves discovery to the environment instead of keeping it on 127.0.0.1)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 if [ "${1:-}" = "--baxter-data" ]; then shift; exec scripts/run_bridge_demo.sh "$@"; fi
 [ "${FABL_DEMO_NO_BUILD:-0}" = 1 ] || scripts/build.sh >/dev/null
-export ROS_LOCALHOST_ONLY=1 ROS_DOMAIN_ID="${ROS_DOMAIN_ID:-44}"
+if [ "${FABL_DEMO_NETWORK:-localhost}" = localhost ]; then export ROS_LOCALHOST_ONLY=1; fi
+export ROS_DOMAIN_ID="${ROS_DOMAIN_ID:-44}"
+camera=${FABL_DEMO_CAMERA:-} perception=${FABL_DEMO_PERCEPTION:-} robot=${FABL_DEMO_ROBOT:-}
 speed="${FABL_DEMO_SPEED:-1}"
 bin=install
 work=$(mktemp -d)
@@ -26,19 +31,19 @@ $bin/fabl_core/bin/fabl -q train --data "$work/train" -o "$work/model.yaml"
 $bin/fabl_core/bin/fabl -q synth --session "$work/session.txt" --session-subject 9 > "$work/schedule.json"
 if [ "${FABL_DEMO_COMPOSED:-0}" = 1 ]; then
   echo "[demo] composed: the recogniser runs inside fabl_baxter_bridge (one DDS hop less)"
-  $bin/fabl_baxter_bridge/bin/fabl_baxter_bridge --task config/serving_drinks.yaml \
+  $robot $bin/fabl_baxter_bridge/bin/fabl_baxter_bridge --task config/serving_drinks.yaml \
     --recognizer config/fabl_dds_node.yaml --recognizer-param model:="$work/model.yaml" \
     2> >(tee "$work/bridge.log" | grep --line-buffered -v ': none' >&2) &
   bridge_pid=$!
 else
-  $bin/fabl_dds_node/bin/fabl_dds_node --config config/fabl_dds_node.yaml -p model:="$work/model.yaml" \
+  $perception $bin/fabl_dds_node/bin/fabl_dds_node --config config/fabl_dds_node.yaml -p model:="$work/model.yaml" \
     2> >(grep --line-buffered -v ': none' | tee "$work/node.log" >&2) &
   node_pid=$!
-  $bin/fabl_baxter_bridge/bin/fabl_baxter_bridge --task config/serving_drinks.yaml 2> >(tee "$work/bridge.log" >&2) &
+  $robot $bin/fabl_baxter_bridge/bin/fabl_baxter_bridge --task config/serving_drinks.yaml 2> >(tee "$work/bridge.log" >&2) &
   bridge_pid=$!
 fi
 echo "[demo] replaying person 9: $(/usr/bin/python3 -c "import json,sys; print(', '.join(g['gesture'] for g in json.load(open(sys.argv[1]))))" "$work/schedule.json")"
-$bin/fabl_dds_node/bin/fabl_replay --format baxter --speed "$speed" --wait-for-subscribers 1 "$work/session.txt" \
+$camera $bin/fabl_dds_node/bin/fabl_replay --format baxter --speed "$speed" --wait-for-subscribers 1 "$work/session.txt" \
   2> >(tee "$work/replay.log" >&2)
 sleep 3
 kill -INT $bridge_pid; wait $bridge_pid || true

@@ -78,3 +78,12 @@ if(BUILD_TESTING)
   gtest_discover_tests(test_ros_graph DISCOVERY_TIMEOUT 60)
 endif()
 
+# The demo across three hosts (network namespaces joined by a virtual LAN; needs root, as CI runs), with
+# ordinary multicast discovery and with a Fast DDS discovery server and multicast off.
+if(BUILD_TESTING)
+  foreach(mode subnet discovery_server)
+    add_test(NAME multi_host_${mode} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/multi_host.sh ${mode})
+    set_tests_properties(multi_host_${mode} PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
+  endforeach()
+endif()
+
