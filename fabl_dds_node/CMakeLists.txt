@@ -71,19 +71,9 @@ if(BUILD_TESTING)
   # Cyclone DDS side of the interoperability test: C types by idlc from the same IDL (no type
   # information, so that matching is by ROS 2 type name as with Fast DDS).
   find_package(CycloneDDS REQUIRED)
-  find_program(CYCLONE_IDLC idlc REQUIRED)   # Debian: cyclonedds-tools
   set(cyclone_gen ${CMAKE_CURRENT_BINARY_DIR}/cyclone_types)
-  set(cyclone_sources "")
-  foreach(idl builtin_interfaces/msg/Time std_msgs/msg/Header fabl_idl/msg/Skeleton fabl_idl/msg/SkeletonArray fabl_idl/msg/Behavior)
-    get_filename_component(dir ${idl} DIRECTORY)
-    add_custom_command(OUTPUT ${cyclone_gen}/${idl}.c ${cyclone_gen}/${idl}.h
-      COMMAND ${CMAKE_COMMAND} -E make_directory ${cyclone_gen}/${dir}
-      COMMAND ${CYCLONE_IDLC} -t -W no-implicit-extensibility -I ${fabl_idl_IDL_DIR} -o ${cyclone_gen}/${dir} ${fabl_idl_IDL_DIR}/${idl}.idl
-      DEPENDS ${fabl_idl_IDL_DIR}/${idl}.idl
-      COMMENT "idlc ${idl}.idl"
-      VERBATIM)
-    list(APPEND cyclone_sources ${cyclone_gen}/${idl}.c)
-  endforeach()
+  fabl_idl_cyclone_types(cyclone_sources ${cyclone_gen} builtin_interfaces/msg/Time std_msgs/msg/Header
+    fabl_idl/msg/Skeleton fabl_idl/msg/SkeletonArray fabl_idl/msg/Behavior)
   add_executable(test_cyclone_interop test/test_cyclone_interop.cpp ${cyclone_sources})
   target_include_directories(test_cyclone_interop PRIVATE ${cyclone_gen})
   target_link_libraries(test_cyclone_interop PRIVATE fabl_core::fabl_tools CycloneDDS::ddsc GTest::gtest GTest::gtest_main)

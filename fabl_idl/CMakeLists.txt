@@ -1,28 +1,12 @@
 cmake_minimum_required(VERSION 3.16)
 project(fabl_idl VERSION 0.1.0 LANGUAGES CXX)
-# The FABL messages, written as ROS 2 interface files (msg/*.msg). In a ROS 2 workspace they build with
-# rosidl like any interface package; here, without ROS 2, ROS 2's own translator (rosidl-tools) turns
-# them into IDL and fastddsgen -typeros2 into Fast DDS types named as ROS 2 names them
+# The FABL messages, written as ROS 2 interface files (msg/*.msg). Without ROS 2, ROS 2's own translator
+# (rosidl-tools) turns them into IDL and fastddsgen -typeros2 into Fast DDS types named as ROS 2 names them
 # (fabl_idl::msg::dds_::Skeleton_), all inside the build tree.
 
 set(FABL_MESSAGES Skeleton SkeletonArray Behavior RecognizerStatistics BridgeStatus BridgeCommand)
 # Baxter's own messages (baxter_core_msgs), restated from its SDK for builds without it.
 set(BAXTER_MESSAGES JointCommand EndEffectorCommand)
-
-find_package(rosidl_default_generators QUIET)
-if(rosidl_default_generators_FOUND)
-  find_package(ament_cmake REQUIRED)
-  find_package(builtin_interfaces REQUIRED)
-  find_package(std_msgs REQUIRED)
-  set(msg_files "")
-  foreach(m ${FABL_MESSAGES})
-    list(APPEND msg_files "msg/${m}.msg")
-  endforeach()
-  rosidl_generate_interfaces(${PROJECT_NAME} ${msg_files} DEPENDENCIES builtin_interfaces std_msgs)
-  ament_export_dependencies(rosidl_default_runtime)
-  ament_package()
-  return()
-endif()
 
 find_package(fastcdr REQUIRED)
 find_package(fastrtps REQUIRED)
@@ -118,10 +102,12 @@ file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/fabl_idlConfig.cmake
   "include(CMakeFindDependencyMacro)\nfind_dependency(fastcdr)\nfind_dependency(fastrtps)\ninclude(\"\${CMAKE_CURRENT_LIST_DIR}/fabl_idlTargets.cmake\")\n"
   "# The messages' IDL (with include guards), for other IDL compilers such as Cyclone DDS's idlc.\n"
   "get_filename_component(fabl_idl_IDL_DIR \"\${CMAKE_CURRENT_LIST_DIR}/../../../share/fabl_idl/idl\" ABSOLUTE)\n"
-  "set(fabl_idl_ROS_GID_SIZE ${FABL_ROS_GID_SIZE})\n")
+  "set(fabl_idl_ROS_GID_SIZE ${FABL_ROS_GID_SIZE})\n"
+  "include(\"\${CMAKE_CURRENT_LIST_DIR}/fabl_idl_cyclone.cmake\")\n")
 include(CMakePackageConfigHelpers)
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/fabl_idlConfigVersion.cmake COMPATIBILITY SameMajorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/fabl_idlConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/fabl_idlConfigVersion.cmake
+  ${CMAKE_CURRENT_SOURCE_DIR}/cmake/fabl_idl_cyclone.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fabl_idl)
 
 option(BUILD_TESTING "Build the tests" ON)

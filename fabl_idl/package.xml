@@ -8,12 +8,6 @@
   <license>Apache-2.0</license>
 
   <buildtool_depend>cmake</buildtool_depend>
-  <!-- In a ROS 2 workspace the same package builds with rosidl (see CMakeLists.txt). -->
-  <buildtool_depend condition="$ROS_VERSION == 2">rosidl_default_generators</buildtool_depend>
-  <depend condition="$ROS_VERSION == 2">builtin_interfaces</depend>
-  <depend condition="$ROS_VERSION == 2">std_msgs</depend>
-  <exec_depend condition="$ROS_VERSION == 2">rosidl_default_runtime</exec_depend>
-  <member_of_group condition="$ROS_VERSION == 2">rosidl_interface_packages</member_of_group>
 
   <build_depend>fastddsgen</build_depend>
   <build_depend>rosidl-tools</build_depend>

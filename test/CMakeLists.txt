@@ -55,19 +55,9 @@ if(BUILD_TESTING)
   enable_language(C)
   find_package(fabl_idl REQUIRED)
   find_package(CycloneDDS REQUIRED)
-  find_program(CYCLONE_IDLC idlc REQUIRED)   # Debian: cyclonedds-tools
   set(cyclone_gen ${CMAKE_CURRENT_BINARY_DIR}/cyclone_types)
-  set(cyclone_sources "")
-  foreach(idl rmw_dds_common/msg/Gid rmw_dds_common/msg/NodeEntitiesInfo rmw_dds_common/msg/ParticipantEntitiesInfo)
-    get_filename_component(dir ${idl} DIRECTORY)
-    add_custom_command(OUTPUT ${cyclone_gen}/${idl}.c ${cyclone_gen}/${idl}.h
-      COMMAND ${CMAKE_COMMAND} -E make_directory ${cyclone_gen}/${dir}
-      COMMAND ${CYCLONE_IDLC} -t -W no-implicit-extensibility -I ${fabl_idl_IDL_DIR} -o ${cyclone_gen}/${dir} ${fabl_idl_IDL_DIR}/${idl}.idl
-      DEPENDS ${fabl_idl_IDL_DIR}/${idl}.idl
-      COMMENT "idlc ${idl}.idl"
-      VERBATIM)
-    list(APPEND cyclone_sources ${cyclone_gen}/${idl}.c)
-  endforeach()
+  fabl_idl_cyclone_types(cyclone_sources ${cyclone_gen}
+    rmw_dds_common/msg/Gid rmw_dds_common/msg/NodeEntitiesInfo rmw_dds_common/msg/ParticipantEntitiesInfo)
   add_executable(test_ros_graph test_ros_graph.cpp ${cyclone_sources})
   target_compile_features(test_ros_graph PRIVATE cxx_std_17)
   target_include_directories(test_ros_graph PRIVATE ${cyclone_gen})
