@@ -42,7 +42,7 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/fabl_baxter_bridgeC
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/fabl_baxter_bridgeConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/fabl_baxter_bridgeConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/${PROJECT_NAME})
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/../config/serving_drinks.yaml DESTINATION share/${PROJECT_NAME}/config)
+install(FILES config/serving_drinks.yaml DESTINATION share/${PROJECT_NAME}/config)   # its own; config/ at the root links here
 
 if(BUILD_TESTING)
   include(CTest)
@@ -51,11 +51,11 @@ if(BUILD_TESTING)
   foreach(t test_task test_task_state_machine test_arm_trajectory)
     add_executable(${t} test/${t}.cpp)
     target_link_libraries(${t} PRIVATE fabl_baxter_bridge_core GTest::gtest GTest::gtest_main)
-    target_compile_definitions(${t} PRIVATE FABL_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../config")
+    target_compile_definitions(${t} PRIVATE FABL_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")
     gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60)
   endforeach()
   add_executable(test_bridge_node test/test_bridge_node.cpp)
   target_link_libraries(test_bridge_node PRIVATE fabl_baxter_bridge_node_lib GTest::gtest GTest::gtest_main)
-  target_compile_definitions(test_bridge_node PRIVATE FABL_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../config")
+  target_compile_definitions(test_bridge_node PRIVATE FABL_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")
   gtest_discover_tests(test_bridge_node DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "ROS_LOCALHOST_ONLY=1")
 endif()

@@ -86,8 +86,9 @@ if(FABL_SANITIZE)
   endforeach()
 endif()
 
-# Where the installed tool finds the shipped layouts (config/layouts at the workspace root).
-set(FABL_CONFIG_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/../config)
+# The package's own configuration: the shipped layouts (the workspace's config/layouts links here). The
+# installed tool finds them in share/fabl_core/layouts, a tool run from the build tree here.
+set(FABL_CONFIG_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/config)
 set(FABL_SHARE_DIR share/fabl_core)
 
 add_executable(fabl

@@ -45,14 +45,14 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/fabl_dds_nodeConfig
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/fabl_dds_nodeConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/fabl_dds_nodeConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fabl_dds_node)
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/../config/ DESTINATION share/${PROJECT_NAME}/config FILES_MATCHING PATTERN "*.yaml")
+install(FILES config/fabl_dds_node.yaml DESTINATION share/${PROJECT_NAME}/config)   # its own; config/ at the root links here
 
 if(FABL_BUILD_BENCHMARKS)
   set(FABL_DATASETS_DIR ${CMAKE_CURRENT_SOURCE_DIR}/../../shared/datasets CACHE PATH "Folder with the real data sets")
   add_executable(bench_dds bench/bench_dds_main.cpp bench/bench_dds_support.cpp bench/bench_dds_latency.cpp bench/bench_dds_soak.cpp)
   target_link_libraries(bench_dds PRIVATE fabl_dds_node_lib fabl_core::fabl_tools)
   target_compile_definitions(bench_dds PRIVATE FABL_DDS_NODE_EXECUTABLE="$<TARGET_FILE:fabl_dds_node>"
-    FABL_DATASETS_DIR="${FABL_DATASETS_DIR}" FABL_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../config")
+    FABL_DATASETS_DIR="${FABL_DATASETS_DIR}" FABL_LAYOUTS_DIR="${fabl_core_LAYOUTS_DIR}")
   install(TARGETS bench_dds RUNTIME DESTINATION ${CMAKE_INSTALL_LIBDIR}/${PROJECT_NAME})
 endif()
 
@@ -63,7 +63,7 @@ if(BUILD_TESTING)
   foreach(t test_node_config test_conversions test_recognizer_node test_ros_arguments test_participant_setup)
     add_executable(${t} test/${t}.cpp)
     target_link_libraries(${t} PRIVATE fabl_dds_node_lib fabl_core::fabl_tools GTest::gtest GTest::gtest_main)
-    target_compile_definitions(${t} PRIVATE FABL_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../config")
+    target_compile_definitions(${t} PRIVATE FABL_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")
     # Every participant in the tests stays on 127.0.0.1 (Jazzy's variable here, Humble's in the other tests).
     gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST")
   endforeach()

@@ -63,7 +63,7 @@ if(BUILD_TESTING)
   target_include_directories(test_ros_graph PRIVATE ${cyclone_gen})
   target_link_libraries(test_ros_graph PRIVATE CycloneDDS::ddsc GTest::gtest GTest::gtest_main)
   target_compile_definitions(test_ros_graph PRIVATE
-    FABL_INSTALL_ROOT="${FABL_INSTALL_ROOT}" FABL_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../config"
+    FABL_INSTALL_ROOT="${FABL_INSTALL_ROOT}" FABL_TASK_FILE="${FABL_INSTALL_ROOT}/fabl_baxter_bridge/share/fabl_baxter_bridge/config/serving_drinks.yaml"
     FABL_ROS_GID_SIZE=${fabl_idl_ROS_GID_SIZE})
   gtest_discover_tests(test_ros_graph DISCOVERY_TIMEOUT 60)
 endif()

@@ -218,7 +218,7 @@ TEST_F(RosGraph, each_executable_announces_its_node_and_exactly_its_endpoints)
          "--ros-args", "-r", "__node:=recognizer", "-r", "__ns:=/perception", "-r", "/fabl/skeletons:=/camera/skeletons"});
   start({FABL_INSTALL_ROOT "/fabl_dds_node/bin/fabl_replay", "--loops", "0", "--wait-for-subscribers", "0",
          "--topic", "/camera/skeletons", dir_ + "/s1_a1_e1.txt"});
-  start({FABL_INSTALL_ROOT "/fabl_baxter_bridge/bin/fabl_baxter_bridge", "--task", FABL_CONFIG_DIR "/serving_drinks.yaml"});
+  start({FABL_INSTALL_ROOT "/fabl_baxter_bridge/bin/fabl_baxter_bridge", "--task", FABL_TASK_FILE});
   // fabl_dds_node: skeletons in; behaviours and statistics out. fabl_replay: skeletons out.
   // fabl_baxter_bridge: behaviours and commands in; 4 Baxter command topics and its status out.
   const auto done = [](const std::map<Gid, Participant> & g) {

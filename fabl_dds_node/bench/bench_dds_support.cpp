@@ -112,7 +112,7 @@ bool load_data(Data & d, const std::string & recipe)
     std::printf("bench_dds: skipped: no Baxter data in %s\n", dir.c_str());
     return false;
   }
-  const auto layout = fabl_core::load_joint_layout(std::string(FABL_CONFIG_DIR) + "/layouts/openni15.yaml");
+  const auto layout = fabl_core::load_joint_layout(std::string(FABL_LAYOUTS_DIR) + "/openni15.yaml");
   const auto ds = fabl_core::read_baxter_dataset(dir, layout);
   std::vector<const fabl_core::LabeledSequence *> train;
   for (const auto & s : ds.sequences) {

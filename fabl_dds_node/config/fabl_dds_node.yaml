@@ -1,0 +1,22 @@
+# Parameters of fabl_dds_node (ROS 2 parameter-file layout). Every key: `fabl_dds_node --list-parameters`.
+# Use: fabl_dds_node --config config/fabl_dds_node.yaml -p model:=/path/model.yaml
+fabl_dds_node:
+  ros__parameters:
+    model: ""                       # model file written by `fabl train` (required; relative to this file)
+    skeleton_topic: /fabl/skeletons # fabl_idl/msg/SkeletonArray in
+    behavior_topic: /fabl/behaviors # fabl_idl/msg/Behavior out
+    statistics_topic: /fabl/statistics
+    statistics_period: 1.0          # s
+    warning_period: 5.0             # s between repeated warnings about bad input
+    publish_rejected: true          # publish decisions below the thresholds as label none
+    log_behaviors: changes          # print decisions: changes (of a person's label), all, none
+    window_frames: 45               # 1.5 s at 30 Hz
+    window_seconds: 0.0             # > 0: a window in seconds instead of frames
+    min_frames: 0                   # 0: decide once the window is full
+    stride: 1                       # decide every frame
+    min_score: 0.3                  # reject below this best score (one-hot targets: ~1 is a clear match)
+    min_margin: 0.1                 # reject when best - second best is below this
+    person_timeout: 1.0             # s without frames before a person is forgotten
+    qos:
+      skeletons: {reliability: best_effort, durability: volatile, depth: 5}   # ROS 2 sensor data
+      behaviors: {reliability: reliable, durability: volatile, depth: 10}     # ROS 2 default
