@@ -130,6 +130,8 @@ install(FILES
 
 # Real data sets live outside the repository; tests and benchmarks that need them skip without them.
 set(FABL_DATASETS_DIR ${CMAKE_CURRENT_SOURCE_DIR}/../../shared/datasets CACHE PATH "Folder with the real data sets")
+# Inputs that fuzzing found to break the parsers; read by path where present (never copied here).
+set(FABL_FUZZ_FINDINGS_DIR ${CMAKE_CURRENT_SOURCE_DIR}/../../shared/fuzz_findings CACHE PATH "Folder of the fuzz findings")
 
 if(BUILD_TESTING)
   include(CTest)
@@ -144,6 +146,7 @@ if(BUILD_TESTING)
     test_solver
     test_streaming_recognizer
     test_streaming_pyramid
+    test_untrusted_inputs
     test_pyramid_features
     test_msr_reader
     test_dataset_readers
@@ -153,7 +156,8 @@ if(BUILD_TESTING)
     add_executable(${t} test/${t}.cpp)
     target_link_libraries(${t} PRIVATE fabl_tools GTest::gtest GTest::gtest_main)
     target_compile_options(${t} PRIVATE -Wall -Wextra)
-    target_compile_definitions(${t} PRIVATE FABL_CONFIG_SOURCE_DIR="${FABL_CONFIG_SOURCE_DIR}")
+    target_compile_definitions(${t} PRIVATE FABL_CONFIG_SOURCE_DIR="${FABL_CONFIG_SOURCE_DIR}"
+      FABL_FUZZ_FINDINGS_DIR="${FABL_FUZZ_FINDINGS_DIR}")
     gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60)
   endforeach()
 endif()

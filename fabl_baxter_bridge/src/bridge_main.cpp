@@ -84,6 +84,9 @@ int main(int argc, char ** argv)
   } catch (const fabl_core::FablError & e) {
     std::cerr << "fabl_baxter_bridge: error: " << e.what() << std::endl;
     return 1;
+  } catch (const std::exception & e) {   // a defect of ours: still one line and an exit code, not an abort
+    std::cerr << "fabl_baxter_bridge: unexpected error: " << e.what() << std::endl;
+    return 1;
   }
   return 0;
 }

@@ -72,6 +72,7 @@ namespace
 
 void reject_unknown(const std::string & path, const YAML::Node & map, const std::set<std::string> & allowed, const std::string & where)
 {
+  if (!map.IsMap()) {fail(path, map, where + ": expected a mapping of keys to values");}
   for (const auto & kv : map) {
     if (allowed.count(kv.first.Scalar()) == 0) {fail(path, kv.first, "unknown key '" + kv.first.Scalar() + "' in " + where);}
   }
@@ -105,7 +106,10 @@ ArmPose pose(const std::string & path, const YAML::Node & n, const std::string &
 
 }  // namespace
 
-Task load_task(const std::string & path)
+namespace
+{
+
+Task load_task_unguarded(const std::string & path)
 {
   YAML::Node root;
   try {
@@ -171,6 +175,18 @@ Task load_task(const std::string & path)
     throw ConfigError(path + ": " + e.what());
   }
   return t;
+}
+
+}  // namespace
+
+Task load_task(const std::string & path)
+{
+  // Whatever shape the file has, the result is a ConfigError naming it, never an exception of yaml-cpp's.
+  try {
+    return load_task_unguarded(path);
+  } catch (const YAML::Exception & e) {
+    throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) + ": unexpected YAML structure: " + e.msg);
+  }
 }
 
 }  // namespace fabl_baxter_bridge

@@ -81,4 +81,30 @@ TEST(Task, refuses_unknown_actions_keys_and_bad_values)
   expect_refused("name: x\n  bad: [\n", "malformed YAML");
 }
 
+TEST(Task, sections_of_the_wrong_shape_are_refused_naming_the_section)
+{
+  // From ../shared/fuzz_findings: home a scalar or a list, a step a scalar. yaml-cpp's own exceptions
+  // escaped load_task() and aborted the bridge.
+  expect_refused("name: x\nhome: 5\n", "home: expected a mapping");
+  expect_refused("name: x\nhome: [1]\n", "home: expected a mapping");
+  const std::string pose = "[0, -0.55, 0, 0.75, 0, 1.26, 0]";
+  expect_refused("name: x\nhome:\n  left: " + pose + "\n  right: " + pose + "\nactions:\n  a:\n    arm: left\n"
+    "    waypoints: [{name: w, positions: " + pose + "}]\nsteps: [5]\n", "step: expected a mapping");
+  expect_refused("name: x\nhome:\n  left: " + pose + "\n  right: " + pose + "\nactions:\n  a: [1]\n", "action 'a': expected a mapping");
+  const std::string shared = FABL_FUZZ_FINDINGS_DIR;
+  for (const char * name : {"task_min_home_scalar.yaml", "task_min_step_scalar.yaml", "task_min_home_list.yaml"}) {
+    const std::string path = shared + "/" + name;
+    if (!std::ifstream(path)) {
+      std::printf("note: %s absent: only the restated fixtures are checked\n", path.c_str());
+      continue;
+    }
+    try {
+      load_task(path);
+      ADD_FAILURE() << name << " was accepted";
+    } catch (const fabl_core::ConfigError & e) {
+      EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    }
+  }
+}
+
 }  // namespace

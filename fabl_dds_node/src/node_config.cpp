@@ -139,11 +139,21 @@ void set_key(NodeConfig & c, const std::string & key, const YAML::Node & value)
   it->second.set(c, value);
 }
 
-void flatten(const YAML::Node & node, const std::string & prefix, std::vector<std::pair<std::string, YAML::Node>> & out)
+/// Deepest nesting of parameter maps (qos_overrides./topic.publisher.depth is the deepest key: 4). Deeper
+/// means a mistake, or an alias that refers to itself, which would otherwise recurse without end.
+constexpr int kMaxParameterDepth = 8;
+
+void flatten(const YAML::Node & node, const std::string & prefix, std::vector<std::pair<std::string, YAML::Node>> & out,
+  int depth = 0)
 {
+  if (depth > kMaxParameterDepth) {
+    throw ConfigError("key '" + prefix + "': parameters nested deeper than " + std::to_string(kMaxParameterDepth) +
+      " levels (an alias that contains itself?)");
+  }
   for (const auto & kv : node) {
+    if (!kv.first.IsScalar()) {throw ConfigError("key under '" + prefix + "': expected a name, not a list or map");}
     const std::string key = prefix.empty() ? kv.first.Scalar() : prefix + "." + kv.first.Scalar();
-    if (kv.second.IsMap()) {flatten(kv.second, key, out);} else {out.emplace_back(key, kv.second);}
+    if (kv.second.IsMap()) {flatten(kv.second, key, out, depth + 1);} else {out.emplace_back(key, kv.second);}
   }
 }
 
@@ -195,7 +205,10 @@ void NodeConfig::validate() const
   }
 }
 
-NodeConfig load_node_config(const std::string & path, const NodeName & node)
+namespace
+{
+
+NodeConfig load_node_config_unguarded(const std::string & path, const NodeName & node)
 {
   YAML::Node root;
   try {
@@ -218,7 +231,11 @@ NodeConfig load_node_config(const std::string & path, const NodeName & node)
   }
   NodeConfig c;
   std::vector<std::pair<std::string, YAML::Node>> flat;
-  flatten(params, "", flat);
+  try {
+    flatten(params, "", flat);
+  } catch (const ConfigError & e) {
+    throw ConfigError(path + ": " + e.what());
+  }
   // qos_overrides name topics: after the topics themselves are set, wherever they stand in the file. (Two
   // passes rather than a reordering: assigning a YAML::Node writes into the node it refers to.)
   for (const bool overrides : {false, true}) {
@@ -237,6 +254,18 @@ NodeConfig load_node_config(const std::string & path, const NodeName & node)
     if (slash != std::string::npos) {c.model = path.substr(0, slash + 1) + c.model;}
   }
   return c;
+}
+
+}  // namespace
+
+NodeConfig load_node_config(const std::string & path, const NodeName & node)
+{
+  // Whatever shape the file has, the result is a ConfigError naming it, never an exception of yaml-cpp's.
+  try {
+    return load_node_config_unguarded(path, node);
+  } catch (const YAML::Exception & e) {
+    throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) + ": unexpected YAML structure: " + e.msg);
+  }
 }
 
 void apply_override(NodeConfig & c, const std::string & assignment)

@@ -148,8 +148,9 @@ int main(int argc, char ** argv)
     }
     std::cerr << "[fabl_replay] published " << published << " frames of " << persons.size() << " person(s) on " << topic
               << std::endl;
-  } catch (const fabl_core::FablError & e) {
-    std::cerr << "fabl_replay: error: " << e.what() << std::endl;
+  } catch (const std::exception & e) {
+    const bool ours = dynamic_cast<const fabl_core::FablError *>(&e) != nullptr;
+    std::cerr << "fabl_replay: " << (ours ? "error: " : "unexpected error: ") << e.what() << std::endl;
     graph.reset();
     if (participant) {
       participant->delete_contained_entities();

@@ -164,4 +164,28 @@ TEST(NodeConfig, parameter_files_are_found_by_full_name_name_or_wildcard)
     "expected 'recognizer: ros__parameters");
 }
 
+TEST(NodeConfig, parameter_files_of_the_wrong_shape_are_errors_naming_the_file)
+{
+  // From ../shared/fuzz_findings: a file that is one scalar; an alias that contains itself (flatten()
+  // recursed until the stack ran out); a window of 600 million frames (overflowed the window's sizes).
+  const auto scalar = write("fabl_dds_node\n");
+  expect_config_error([&] {fabl_dds_node::load_node_config(scalar);}, "expected 'fabl_dds_node: ros__parameters");
+  expect_config_error([&] {fabl_dds_node::load_node_config(scalar);}, scalar);
+  const auto alias = write("fabl_dds_node:\n  ros__parameters: &p\n    q: *p\n");
+  expect_config_error([&] {fabl_dds_node::load_node_config(alias);}, "nested deeper than 8 levels");
+  const auto huge = write("fabl_dds_node:\n  ros__parameters:\n    model: m.yaml\n    window_frames: 600000000\n");
+  expect_config_error([&] {fabl_dds_node::resolve_node_config(huge, {});}, "window_frames");
+  const auto list_key = write("fabl_dds_node:\n  ros__parameters:\n    ? [a, b]\n    : 1\n");
+  expect_config_error([&] {fabl_dds_node::load_node_config(list_key);}, "expected a name");
+  const std::string shared = FABL_FUZZ_FINDINGS_DIR;
+  for (const char * name : {"params_scalar.yaml", "params_recursive_alias.yaml", "params_window_frames_huge.yaml"}) {
+    const std::string path = shared + "/" + name;
+    if (!std::ifstream(path)) {
+      std::printf("note: %s absent: only the restated fixtures are checked\n", path.c_str());
+      continue;
+    }
+    expect_config_error([&] {fabl_dds_node::resolve_node_config(path, {"model:=m.yaml"});}, path);
+  }
+}
+
 }  // namespace

@@ -34,6 +34,19 @@ inline YAML::Node load_yaml_text(const std::string & text, const std::string & s
   }
 }
 
+/// Runs @p read, turning any yaml-cpp exception that the checks above did not foresee into a ParseError
+/// naming @p source: a malformed file must end in a clear error, never in an exception nobody catches.
+template<typename Read>
+auto guarded(const std::string & source, Read read) -> decltype(read())
+{
+  try {
+    return read();
+  } catch (const YAML::Exception & e) {
+    throw ParseError(source, e.mark.line >= 0 ? static_cast<std::size_t>(e.mark.line) + 1 : 0,
+      std::string("unexpected YAML structure: ") + e.msg);
+  }
+}
+
 /// The child @p key of map @p node; fails naming the key when it is missing.
 inline YAML::Node require(const std::string & source, const YAML::Node & node, const std::string & key)
 {
@@ -66,6 +79,7 @@ inline void reject_unknown_keys(
   const std::string & source, const YAML::Node & map, const std::set<std::string> & allowed,
   const std::string & where)
 {
+  if (!map.IsMap()) {fail(source, map, where + ": expected a mapping of keys to values");}
   for (const auto & kv : map) {
     const auto key = kv.first.Scalar();
     if (allowed.count(key) == 0) {

@@ -20,8 +20,9 @@ const char * modality_name(int m)
 void HistogramRecipe::validate() const
 {
   for (int m = 0; m < kModalityCount; ++m) {
-    if (bins[static_cast<std::size_t>(m)] < 2) {
-      throw ConfigError(std::string("recipe '") + name + "': bins of " + modality_name(m) + " must be >= 2");
+    if (bins[static_cast<std::size_t>(m)] < 2 || bins[static_cast<std::size_t>(m)] > kMaxBins) {
+      throw ConfigError(std::string("recipe '") + name + "': bins of " + modality_name(m) + " must be in 2.." +
+        std::to_string(kMaxBins) + ", not " + std::to_string(bins[static_cast<std::size_t>(m)]));
     }
     // The shrunk range must keep a positive width.
     if (!(shrink_bins >= 0.0) || 2.0 * shrink_bins >= bins[static_cast<std::size_t>(m)]) {

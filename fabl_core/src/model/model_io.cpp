@@ -124,7 +124,10 @@ std::string model_to_yaml(const FablModel & m)
   return std::string(out.c_str()) + "\n";
 }
 
-FablModel parse_model(const std::string & text, const std::string & src)
+namespace
+{
+
+FablModel parse_model_unguarded(const std::string & text, const std::string & src)
 {
   using namespace detail;
   const YAML::Node root = load_yaml_text(text, src);
@@ -241,6 +244,13 @@ FablModel parse_model(const std::string & text, const std::string & src)
     m.validate();
   } catch (const FablError & e) {throw ParseError(src, 0, e.what());}
   return m;
+}
+
+}  // namespace
+
+FablModel parse_model(const std::string & text, const std::string & src)
+{
+  return detail::guarded(src, [&] {return parse_model_unguarded(text, src);});
 }
 
 void save_model(const FablModel & model, const std::string & path)

@@ -127,7 +127,7 @@ JointLayout detail::joint_layout_from_yaml(const YAML::Node & root, const std::s
 
 JointLayout parse_joint_layout(const std::string & yaml_text, const std::string & source)
 {
-  return detail::joint_layout_from_yaml(detail::load_yaml_text(yaml_text, source), source);
+  return detail::guarded(source, [&] {return detail::joint_layout_from_yaml(detail::load_yaml_text(yaml_text, source), source);});
 }
 
 JointLayout load_joint_layout(const std::string & path)

@@ -31,9 +31,12 @@ void StreamingSettings::validate() const
   auto fail = [](const std::string & key, const std::string & value, const char * expected) {
       throw ConfigError("streaming setting '" + key + "' = " + value + ": expected " + expected);
     };
-  if (window_seconds == 0.0 && window_frames < 2) {fail("window_frames", std::to_string(window_frames), "an integer >= 2");}
-  if (!(window_seconds >= 0.0) || !std::isfinite(window_seconds)) {
-    fail("window_seconds", std::to_string(window_seconds), "a finite value >= 0 (0: use window_frames)");
+  if (window_seconds == 0.0 && (window_frames < 2 || window_frames > kMaxWindowFrames)) {
+    fail("window_frames", std::to_string(window_frames), ("an integer in 2.." + std::to_string(kMaxWindowFrames)).c_str());
+  }
+  if (!(window_seconds >= 0.0) || !(window_seconds <= kMaxWindowSeconds)) {
+    fail("window_seconds", std::to_string(window_seconds),
+      ("a value in 0.." + std::to_string(static_cast<int>(kMaxWindowSeconds)) + " (0: use window_frames)").c_str());
   }
   if (min_frames < 0) {fail("min_frames", std::to_string(min_frames), "an integer >= 0");}
   if (window_seconds == 0.0 && min_frames > window_frames) {

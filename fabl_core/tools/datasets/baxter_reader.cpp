@@ -24,6 +24,9 @@ std::vector<std::string> baxter_action_names()
 namespace
 {
 
+/// Largest frame number of a recording: days at 30 Hz, and exactly representable in a double and a long.
+constexpr double kMaxFrameNumber = 1e12;
+
 /// Parses one whitespace-separated field as a finite double; fails naming the field.
 double parse_field(const std::string & token, const std::string & path, std::size_t line_no, const char * field)
 {
@@ -65,6 +68,13 @@ SkeletonSequence read_baxter_sequence(const std::string & path, int joint_count,
     const double joint_v = parse_field(fields[1], path, line_no, "joint");
     if (frame_v != std::floor(frame_v) || joint_v != std::floor(joint_v)) {
       throw ParseError(path, line_no, "frame and joint must be whole numbers");
+    }
+    // Before the conversions: a double outside the integer's range does not convert.
+    if (!(frame_v >= 0.0 && frame_v <= kMaxFrameNumber)) {
+      throw ParseError(path, line_no, "frame " + fields[0] + " is outside 0.." + std::to_string(static_cast<long>(kMaxFrameNumber)));
+    }
+    if (!(joint_v >= 1.0 && joint_v <= joint_count)) {
+      throw ParseError(path, line_no, "joint " + fields[1] + " is outside 1.." + std::to_string(joint_count));
     }
     const long frame = static_cast<long>(frame_v);
     const int joint = static_cast<int>(joint_v);
@@ -112,7 +122,7 @@ Dataset read_baxter_dataset(const std::string & directory, const JointLayout & l
     std::smatch m;
     const std::string name = f.filename().string();
     std::regex_match(name, m, name_re);
-    const int action = std::stoi(m[2].str());
+    const int action = detail::recording_number(m[2].str(), f.string(), "action");
     if (action < 1 || action > kBaxterIdleAction) {
       throw ParseError(f.string(), 0, "action number " + std::to_string(action) + " is outside 1.." +
               std::to_string(kBaxterIdleAction));
@@ -123,7 +133,7 @@ Dataset read_baxter_dataset(const std::string & directory, const JointLayout & l
     LabeledSequence seq;
     seq.skeleton = read_baxter_sequence(f.string(), layout.size());
     seq.label = action - 1;
-    seq.subject = std::stoi(m[1].str());
+    seq.subject = detail::recording_number(m[1].str(), f.string(), "subject");
     seq.id = f.stem().string();
     ds.sequences.push_back(std::move(seq));
   }

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "fabl_core/errors.hpp"
+#include "datasets/reader_helpers.hpp"
 
 namespace fabl_core
 {
@@ -112,8 +113,11 @@ Dataset read_generic_dataset(const std::string & manifest, const JointLayout & l
       throw ParseError(manifest, line_no, "expected file,label,subject[,layout]");
     }
     double subject = 0;
-    if (!parse_number(f[2], subject) || subject != std::floor(subject)) {
-      throw ParseError(manifest, line_no, "subject '" + f[2] + "' is not a whole number");
+    if (!parse_number(f[2], subject) || subject != std::floor(subject) || !(subject >= 0.0) ||
+      subject > static_cast<double>(detail::kMaxRecordingNumber))
+    {
+      throw ParseError(manifest, line_no, "subject '" + f[2] + "' is not a whole number in 0.." +
+        std::to_string(detail::kMaxRecordingNumber));
     }
     const fs::path file = fs::path(f[0]).is_absolute() ? fs::path(f[0]) : base / f[0];
     LabeledSequence seq;

@@ -91,7 +91,7 @@ Dataset read_msr_dataset(const std::string & directory, const JointLayout & layo
     std::regex_match(name, m, name_re);
     const std::string id = name.substr(0, name.find("_skeleton3D"));
     if (!wanted.empty() && wanted.count(id) == 0) {continue;}
-    const int action = std::stoi(m[1].str());
+    const int action = detail::recording_number(m[1].str(), f.string(), "action");
     if (action < 1 || action > 20) {throw ParseError(f.string(), 0, "action number outside 1..20");}
     LabeledSequence seq;
     try {
@@ -102,7 +102,7 @@ Dataset read_msr_dataset(const std::string & directory, const JointLayout & layo
       continue;
     }
     seq.label = action - 1;
-    seq.subject = std::stoi(m[2].str());
+    seq.subject = detail::recording_number(m[2].str(), f.string(), "subject");
     seq.id = id;
     ds.sequences.push_back(std::move(seq));
   }

@@ -6,10 +6,28 @@
 #include <regex>
 #include <vector>
 
+#include "fabl_core/errors.hpp"
 #include "fabl_core/skeleton/skeleton_sequence.hpp"
 
 namespace fabl_core::detail
 {
+
+/// Largest subject, action or repetition number a file name or manifest may give: far beyond any data
+/// set, and far inside an int.
+constexpr long kMaxRecordingNumber = 1000000;
+
+/// The digits @p text (from a file name matched by a pattern of \d+) as a number in 0..kMaxRecordingNumber;
+/// fails naming @p path and @p what rather than letting std::stoi throw without a name.
+inline int recording_number(const std::string & text, const std::string & path, const char * what)
+{
+  if (text.empty() || text.size() > 7 || text.find_first_not_of("0123456789") != std::string::npos ||
+    std::stol(text) > kMaxRecordingNumber)
+  {
+    throw ParseError(path, 0, std::string(what) + " number '" + text + "' is not a whole number in 0.." +
+      std::to_string(kMaxRecordingNumber));
+  }
+  return static_cast<int>(std::stol(text));
+}
 
 /// The regular files in @p directory whose names match @p pattern, sorted (directory order is arbitrary;
 /// results must not depend on the file system).

@@ -40,6 +40,9 @@ const char * modality_name(int m);
 /// How the histograms are made. The defaults are the authors' reference recipe ("paper").
 struct HistogramRecipe
 {
+  /// Most bins per modality: far more than a window of frames can fill, and small enough that the
+  /// feature dimension of any layout stays far inside an int.
+  static constexpr int kMaxBins = 1000;
   std::string name{"paper"};
   /// Bins per modality. The authors use 12 for positions relative to the torso and the distance, 13 for
   /// the two temporal displacements.

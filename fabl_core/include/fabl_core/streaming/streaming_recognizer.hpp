@@ -33,6 +33,10 @@ namespace fabl_core
 
 struct StreamingSettings
 {
+  /// Longest windows: 10 minutes of frames at 30 Hz, or of time. A behaviour is seconds long; the bounds
+  /// keep a typo in a parameter file from sizing every person's window in gigabytes.
+  static constexpr int kMaxWindowFrames = 18000;
+  static constexpr double kMaxWindowSeconds = 600.0;
   int window_frames{45};        ///< window length in frames (used when window_seconds is 0); 1.5 s at 30 Hz
   double window_seconds{0.0};   ///< > 0: the window holds the frames of the last window_seconds instead
   int min_frames{0};            ///< decide only with at least this many frames; 0: window_frames (or 2 in seconds mode)
