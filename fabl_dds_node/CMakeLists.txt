@@ -13,6 +13,7 @@ find_package(CLI11 REQUIRED)
 add_library(fabl_dds_node_lib
   src/conversions.cpp
   src/input_counters.cpp
+  src/log_text.cpp
   src/node_config.cpp
   src/participant_setup.cpp
   src/recognizer_node.cpp
@@ -60,7 +61,7 @@ if(BUILD_TESTING)
   include(CTest)
   find_package(GTest REQUIRED)
   include(GoogleTest)
-  foreach(t test_node_config test_conversions test_recognizer_node test_ros_arguments test_participant_setup)
+  foreach(t test_node_config test_conversions test_recognizer_node test_recognizer_node_faults test_ros_arguments test_participant_setup)
     add_executable(${t} test/${t}.cpp)
     target_link_libraries(${t} PRIVATE fabl_dds_node_lib fabl_core::fabl_tools GTest::gtest GTest::gtest_main)
     target_compile_definitions(${t} PRIVATE FABL_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config"

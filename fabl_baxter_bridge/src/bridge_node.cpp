@@ -12,6 +12,7 @@
 #include "baxter_core_msgs/msg/EndEffectorCommandPubSubTypes.h"
 #include "baxter_core_msgs/msg/JointCommandPubSubTypes.h"
 #include "fabl_core/errors.hpp"
+#include "fabl_dds_node/log_text.hpp"
 #include "fabl_dds_node/conversions.hpp"
 #include "fabl_idl/msg/BehaviorPubSubTypes.h"
 #include "fabl_idl/msg/BridgeCommandPubSubTypes.h"
@@ -154,7 +155,7 @@ void BridgeNode::on_command(const std::string & command)
     motion_.reset();
     log_("[fabl_baxter_bridge] reset: task restarted at step 1");
   } else {
-    log_("[fabl_baxter_bridge] warning: unknown command '" + command + "' on " + options_.command_topic + " (stop, reset)");
+    log_("[fabl_baxter_bridge] warning: unknown command '" + fabl_dds_node::log_text(command) + "' on " + options_.command_topic + " (stop, reset)");
   }
   publish_status();
 }

@@ -16,7 +16,10 @@ fabl_dds_node:
     stride: 1                       # decide every frame
     min_score: 0.3                  # reject below this best score (one-hot targets: ~1 is a clear match)
     min_margin: 0.1                 # reject when best - second best is below this
-    person_timeout: 1.0             # s without frames before a person is forgotten
+    person_timeout: 1.0             # s without frames before a person is forgotten (on the receive clock)
+    max_stamp_skew: 5.0             # s a frame's stamp may stray from its person's own clock; 0: no check
+    max_persons: 256                # persons tracked at once; newcomers beyond it are dropped
+    max_frame_id_length: 256        # longest header.frame_id (it is copied into every behaviour)
     qos:
       skeletons: {reliability: best_effort, durability: volatile, depth: 5}   # ROS 2 sensor data
       behaviors: {reliability: reliable, durability: volatile, depth: 10}     # ROS 2 default

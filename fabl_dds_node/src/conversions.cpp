@@ -46,11 +46,10 @@ DropReason drop_reason(fabl_core::FrameStatus status)
 }
 
 void to_behavior(
-  const fabl_core::Decision & d, const std::vector<std::string> & class_names, const std::string & frame_id,
+  const fabl_core::Decision & d, const std::vector<std::string> & class_names, const std_msgs::msg::Header & frame,
   fabl_idl::msg::Behavior & out)
 {
-  out.header().stamp(to_time(d.stamp));
-  out.header().frame_id(frame_id);
+  out.header(frame);   // the frame that completed the window: its stamp exactly, both integers
   out.person_id(d.person);
   out.class_index(d.class_index);
   out.label(d.rejected() ? kNoBehavior : class_names.at(static_cast<std::size_t>(d.class_index)));
@@ -76,6 +75,10 @@ void to_statistics(
   out.dropped_timestamp_backwards(d(DropReason::timestamp_backwards));
   out.dropped_duplicate(d(DropReason::duplicate));
   out.dropped_deserialization(d(DropReason::deserialization));
+  out.dropped_invalid_stamp(d(DropReason::invalid_stamp));
+  out.dropped_stamp_out_of_range(d(DropReason::stamp_out_of_range));
+  out.dropped_frame_id_too_long(d(DropReason::frame_id_too_long));
+  out.dropped_too_many_persons(d(DropReason::too_many_persons));
   out.persons_tracked(static_cast<uint32_t>(persons));
   out.persons_timed_out(c.timed_out);
 }

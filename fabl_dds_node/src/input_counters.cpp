@@ -12,6 +12,10 @@ const char * to_string(DropReason r)
     case DropReason::timestamp_backwards: return "timestamp_backwards";
     case DropReason::duplicate: return "duplicate";
     case DropReason::deserialization: return "deserialization";
+    case DropReason::invalid_stamp: return "invalid_stamp";
+    case DropReason::stamp_out_of_range: return "stamp_out_of_range";
+    case DropReason::frame_id_too_long: return "frame_id_too_long";
+    case DropReason::too_many_persons: return "too_many_persons";
   }
   return "unknown";
 }

@@ -70,6 +70,12 @@ const std::map<std::string, Key> & keys()
         [](NodeConfig & c, const YAML::Node & v) {c.streaming.min_score = scalar<double>(v, "min_score", "a number");}}},
     {"min_margin", {"reject when best minus second-best score is below this",
         [](NodeConfig & c, const YAML::Node & v) {c.streaming.min_margin = scalar<double>(v, "min_margin", "a number");}}},
+    {"max_stamp_skew", {"s a frame's stamp may stray from the person's own clock mapping before it is dropped; 0: no check",
+        [](NodeConfig & c, const YAML::Node & v) {c.max_stamp_skew = scalar<double>(v, "max_stamp_skew", "a number");}}},
+    {"max_persons", {"persons tracked at once; a new person beyond it is dropped",
+        [](NodeConfig & c, const YAML::Node & v) {c.max_persons = scalar<int>(v, "max_persons", "an integer");}}},
+    {"max_frame_id_length", {"longest header.frame_id accepted (it is copied into every behaviour)",
+        [](NodeConfig & c, const YAML::Node & v) {c.max_frame_id_length = scalar<int>(v, "max_frame_id_length", "an integer");}}},
     {"person_timeout", {"seconds without frames after which a person is forgotten",
         [](NodeConfig & c, const YAML::Node & v) {c.streaming.person_timeout = scalar<double>(v, "person_timeout", "a number");}}},
     {"qos.skeletons.reliability", {"reliable | best_effort",
@@ -189,6 +195,13 @@ void NodeConfig::validate() const
   dds_topic_name(statistics_topic);
   if (!(statistics_period > 0.0)) {throw ConfigError("key 'statistics_period': must be > 0 seconds");}
   if (!(warning_period >= 0.0)) {throw ConfigError("key 'warning_period': must be >= 0 seconds");}
+  if (!(max_stamp_skew >= 0.0) || !std::isfinite(max_stamp_skew)) {
+    throw ConfigError("key 'max_stamp_skew': must be >= 0 seconds (0: no check)");
+  }
+  if (max_persons < 1 || max_persons > 100000) {throw ConfigError("key 'max_persons': must be in 1..100000");}
+  if (max_frame_id_length < 0 || max_frame_id_length > 65536) {
+    throw ConfigError("key 'max_frame_id_length': must be in 0..65536");
+  }
   if (log_behaviors != "changes" && log_behaviors != "all" && log_behaviors != "none") {
     throw ConfigError("key 'log_behaviors': '" + log_behaviors + "' is not changes, all or none");
   }

@@ -1,5 +1,6 @@
 #include "fabl_dds_node/recognizer_node.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <exception>
 #include <iostream>
@@ -119,22 +120,43 @@ void RecognizerNode::handle(const fabl_idl::msg::SkeletonArray & frame)
   const double now = steady_now();
   for (const auto & s : frame.skeletons()) {
     ++counters_.received;
+    const std::uint32_t person = s.person_id();
     DropReason reason{};
+    if (!valid_stamp(s.header().stamp())) {
+      drop(DropReason::invalid_stamp, person, now);
+      continue;
+    }
+    if (s.header().frame_id().size() > static_cast<std::size_t>(config_.max_frame_id_length)) {
+      drop(DropReason::frame_id_too_long, person, now);
+      continue;
+    }
     if (!fits_layout(s, model_->layout, reason)) {
-      drop(reason, s.person_id(), now);
+      drop(reason, person, now);
       continue;
     }
     const double stamp = to_seconds(s.header().stamp());
-    const auto outcome = recognizer_.push(s.person_id(), stamp, positions_of(s), decision_);
+    auto clock = clocks_.find(person);
+    if (clock == clocks_.end()) {
+      if (clocks_.size() >= static_cast<std::size_t>(config_.max_persons)) {
+        drop(DropReason::too_many_persons, person, now);
+        continue;
+      }
+      clock = clocks_.emplace(person, PersonClock{stamp - now, now}).first;
+    } else if (config_.max_stamp_skew > 0.0 &&
+      std::abs(stamp - clock->second.stamp_minus_receive - now) > config_.max_stamp_skew)
+    {
+      drop(DropReason::stamp_out_of_range, person, now);
+      continue;
+    }
+    const auto outcome = recognizer_.push(person, stamp, positions_of(s), decision_);
     if (outcome.status != fabl_core::FrameStatus::accepted) {
-      drop(drop_reason(outcome.status), s.person_id(), now);
+      drop(drop_reason(outcome.status), person, now);
       continue;
     }
     ++counters_.accepted;
-    if (!seen_stamp_ || stamp - now > stamp_minus_steady_) {stamp_minus_steady_ = stamp - now;}
-    seen_stamp_ = true;
+    clock->second.last_accepted = now;
     if (outcome.decided && (config_.publish_rejected || !decision_.rejected())) {
-      to_behavior(decision_, model_->class_names, s.header().frame_id(), behavior_msg_);
+      to_behavior(decision_, model_->class_names, s.header(), behavior_msg_);
       if (sink_) {call_sink();}
       if (behavior_writer_->write(&behavior_msg_)) {++counters_.published;}
       log_decision(decision_);
@@ -169,15 +191,21 @@ void RecognizerNode::tick()
 {
   std::lock_guard<std::mutex> lock(mutex_);
   const double now = steady_now();
-  if (seen_stamp_) {
-    for (auto person : recognizer_.expire(now + stamp_minus_steady_)) {
-      ++counters_.timed_out;
-      last_logged_.erase(person);
-      if (config_.log_behaviors != "none") {log_("[fabl_dds_node] person " + std::to_string(person) + ": gone (timed out)");}
+  // On the receive clock: a person goes when its frames stop arriving, whatever its stamps say.
+  for (auto it = clocks_.begin(); it != clocks_.end(); ) {
+    if (it->second.last_accepted >= now - config_.streaming.person_timeout) {
+      ++it;
+      continue;
     }
+    const auto person = it->first;
+    it = clocks_.erase(it);
+    recognizer_.forget(person);
+    ++counters_.timed_out;
+    last_logged_.erase(person);
+    if (config_.log_behaviors != "none") {log_("[fabl_dds_node] person " + std::to_string(person) + ": gone (timed out)");}
   }
   if (now >= next_statistics_) {
-    publish_statistics(seen_stamp_ ? now + stamp_minus_steady_ : 0.0);
+    publish_statistics(std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count());
     next_statistics_ = now + config_.statistics_period;
   }
 }

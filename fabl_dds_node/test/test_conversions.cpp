@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "fabl_dds_node/conversions.hpp"
+#include "fabl_dds_node/log_text.hpp"
 
 namespace
 {
@@ -62,17 +63,22 @@ TEST(Conversions, decision_becomes_a_behavior_message)
   d.scores = Eigen::Vector3d(0.1, 0.9, 0.5);
   d.frames = 45;
   fabl_idl::msg::Behavior b;
-  fabl_dds_node::to_behavior(d, {"wave", "pour", "serve"}, "camera", b);
+  // A stamp that a round trip through double seconds cannot keep (~1.8e9 s leaves ~0.2 us of resolution).
+  std_msgs::msg::Header frame;
+  frame.frame_id("camera");
+  frame.stamp().sec(1797137971);
+  frame.stamp().nanosec(828574123u);
+  fabl_dds_node::to_behavior(d, {"wave", "pour", "serve"}, frame, b);
   EXPECT_EQ(b.label(), "pour");
   EXPECT_EQ(b.person_id(), 4u);
   EXPECT_EQ(b.class_index(), 1);
   EXPECT_EQ(b.scores(), (std::vector<double>{0.1, 0.9, 0.5}));
   EXPECT_EQ(b.frames(), 45u);
   EXPECT_EQ(b.header().frame_id(), "camera");
-  EXPECT_EQ(b.header().stamp().sec(), 10);
-  EXPECT_EQ(b.header().stamp().nanosec(), 250000000u);
+  EXPECT_EQ(b.header().stamp().sec(), 1797137971);
+  EXPECT_EQ(b.header().stamp().nanosec(), 828574123u);   // exactly the frame's
   d.class_index = -1;
-  fabl_dds_node::to_behavior(d, {"wave", "pour", "serve"}, "camera", b);
+  fabl_dds_node::to_behavior(d, {"wave", "pour", "serve"}, frame, b);
   EXPECT_EQ(b.label(), fabl_dds_node::kNoBehavior);
   EXPECT_EQ(b.class_index(), -1);
 }
@@ -103,6 +109,15 @@ TEST(Conversions, warnings_are_rate_limited_per_reason)
   EXPECT_FALSE(w.should_warn(DropReason::non_finite, 4.9));
   EXPECT_TRUE(w.should_warn(DropReason::duplicate, 4.9));
   EXPECT_TRUE(w.should_warn(DropReason::non_finite, 5.0));
+}
+
+TEST(LogText, wire_text_cannot_forge_or_flood_a_log_line)
+{
+  // A command that once forged "[fabl_baxter_bridge] step 6/6: ..." in the bridge's log.
+  EXPECT_EQ(fabl_dds_node::log_text("stop\n[fabl_baxter_bridge] step 6/6"), "stop\\x0a[fabl_baxter_bridge] step 6/6");
+  EXPECT_EQ(fabl_dds_node::log_text("a\x1b[2Jb\\"), "a\\x1b[2Jb\\\\");
+  EXPECT_EQ(fabl_dds_node::log_text(std::string(1000, 'x'), 4), "xxxx... (1000 bytes)");
+  EXPECT_EQ(fabl_dds_node::log_text("reset"), "reset");
 }
 
 }  // namespace

@@ -10,5 +10,9 @@ uint64 dropped_non_finite          # NaN or infinite coordinate or timestamp
 uint64 dropped_timestamp_backwards # older than the person's previous frame
 uint64 dropped_duplicate           # same timestamp as the person's previous frame
 uint64 dropped_deserialization     # samples that could not be read at all
+uint64 dropped_invalid_stamp       # nanosec of 1e9 or more, or negative seconds
+uint64 dropped_stamp_out_of_range  # stamped far (max_stamp_skew) from the person's own clock
+uint64 dropped_frame_id_too_long   # header.frame_id longer than max_frame_id_length
+uint64 dropped_too_many_persons    # a new person while max_persons were tracked
 uint32 persons_tracked             # persons with a window now
 uint64 persons_timed_out           # persons forgotten after person_timeout without frames

@@ -73,8 +73,8 @@ SkeletonSequence read_baxter_sequence(const std::string & path, int joint_count,
     if (!(frame_v >= 0.0 && frame_v <= kMaxFrameNumber)) {
       throw ParseError(path, line_no, "frame " + fields[0] + " is outside 0.." + std::to_string(static_cast<long>(kMaxFrameNumber)));
     }
-    if (!(joint_v >= 1.0 && joint_v <= joint_count)) {
-      throw ParseError(path, line_no, "joint " + fields[1] + " is outside 1.." + std::to_string(joint_count));
+    if (!(std::abs(joint_v) <= kMaxFrameNumber)) {   // the check against the layout below says more
+      throw ParseError(path, line_no, "joint " + fields[1] + " is not a joint number");
     }
     const long frame = static_cast<long>(frame_v);
     const int joint = static_cast<int>(joint_v);

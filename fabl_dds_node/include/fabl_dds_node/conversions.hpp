@@ -34,9 +34,14 @@ inline Eigen::Map<const Eigen::VectorXd> positions_of(const fabl_idl::msg::Skele
 
 DropReason drop_reason(fabl_core::FrameStatus status);
 
-/// Fills @p out (reusing its storage) from a decision.
+/// Whether @p t is a time as builtin_interfaces defines it: nanosec below 1e9; negative seconds are
+/// refused too (no tracker stamps frames before 1970).
+inline bool valid_stamp(const builtin_interfaces::msg::Time & t) {return t.sec() >= 0 && t.nanosec() < 1000000000u;}
+
+/// Fills @p out (reusing its storage) from a decision; the header is @p frame's, the skeleton's that
+/// completed the window, so that a consumer can match the two by equality.
 void to_behavior(
-  const fabl_core::Decision & d, const std::vector<std::string> & class_names, const std::string & frame_id,
+  const fabl_core::Decision & d, const std::vector<std::string> & class_names, const std_msgs::msg::Header & frame,
   fabl_idl::msg::Behavior & out);
 
 void to_statistics(

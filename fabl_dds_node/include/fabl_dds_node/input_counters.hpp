@@ -17,8 +17,12 @@ enum class DropReason : int
   timestamp_backwards,
   duplicate,
   deserialization,
+  invalid_stamp,          ///< nanosec >= 1e9 or negative seconds
+  stamp_out_of_range,     ///< far from the person's own clock mapping (max_stamp_skew)
+  frame_id_too_long,      ///< longer than max_frame_id_length
+  too_many_persons,       ///< a new person while max_persons are tracked
 };
-constexpr int kDropReasonCount = 6;
+constexpr int kDropReasonCount = 10;
 const char * to_string(DropReason reason);
 
 struct InputCounters
@@ -44,7 +48,11 @@ public:
 
 private:
   double period_;
-  std::array<double, kDropReasonCount> last_{-1e300, -1e300, -1e300, -1e300, -1e300, -1e300};
+  std::array<double, kDropReasonCount> last_ = [] {
+      std::array<double, kDropReasonCount> a{};
+      a.fill(-1e300);
+      return a;
+    }();
 };
 
 }  // namespace fabl_dds_node

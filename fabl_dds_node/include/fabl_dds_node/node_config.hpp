@@ -32,6 +32,15 @@ struct NodeConfig
   bool publish_rejected{true};                         ///< also publish decisions below the thresholds, as "none"
   /// Which decisions to print: "changes" (when a person's label changes), "all", or "none".
   std::string log_behaviors{"changes"};
+  /// Each person's stamps are mapped onto the receive clock by its first frame; a later frame whose stamp
+  /// lies further than this from where that mapping puts it is dropped (stamp_out_of_range), for that
+  /// person only, so that one tracker's faulty clock disturbs no one else. s; 0: no check.
+  double max_stamp_skew{5.0};
+  /// Persons tracked at once; a new person beyond it is dropped (too_many_persons), never a tracked one
+  /// evicted. Each costs ~100 KB of window.
+  int max_persons{256};
+  /// header.frame_id longer than this is dropped (frame_id_too_long): it is copied into every behaviour.
+  int max_frame_id_length{256};
   fabl_core::StreamingSettings streaming;
   /// ROS 2's sensor-data profile for skeletons, its default profile for behaviours and statistics.
   TopicQos skeleton_qos{"best_effort", "volatile", 5};

@@ -79,8 +79,14 @@ private:
   fabl_idl::msg::Behavior behavior_msg_;
   fabl_idl::msg::SkeletonArray frame_msg_;
   std::unordered_map<std::uint32_t, int> last_logged_;   // person -> class index last printed
-  double stamp_minus_steady_{0.0};            // maps the steady clock onto the skeletons' stamps
-  bool seen_stamp_{false};
+  /// Each tracked person's own clock: the offset of its stamps from the receive clock (set by its first
+  /// frame) and when its last frame was accepted, on the receive clock, which time-outs run on.
+  struct PersonClock
+  {
+    double stamp_minus_receive{0.0};
+    double last_accepted{0.0};
+  };
+  std::unordered_map<std::uint32_t, PersonClock> clocks_;
   double next_statistics_{0.0};
   std::chrono::steady_clock::time_point start_{std::chrono::steady_clock::now()};
   mutable std::mutex mutex_;                  // DDS listener thread vs the owner's tick()
