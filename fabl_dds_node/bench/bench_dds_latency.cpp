@@ -300,7 +300,7 @@ int run_latency(const Data & d, int frames, double rate, const std::string & rel
     for (int f = 0; f < frames; ++f) {
       // The same message on every path; all but the fabl path carry their send time as the stamp.
       fabl_idl::msg::SkeletonArray m;
-      const double stamp = 1000.0 + f / 30.0;
+      const double stamp = 1000.0 + f / rate;   // at the send rate: stamps keep pace with the receive clock
       m.header().stamp(fabl_dds_node::to_time(stamp));
       m.skeletons().push_back(skeleton(1, stamp, seq.positions.row(f % seq.frames())));
       std::this_thread::sleep_until(at(f, 0));

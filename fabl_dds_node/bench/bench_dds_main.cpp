@@ -75,7 +75,12 @@ int main(int argc, char ** argv)
     return 1;
   }
   Data d;
-  if (!load_data(d, recipe)) {return 0;}
+  try {
+    if (!load_data(d, recipe)) {return 0;}
+  } catch (const std::exception & e) {
+    std::fprintf(stderr, "bench_dds: %s\n", e.what());
+    return 1;
+  }
   std::printf("model: recipe %s, trained on Baxter subject 1\n", recipe.c_str());
   char self[4096];
   const ssize_t n = readlink("/proc/self/exe", self, sizeof(self) - 1);
