@@ -15,6 +15,7 @@ add_library(fabl_dds_node_lib
   src/input_counters.cpp
   src/log_text.cpp
   src/node_config.cpp
+  src/dds_participant.cpp
   src/participant_setup.cpp
   src/recognizer_node.cpp
   src/ros_arguments.cpp

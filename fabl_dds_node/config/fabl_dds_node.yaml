@@ -20,6 +20,8 @@ fabl_dds_node:
     max_stamp_skew: 5.0             # s a frame's stamp may stray from its person's own clock; 0: no check
     max_persons: 256                # persons tracked at once; newcomers beyond it are dropped
     max_frame_id_length: 256        # longest header.frame_id (it is copied into every behaviour)
+    processing_thread: worker       # worker (the node's own thread) | listener (Fast DDS's receive thread)
+    input_queue_depth: 64           # skeleton messages queued for the worker; beyond it: dropped, counted
     qos:
       skeletons: {reliability: best_effort, durability: volatile, depth: 5}   # ROS 2 sensor data
       behaviors: {reliability: reliable, durability: volatile, depth: 10}     # ROS 2 default

@@ -16,6 +16,7 @@ const char * to_string(DropReason r)
     case DropReason::stamp_out_of_range: return "stamp_out_of_range";
     case DropReason::frame_id_too_long: return "frame_id_too_long";
     case DropReason::too_many_persons: return "too_many_persons";
+    case DropReason::queue_full: return "queue_full";
   }
   return "unknown";
 }
@@ -38,7 +39,8 @@ std::string InputCounters::summary() const
   }
   return "received " + std::to_string(received) + ", accepted " + std::to_string(accepted) + ", published " +
          std::to_string(published) + ", dropped " + std::to_string(dropped_total()) +
-         (reasons.empty() ? "" : " (" + reasons + ")") + ", timed out " + std::to_string(timed_out);
+         (reasons.empty() ? "" : " (" + reasons + ")") + ", timed out " + std::to_string(timed_out) +
+         ", lost " + std::to_string(lost);
 }
 
 bool WarningLimiter::should_warn(DropReason reason, double now)

@@ -76,6 +76,10 @@ const std::map<std::string, Key> & keys()
         [](NodeConfig & c, const YAML::Node & v) {c.max_persons = scalar<int>(v, "max_persons", "an integer");}}},
     {"max_frame_id_length", {"longest header.frame_id accepted (it is copied into every behaviour)",
         [](NodeConfig & c, const YAML::Node & v) {c.max_frame_id_length = scalar<int>(v, "max_frame_id_length", "an integer");}}},
+    {"processing_thread", {"worker (a thread of the node's own, fed by the DDS listener) | listener (Fast DDS's receive thread)",
+        [](NodeConfig & c, const YAML::Node & v) {c.processing_thread = scalar<std::string>(v, "processing_thread", "a string");}}},
+    {"input_queue_depth", {"skeleton messages the worker's queue holds; a message beyond it is dropped (queue_full)",
+        [](NodeConfig & c, const YAML::Node & v) {c.input_queue_depth = scalar<int>(v, "input_queue_depth", "an integer");}}},
     {"person_timeout", {"seconds without frames after which a person is forgotten",
         [](NodeConfig & c, const YAML::Node & v) {c.streaming.person_timeout = scalar<double>(v, "person_timeout", "a number");}}},
     {"qos.skeletons.reliability", {"reliable | best_effort",
@@ -202,6 +206,10 @@ void NodeConfig::validate() const
   if (max_frame_id_length < 0 || max_frame_id_length > 65536) {
     throw ConfigError("key 'max_frame_id_length': must be in 0..65536");
   }
+  if (processing_thread != "worker" && processing_thread != "listener") {
+    throw ConfigError("key 'processing_thread': '" + processing_thread + "' is not worker or listener");
+  }
+  if (input_queue_depth < 1 || input_queue_depth > 65536) {throw ConfigError("key 'input_queue_depth': must be in 1..65536");}
   if (log_behaviors != "changes" && log_behaviors != "all" && log_behaviors != "none") {
     throw ConfigError("key 'log_behaviors': '" + log_behaviors + "' is not changes, all or none");
   }

@@ -57,6 +57,7 @@ int main(int argc, char ** argv)
               << m->class_count() << " classes, layout " << m->layout.name << ")" << std::endl;
     constexpr double kTickSeconds = 0.05;   // timeouts and statistics are checked this often
     while (!shutdown.wait(kTickSeconds)) {node.tick();}
+    node.stop();   // what was queued is processed: the line below is final
     std::cerr << "[fabl_dds_node] shutting down: " << node.counters().summary() << std::endl;
   } catch (const fabl_core::FablError & e) {
     std::cerr << "fabl_dds_node: error: " << e.what() << std::endl;

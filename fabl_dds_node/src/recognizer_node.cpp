@@ -7,12 +7,8 @@
 #include <string>
 #include <utility>
 
-#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
-#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
-#include <fastdds/dds/subscriber/Subscriber.hpp>
-#include <fastdds/dds/topic/Topic.hpp>
-#include <fastdds/dds/topic/TypeSupport.hpp>
 
 #include "fabl_core/errors.hpp"
 #include "fabl_dds_node/conversions.hpp"
@@ -25,72 +21,70 @@ namespace fabl_dds_node
 
 namespace dds = eprosima::fastdds::dds;
 
-namespace
+/// Fast DDS's side: takes samples and hands them over; nothing else runs here with the worker.
+class RecognizerNode::SkeletonListener : public dds::DataReaderListener
 {
-
-template<typename T>
-T * check(T * entity, const std::string & what)
-{
-  if (!entity) {throw fabl_core::FablError("fabl_dds_node: could not create the " + what);}
-  return entity;
-}
-
-dds::Topic * make_topic(dds::DomainParticipant * p, const std::string & ros_name, dds::TypeSupport type)
-{
-  if (type.register_type(p) != ReturnCode_t::RETCODE_OK) {
-    throw fabl_core::FablError("fabl_dds_node: could not register type " + type.get_type_name());
+public:
+  explicit SkeletonListener(RecognizerNode & node) : node_(node) {}
+  void on_data_available(dds::DataReader * reader) override {node_.take_samples(*reader);}
+  void on_sample_lost(dds::DataReader *, const dds::SampleLostStatus & status) override
+  {
+    if (status.total_count_change > 0) {node_.count_lost(static_cast<std::uint64_t>(status.total_count_change));}
   }
-  return check(p->create_topic(dds_topic_name(ros_name), type.get_type_name(), dds::TOPIC_QOS_DEFAULT),
-           "topic " + ros_name);
-}
 
-}  // namespace
+private:
+  RecognizerNode & node_;
+};
 
 RecognizerNode::RecognizerNode(
   const NodeConfig & config, std::shared_ptr<const fabl_core::FablModel> model,
   const ParticipantOptions & participant, Log log)
 : config_(config), model_(std::move(model)), log_(std::move(log)),
-  recognizer_((config.validate(), model_), config.streaming), warnings_(config.warning_period)
+  use_worker_((config.validate(), config.processing_thread == "worker")),
+  recognizer_(model_, config.streaming), warnings_(config.warning_period)
 {
   if (!log_) {log_ = [](const std::string & line) {std::cerr << line << std::endl;};}
-  participant_ = create_participant(participant);
+  next_statistics_ = steady_now() + config_.statistics_period;
+  if (use_worker_) {
+    ring_.resize(static_cast<std::size_t>(config_.input_queue_depth));
+    worker_ = std::thread([this] {run_worker();});
+  }
   try {
-    auto * subscriber = check(participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT), "subscriber");
-    auto * publisher = check(participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT), "publisher");
-    auto * skeletons = make_topic(participant_, config_.skeleton_topic,
-        dds::TypeSupport(new fabl_idl::msg::SkeletonArrayPubSubType()));
-    auto * behaviors = make_topic(participant_, config_.behavior_topic,
-        dds::TypeSupport(new fabl_idl::msg::BehaviorPubSubType()));
-    auto * statistics = make_topic(participant_, config_.statistics_topic,
-        dds::TypeSupport(new fabl_idl::msg::RecognizerStatisticsPubSubType()));
-    behavior_writer_ = check(publisher->create_datawriter(behaviors, writer_qos(*publisher, config_.behavior_qos)),
-        "behaviour writer");
-    statistics_writer_ = check(publisher->create_datawriter(statistics, writer_qos(*publisher, config_.behavior_qos)),
-        "statistics writer");
+    dds_ = std::make_unique<DdsParticipant>(participant, "fabl_dds_node");
+    behavior_writer_ = &dds_->writer(config_.behavior_topic, type_support<fabl_idl::msg::BehaviorPubSubType>(),
+        config_.behavior_qos);
+    statistics_writer_ = &dds_->writer(config_.statistics_topic,
+        type_support<fabl_idl::msg::RecognizerStatisticsPubSubType>(), config_.behavior_qos);
     // The reader last: its listener may fire as soon as it exists.
-    reader_ = check(subscriber->create_datareader(skeletons, reader_qos(*subscriber, config_.skeleton_qos), this),
-        "skeleton reader");
-    graph_ = std::make_unique<RosGraphNode>(participant_, participant.node);
-    graph_->add(behavior_writer_);
-    graph_->add(statistics_writer_);
-    graph_->add(reader_);
+    listener_ = std::make_unique<SkeletonListener>(*this);
+    dds_->reader(config_.skeleton_topic, counted_type_support<fabl_idl::msg::SkeletonArrayPubSubType>(undecodable_),
+      config_.skeleton_qos, listener_.get());
   } catch (...) {
-    graph_.reset();
-    participant_->delete_contained_entities();
-    dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+    dds_.reset();
+    if (worker_.joinable()) {
+      {
+        std::lock_guard<std::mutex> lock(queue_mutex_);
+        stopping_ = true;
+      }
+      queue_ready_.notify_one();
+      worker_.join();
+    }
     throw;
   }
-  next_statistics_ = steady_now() + config_.statistics_period;
 }
 
-RecognizerNode::~RecognizerNode()
+RecognizerNode::~RecognizerNode() {stop();}
+
+void RecognizerNode::stop()
 {
-  if (participant_) {
-    // Stop callbacks before the members they use go away.
-    if (reader_) {reader_->set_listener(nullptr);}
-    graph_.reset();   // leaves the graph while its writer still exists
-    participant_->delete_contained_entities();
-    dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+  dds_->delete_readers();   // no callback runs after this: nothing more is taken
+  if (worker_.joinable()) {
+    {
+      std::lock_guard<std::mutex> lock(queue_mutex_);
+      stopping_ = true;
+    }
+    queue_ready_.notify_one();
+    worker_.join();         // after the queue is drained
   }
 }
 
@@ -99,72 +93,161 @@ double RecognizerNode::steady_now() const
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
 }
 
-void RecognizerNode::on_data_available(dds::DataReader * reader)
+void RecognizerNode::take_samples(dds::DataReader & reader)
+{
+  if (use_worker_) {
+    take_into_queue(reader);
+  } else {
+    std::lock_guard<std::mutex> lock(listener_mutex_);
+    dds::SampleInfo info;
+    for (;;) {
+      const auto rc = reader.take_next_sample(&listener_msg_, &info);
+      if (rc != ReturnCode_t::RETCODE_OK) {break;}
+      if (!info.valid_data) {continue;}
+      process(listener_msg_, listener_out_);
+      publish(listener_out_);
+    }
+  }
+  account_undecodable();
+}
+
+void RecognizerNode::take_into_queue(dds::DataReader & reader)
 {
   dds::SampleInfo info;
   for (;;) {
-    const auto rc = reader->take_next_sample(&frame_msg_, &info);
-    if (rc == ReturnCode_t::RETCODE_NO_DATA) {break;}
-    if (rc != ReturnCode_t::RETCODE_OK) {
-      std::lock_guard<std::mutex> lock(mutex_);
-      drop(DropReason::deserialization, 0, steady_now());
-      break;
+    fabl_idl::msg::SkeletonArray * slot = &overflow_msg_;
+    {
+      std::lock_guard<std::mutex> lock(queue_mutex_);
+      if (count_ < ring_.size()) {slot = &ring_[(head_ + count_) % ring_.size()];}
     }
-    if (info.valid_data) {handle(frame_msg_);}
+    // Deserialised straight into the slot, outside the lock: the worker never touches slots past its count.
+    const auto rc = reader.take_next_sample(slot, &info);
+    if (rc != ReturnCode_t::RETCODE_OK) {break;}
+    if (!info.valid_data) {continue;}
+    if (slot == &overflow_msg_) {
+      std::vector<std::string> lines;
+      {
+        std::lock_guard<std::mutex> lock(state_mutex_);
+        const auto n = static_cast<std::uint64_t>(overflow_msg_.skeletons().size());
+        counters_.received += n;
+        drop(DropReason::queue_full, "a message of " + std::to_string(n) + " skeletons", steady_now(), lines, n);
+      }
+      for (const auto & l : lines) {log_(l);}
+      continue;
+    }
+    {
+      std::lock_guard<std::mutex> lock(queue_mutex_);
+      ++count_;
+    }
+    queue_ready_.notify_one();
   }
 }
 
-void RecognizerNode::handle(const fabl_idl::msg::SkeletonArray & frame)
+void RecognizerNode::account_undecodable()
 {
-  std::lock_guard<std::mutex> lock(mutex_);
+  const auto n = undecodable_->exchange(0, std::memory_order_relaxed);
+  if (n == 0) {return;}
+  std::vector<std::string> lines;
+  {
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    counters_.received += n;
+    drop(DropReason::deserialization, "a sample that could not be decoded", steady_now(), lines, n);
+  }
+  for (const auto & l : lines) {log_(l);}
+}
+
+void RecognizerNode::count_lost(std::uint64_t n)
+{
+  std::lock_guard<std::mutex> lock(state_mutex_);
+  counters_.lost += n;
+}
+
+void RecognizerNode::run_worker()
+{
+  std::unique_lock<std::mutex> lock(queue_mutex_);
+  for (;;) {
+    queue_ready_.wait(lock, [this] {return count_ > 0 || stopping_;});
+    if (count_ == 0) {return;}   // stopping, and drained
+    auto & message = ring_[head_];
+    lock.unlock();
+    try {
+      process(message, worker_out_);
+      publish(worker_out_);
+    } catch (const std::exception & e) {
+      // Not reached by any input the tests know; kept so that one failure cannot end the worker.
+      log_(std::string("[fabl_dds_node] error: a skeleton message could not be processed: ") + e.what());
+    }
+    lock.lock();
+    head_ = (head_ + 1) % ring_.size();
+    --count_;
+  }
+}
+
+void RecognizerNode::process(const fabl_idl::msg::SkeletonArray & frame, Outbox & out)
+{
+  out.size = 0;
+  out.lines.clear();
+  std::lock_guard<std::mutex> lock(state_mutex_);
   const double now = steady_now();
   for (const auto & s : frame.skeletons()) {
     ++counters_.received;
     const std::uint32_t person = s.person_id();
+    const auto dropped = [&](DropReason r) {drop(r, "a skeleton of person " + std::to_string(person), now, out.lines);};
     DropReason reason{};
     if (!valid_stamp(s.header().stamp())) {
-      drop(DropReason::invalid_stamp, person, now);
+      dropped(DropReason::invalid_stamp);
       continue;
     }
     if (s.header().frame_id().size() > static_cast<std::size_t>(config_.max_frame_id_length)) {
-      drop(DropReason::frame_id_too_long, person, now);
+      dropped(DropReason::frame_id_too_long);
       continue;
     }
     if (!fits_layout(s, model_->layout, reason)) {
-      drop(reason, person, now);
+      dropped(reason);
       continue;
     }
     const double stamp = to_seconds(s.header().stamp());
     auto clock = clocks_.find(person);
     if (clock == clocks_.end()) {
       if (clocks_.size() >= static_cast<std::size_t>(config_.max_persons)) {
-        drop(DropReason::too_many_persons, person, now);
+        dropped(DropReason::too_many_persons);
         continue;
       }
       clock = clocks_.emplace(person, PersonClock{stamp - now, now}).first;
     } else if (config_.max_stamp_skew > 0.0 &&
       std::abs(stamp - clock->second.stamp_minus_receive - now) > config_.max_stamp_skew)
     {
-      drop(DropReason::stamp_out_of_range, person, now);
+      dropped(DropReason::stamp_out_of_range);
       continue;
     }
     const auto outcome = recognizer_.push(person, stamp, positions_of(s), decision_);
     if (outcome.status != fabl_core::FrameStatus::accepted) {
-      drop(drop_reason(outcome.status), person, now);
+      dropped(drop_reason(outcome.status));
       continue;
     }
     ++counters_.accepted;
     clock->second.last_accepted = now;
     if (outcome.decided && (config_.publish_rejected || !decision_.rejected())) {
-      to_behavior(decision_, model_->class_names, s.header(), behavior_msg_);
-      if (sink_) {call_sink();}
-      if (behavior_writer_->write(&behavior_msg_)) {++counters_.published;}
-      log_decision(decision_);
+      if (out.size == out.behaviors.size()) {out.behaviors.emplace_back();}
+      to_behavior(decision_, model_->class_names, s.header(), out.behaviors[out.size++]);
+      log_decision(decision_, out.lines);
     }
   }
 }
 
-void RecognizerNode::log_decision(const fabl_core::Decision & d)
+void RecognizerNode::publish(Outbox & out)
+{
+  for (std::size_t i = 0; i < out.size; ++i) {
+    call_sink(out.behaviors[i]);
+    if (behavior_writer_->write(&out.behaviors[i])) {
+      std::lock_guard<std::mutex> lock(state_mutex_);
+      ++counters_.published;
+    }
+  }
+  for (const auto & l : out.lines) {log_(l);}
+}
+
+void RecognizerNode::log_decision(const fabl_core::Decision & d, std::vector<std::string> & lines)
 {
   if (config_.log_behaviors == "none") {return;}
   auto [it, fresh] = last_logged_.try_emplace(d.person, d.class_index);
@@ -174,78 +257,83 @@ void RecognizerNode::log_decision(const fabl_core::Decision & d)
   std::snprintf(line, sizeof(line), "[fabl_dds_node] person %u: %s (score %.2f, margin %.2f, %d frames)", d.person,
     d.rejected() ? kNoBehavior : model_->class_names[static_cast<std::size_t>(d.class_index)].c_str(), d.score,
     d.margin, d.frames);
-  log_(line);
+  lines.emplace_back(line);
 }
 
-void RecognizerNode::drop(DropReason reason, std::uint32_t person, double now)
+void RecognizerNode::drop(DropReason reason, const std::string & what, double now, std::vector<std::string> & lines,
+  std::uint64_t n)
 {
-  auto & n = counters_.dropped[static_cast<std::size_t>(reason)];
-  ++n;
+  auto & count = counters_.dropped[static_cast<std::size_t>(reason)];
+  count += n;
   if (warnings_.should_warn(reason, now)) {
-    log_("[fabl_dds_node] warning: dropped a skeleton of person " + std::to_string(person) + " on " +
-      config_.skeleton_topic + ": " + to_string(reason) + " (" + std::to_string(n) + " so far)");
+    lines.push_back("[fabl_dds_node] warning: dropped " + what + " on " + config_.skeleton_topic + ": " +
+      to_string(reason) + " (" + std::to_string(count) + " so far)");
   }
 }
 
 void RecognizerNode::tick()
 {
-  std::lock_guard<std::mutex> lock(mutex_);
-  const double now = steady_now();
-  // On the receive clock: a person goes when its frames stop arriving, whatever its stamps say.
-  for (auto it = clocks_.begin(); it != clocks_.end(); ) {
-    if (it->second.last_accepted >= now - config_.streaming.person_timeout) {
-      ++it;
-      continue;
+  std::vector<std::string> lines;
+  bool statistics_due = false;
+  fabl_idl::msg::RecognizerStatistics statistics;
+  {
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    const double now = steady_now();
+    // On the receive clock: a person goes when its frames stop arriving, whatever its stamps say.
+    for (auto it = clocks_.begin(); it != clocks_.end(); ) {
+      if (it->second.last_accepted >= now - config_.streaming.person_timeout) {
+        ++it;
+        continue;
+      }
+      const auto person = it->first;
+      it = clocks_.erase(it);
+      recognizer_.forget(person);
+      ++counters_.timed_out;
+      last_logged_.erase(person);
+      if (config_.log_behaviors != "none") {lines.push_back("[fabl_dds_node] person " + std::to_string(person) + ": gone (timed out)");}
     }
-    const auto person = it->first;
-    it = clocks_.erase(it);
-    recognizer_.forget(person);
-    ++counters_.timed_out;
-    last_logged_.erase(person);
-    if (config_.log_behaviors != "none") {log_("[fabl_dds_node] person " + std::to_string(person) + ": gone (timed out)");}
+    if (now >= next_statistics_) {
+      statistics_due = true;
+      const double wall = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+      to_statistics(counters_, model_->class_names, recognizer_.person_count(), wall, statistics);
+      next_statistics_ = now + config_.statistics_period;
+    }
   }
-  if (now >= next_statistics_) {
-    publish_statistics(std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count());
-    next_statistics_ = now + config_.statistics_period;
-  }
+  if (statistics_due) {statistics_writer_->write(&statistics);}
+  for (const auto & l : lines) {log_(l);}
 }
 
-void RecognizerNode::publish_statistics(double stamp)
+void RecognizerNode::call_sink(const fabl_idl::msg::Behavior & behavior)
 {
-  fabl_idl::msg::RecognizerStatistics msg;
-  to_statistics(counters_, model_->class_names, recognizer_.person_count(), stamp, msg);
-  statistics_writer_->write(&msg);
-}
-
-void RecognizerNode::call_sink()
-{
-  // The sink is the host's code on Fast DDS's thread: an exception must not end the process. Reported at
-  // the 1st, 2nd, 4th, 8th ... failure, so that a sink failing on every frame cannot flood the log.
+  // The sink is the host's code on the processing thread: an exception must not end it. Reported at the
+  // 1st, 2nd, 4th, 8th ... failure, so that a sink failing on every frame cannot flood the log.
+  std::lock_guard<std::mutex> lock(sink_mutex_);
+  if (!sink_) {return;}
   try {
-    sink_(behavior_msg_);
+    sink_(behavior);
   } catch (const std::exception & e) {
     const auto failures = ++sink_failures_;
     if ((failures & (failures - 1)) == 0) {
-      log_("[fabl_dds_node] warning: the behaviour sink failed (" + std::to_string(sink_failures_) + " so far): " + e.what());
+      log_("[fabl_dds_node] warning: the behaviour sink failed (" + std::to_string(failures) + " so far): " + e.what());
     }
   }
 }
 
 void RecognizerNode::set_behavior_sink(BehaviorSink sink)
 {
-  std::lock_guard<std::mutex> lock(mutex_);
+  std::lock_guard<std::mutex> lock(sink_mutex_);
   sink_ = std::move(sink);
 }
 
 InputCounters RecognizerNode::counters() const
 {
-  std::lock_guard<std::mutex> lock(mutex_);
+  std::lock_guard<std::mutex> lock(state_mutex_);
   return counters_;
 }
 
 std::size_t RecognizerNode::person_count() const
 {
-  std::lock_guard<std::mutex> lock(mutex_);
+  std::lock_guard<std::mutex> lock(state_mutex_);
   return recognizer_.person_count();
 }
 

@@ -22,6 +22,7 @@
 #include "fabl_core/testing/synthetic_data.hpp"
 #include "fabl_core/learning/training.hpp"
 #include "fabl_dds_node/conversions.hpp"
+#include "fabl_dds_node/dds_participant.hpp"
 #include "fabl_dds_node/recognizer_node.hpp"
 #include "fabl_dds_node/testing/inbox.hpp"
 #include "fabl_idl/msg/BehaviorPubSubTypes.h"
@@ -56,31 +57,14 @@ using Inbox = fabl_dds_node::testing::Inbox<Msg>;
 class Peer
 {
 public:
-  explicit Peer(const fabl_dds_node::ParticipantOptions & o)
+  explicit Peer(const fabl_dds_node::ParticipantOptions & o) : dds_(o, "test peer", fabl_dds_node::DdsParticipant::Graph::hidden)
   {
-    participant_ = fabl_dds_node::create_participant(o);
-    dds::TypeSupport sk(new fabl_idl::msg::SkeletonArrayPubSubType()), be(new fabl_idl::msg::BehaviorPubSubType()),
-    st(new fabl_idl::msg::RecognizerStatisticsPubSubType());
-    sk.register_type(participant_);
-    be.register_type(participant_);
-    st.register_type(participant_);
-    auto * pub = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
-    auto * sub = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
+    using fabl_dds_node::type_support;
     const fabl_dds_node::TopicQos reliable{"reliable", "volatile", 1000};
-    writer_ = pub->create_datawriter(
-      participant_->create_topic("rt/fabl/skeletons", sk.get_type_name(), dds::TOPIC_QOS_DEFAULT),
-      fabl_dds_node::writer_qos(*pub, reliable));
-    behaviors_reader_ = sub->create_datareader(
-      participant_->create_topic("rt/fabl/behaviors", be.get_type_name(), dds::TOPIC_QOS_DEFAULT),
-      fabl_dds_node::reader_qos(*sub, reliable), &behaviors);
-    statistics_reader_ = sub->create_datareader(
-      participant_->create_topic("rt/fabl/statistics", st.get_type_name(), dds::TOPIC_QOS_DEFAULT),
-      fabl_dds_node::reader_qos(*sub, reliable), &statistics);
-  }
-  ~Peer()
-  {
-    participant_->delete_contained_entities();
-    dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+    writer_ = &dds_.writer("/fabl/skeletons", type_support<fabl_idl::msg::SkeletonArrayPubSubType>(), reliable);
+    behaviors_reader_ = &dds_.reader("/fabl/behaviors", type_support<fabl_idl::msg::BehaviorPubSubType>(), reliable, &behaviors);
+    statistics_reader_ = &dds_.reader("/fabl/statistics", type_support<fabl_idl::msg::RecognizerStatisticsPubSubType>(),
+        reliable, &statistics);
   }
 
   bool wait_for_node()
@@ -102,8 +86,10 @@ public:
   Inbox<fabl_idl::msg::Behavior> behaviors;
   Inbox<fabl_idl::msg::RecognizerStatistics> statistics;
 
+  fabl_dds_node::DdsParticipant & dds() {return dds_;}
+
 private:
-  dds::DomainParticipant * participant_{nullptr};
+  fabl_dds_node::DdsParticipant dds_;
   dds::DataWriter * writer_{nullptr};
   dds::DataReader * behaviors_reader_{nullptr};
   dds::DataReader * statistics_reader_{nullptr};
@@ -130,6 +116,7 @@ protected:
     config_.model = "in-memory";
     config_.streaming.window_frames = 20;
     config_.skeleton_qos = {"reliable", "volatile", 1000};   // deterministic delivery for the test
+    config_.behavior_qos = {"reliable", "volatile", 1000};   // a burst of behaviours, none replaced unsent
     config_.statistics_period = 0.05;
     config_.warning_period = 100.0;
     node_ = std::make_unique<fabl_dds_node::RecognizerNode>(config_, model(), options_,

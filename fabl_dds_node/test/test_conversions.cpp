@@ -99,7 +99,7 @@ TEST(Conversions, statistics_carry_every_counter)
   EXPECT_EQ(s.dropped_duplicate(), 2u);
   EXPECT_EQ(s.persons_tracked(), 2u);
   EXPECT_EQ(s.class_names().size(), 2u);
-  EXPECT_EQ(c.summary(), "received 10, accepted 6, published 3, dropped 4 (non_finite 2, duplicate 2), timed out 1");
+  EXPECT_EQ(c.summary(), "received 10, accepted 6, published 3, dropped 4 (non_finite 2, duplicate 2), timed out 1, lost 0");
 }
 
 TEST(Conversions, warnings_are_rate_limited_per_reason)

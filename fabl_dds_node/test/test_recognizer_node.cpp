@@ -68,7 +68,8 @@ TEST_F(RecognizerNodeTest, failing_behavior_sink_is_reported_and_publishing_goes
   ASSERT_TRUE(peer_->behaviors.wait_for_count(expected, kMessageTimeout));
   node_->set_behavior_sink(nullptr);
   EXPECT_EQ(calls.load(), static_cast<int>(expected));
-  EXPECT_EQ(node_->counters().published, expected);
+  // The peer may get the last behaviour before write() returns to the node and it is counted.
+  EXPECT_TRUE(tick_until([&] {return node_->counters().published == expected;})) << node_->counters().published;
   std::lock_guard<std::mutex> l(log_mutex_);
   int reports = 0;
   for (const auto & line : log_) {

@@ -16,13 +16,14 @@ enum class DropReason : int
   non_finite,
   timestamp_backwards,
   duplicate,
-  deserialization,
+  deserialization,        ///< a sample that could not be decoded (counted as one received skeleton)
   invalid_stamp,          ///< nanosec >= 1e9 or negative seconds
   stamp_out_of_range,     ///< far from the person's own clock mapping (max_stamp_skew)
   frame_id_too_long,      ///< longer than max_frame_id_length
   too_many_persons,       ///< a new person while max_persons are tracked
+  queue_full,             ///< the worker's queue held input_queue_depth messages already
 };
-constexpr int kDropReasonCount = 10;
+constexpr int kDropReasonCount = 11;
 const char * to_string(DropReason reason);
 
 struct InputCounters
@@ -32,9 +33,12 @@ struct InputCounters
   std::uint64_t published{0};    ///< behaviour messages published
   std::uint64_t timed_out{0};    ///< persons forgotten after the timeout
   std::array<std::uint64_t, kDropReasonCount> dropped{};
+  /// Samples Fast DDS reports lost before they reached the reader (a best-effort gap, a full history):
+  /// never received, so outside received = accepted + dropped.
+  std::uint64_t lost{0};
 
   std::uint64_t dropped_total() const;
-  /// One line: "received 120, accepted 118, published 60, dropped 2 (non_finite 1, duplicate 1), timed out 0".
+  /// One line: "received 120, accepted 118, published 60, dropped 2 (non_finite 1, duplicate 1), timed out 0, lost 0".
   std::string summary() const;
 };
 

@@ -41,6 +41,13 @@ struct NodeConfig
   int max_persons{256};
   /// header.frame_id longer than this is dropped (frame_id_too_long): it is copied into every behaviour.
   int max_frame_id_length{256};
+  /// Where recognition and publishing run: "worker", a thread of the node's own, fed through a queue by the
+  /// DDS listener, which only takes samples (a slow publish or a burst never holds up Fast DDS's receive
+  /// thread); or "listener", on Fast DDS's receive thread itself (one hand-over less, kept for comparison).
+  std::string processing_thread{"worker"};
+  /// Skeleton messages the worker's queue holds; a message arriving when it is full is dropped (queue_full)
+  /// and counted, each of its skeletons.
+  int input_queue_depth{64};
   fabl_core::StreamingSettings streaming;
   /// ROS 2's sensor-data profile for skeletons, its default profile for behaviours and statistics.
   TopicQos skeleton_qos{"best_effort", "volatile", 5};

@@ -1,25 +1,28 @@
 #pragma once
 /// @file recognizer_node.hpp
 /// The DDS participant: skeletons in, the behaviour of every tracked person out, statistics beside.
+/// Fast DDS's listener only takes samples; a worker of the node's own recognises and publishes.
 
 #include <chrono>
+#include <condition_variable>
 #include <functional>
 #include <memory>
 #include <mutex>
 #include <string>
+#include <thread>
 #include <unordered_map>
+#include <vector>
 
-#include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
-#include <fastdds/dds/subscriber/DataReaderListener.hpp>
 
 #include "fabl_core/model/fabl_model.hpp"
 #include "fabl_core/streaming/streaming_recognizer.hpp"
+#include "fabl_dds_node/counted_decoding.hpp"
+#include "fabl_dds_node/dds_participant.hpp"
 #include "fabl_dds_node/input_counters.hpp"
 #include "fabl_dds_node/node_config.hpp"
 #include "fabl_dds_node/participant_setup.hpp"
-#include "fabl_dds_node/ros_graph.hpp"
 #include "fabl_idl/msg/Behavior.h"
 #include "fabl_idl/msg/RecognizerStatistics.h"
 #include "fabl_idl/msg/SkeletonArray.h"
@@ -27,57 +30,76 @@
 namespace fabl_dds_node
 {
 
-class RecognizerNode : public eprosima::fastdds::dds::DataReaderListener
+class RecognizerNode
 {
 public:
   using Log = std::function<void(const std::string & line)>;
 
-  /// Creates the participant, topics, reader and writers.
+  /// Creates the participant, topics, reader and writers, and the worker (processing_thread: worker).
   /// @throws fabl_core::FablError when an entity cannot be created or the config is invalid.
   RecognizerNode(
     const NodeConfig & config, std::shared_ptr<const fabl_core::FablModel> model,
     const ParticipantOptions & participant, Log log = nullptr);
-  /// Deletes every entity (Fast DDS's delete_contained_entities) and the participant.
-  ~RecognizerNode() override;
+  /// stop(), then deletes the writers and the participant.
+  ~RecognizerNode();
   RecognizerNode(const RecognizerNode &) = delete;
   RecognizerNode & operator=(const RecognizerNode &) = delete;
 
   /// Housekeeping from the owner's loop: forgets persons past the timeout (also when no frames arrive at
-  /// all), publishes statistics when they are due.
+  /// all), publishes statistics when they are due. Thread-safe; nothing is written under the node's lock.
   void tick();
 
+  /// Stops taking samples (the reader is deleted), lets the worker finish what is queued and joins it:
+  /// every sample taken is processed and counted, and counters() is final. Idempotent; not concurrent
+  /// with tick().
+  void stop();
+
   /// A consumer in this process (ROS 2's intra-process communication, by hand): @p sink receives every
-  /// behaviour this node publishes, on the thread that received its skeleton and before the DDS write, so
-  /// that it costs a function call rather than a reliable DDS delivery (on this 2-vCPU VM about a dozen
-  /// system calls inside Fast DDS's reliable reader). The behaviours are still published, also when the
-  /// sink throws (reported in the log, not passed on). The sink runs under the node's lock: it must not call
-  /// back into this node. An empty sink removes it; remove it (or destroy this node) before what it calls
-  /// goes away.
+  /// behaviour this node publishes, on the thread that processed its skeleton (the worker, or Fast DDS's
+  /// receive thread with processing_thread: listener) and before the DDS write, so that it costs a function
+  /// call rather than a reliable DDS delivery (on this 2-vCPU VM about a dozen system calls inside Fast
+  /// DDS's reliable reader). The behaviours are still published, also when the sink throws (reported in the
+  /// log, not passed on). The sink is called outside the node's lock (it may call counters()), but one call
+  /// at a time. An empty sink removes it; remove it (or destroy this node) before what it calls goes away.
   using BehaviorSink = std::function<void(const fabl_idl::msg::Behavior & behavior)>;
   void set_behavior_sink(BehaviorSink sink);
   InputCounters counters() const;
   std::size_t person_count() const;
 
 private:
-  void on_data_available(eprosima::fastdds::dds::DataReader * reader) override;
-  void handle(const fabl_idl::msg::SkeletonArray & frame);
-  void drop(DropReason reason, std::uint32_t person, double now);
-  void publish_statistics(double stamp);
-  void log_decision(const fabl_core::Decision & d);
-  void call_sink();
+  class SkeletonListener;
+  /// What processing one message produced, published and logged after the node's lock is released.
+  struct Outbox
+  {
+    std::vector<fabl_idl::msg::Behavior> behaviors;   // reused: the hot path does not allocate
+    std::size_t size{0};
+    std::vector<std::string> lines;
+  };
+
+  void take_samples(eprosima::fastdds::dds::DataReader & reader);
+  void take_into_queue(eprosima::fastdds::dds::DataReader & reader);
+  void account_undecodable();
+  void run_worker();
+  void process(const fabl_idl::msg::SkeletonArray & frame, Outbox & out);
+  void publish(Outbox & out);
+  void drop(DropReason reason, const std::string & what, double now, std::vector<std::string> & lines,
+    std::uint64_t n = 1);
+  void log_decision(const fabl_core::Decision & d, std::vector<std::string> & lines);
+  void call_sink(const fabl_idl::msg::Behavior & behavior);
+  void count_lost(std::uint64_t n);
   double steady_now() const;
 
   NodeConfig config_;
   std::shared_ptr<const fabl_core::FablModel> model_;
   Log log_;
-  BehaviorSink sink_;
-  std::uint64_t sink_failures_{0};
+  const bool use_worker_;
+
+  // The recognition state, under state_mutex_: the processing thread vs tick() and the getters.
+  mutable std::mutex state_mutex_;
   fabl_core::StreamingRecognizer recognizer_;
   InputCounters counters_;
   WarningLimiter warnings_;
   fabl_core::Decision decision_;              // reused: the hot path does not allocate
-  fabl_idl::msg::Behavior behavior_msg_;
-  fabl_idl::msg::SkeletonArray frame_msg_;
   std::unordered_map<std::uint32_t, int> last_logged_;   // person -> class index last printed
   /// Each tracked person's own clock: the offset of its stamps from the receive clock (set by its first
   /// frame) and when its last frame was accepted, on the receive clock, which time-outs run on.
@@ -89,13 +111,34 @@ private:
   std::unordered_map<std::uint32_t, PersonClock> clocks_;
   double next_statistics_{0.0};
   std::chrono::steady_clock::time_point start_{std::chrono::steady_clock::now()};
-  mutable std::mutex mutex_;                  // DDS listener thread vs the owner's tick()
 
-  eprosima::fastdds::dds::DomainParticipant * participant_{nullptr};
-  eprosima::fastdds::dds::DataReader * reader_{nullptr};
+  std::mutex sink_mutex_;
+  BehaviorSink sink_;
+  std::uint64_t sink_failures_{0};
+
+  /// Decoding failures of the skeleton type (counted_decoding.hpp), taken into the counters after each take.
+  std::shared_ptr<DecodeFailures> undecodable_{std::make_shared<DecodeFailures>(0)};
+
+  // processing_thread: listener. Processing and publishing under one lock, on Fast DDS's thread.
+  std::mutex listener_mutex_;
+  fabl_idl::msg::SkeletonArray listener_msg_;
+  Outbox listener_out_;
+
+  // processing_thread: worker. A ring of input_queue_depth messages, taken into in place by the listener
+  // (their buffers reused) and processed in order by the worker; head_ and count_ under queue_mutex_.
+  std::mutex queue_mutex_;
+  std::condition_variable queue_ready_;
+  std::vector<fabl_idl::msg::SkeletonArray> ring_;
+  std::size_t head_{0}, count_{0};
+  bool stopping_{false};
+  fabl_idl::msg::SkeletonArray overflow_msg_;   // a message taken while the ring is full, to be counted
+  Outbox worker_out_;
+  std::thread worker_;
+
+  std::unique_ptr<SkeletonListener> listener_;
+  std::unique_ptr<DdsParticipant> dds_;       // last: its entities go first
   eprosima::fastdds::dds::DataWriter * behavior_writer_{nullptr};
   eprosima::fastdds::dds::DataWriter * statistics_writer_{nullptr};
-  std::unique_ptr<RosGraphNode> graph_;       // this node on the ROS 2 graph
 };
 
 }  // namespace fabl_dds_node
