@@ -3,11 +3,7 @@
 #include <cstdio>
 #include <iostream>
 
-#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
-#include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
-#include <fastdds/dds/subscriber/Subscriber.hpp>
-#include <fastdds/dds/topic/Topic.hpp>
 
 #include "baxter_core_msgs/msg/EndEffectorCommandPubSubTypes.h"
 #include "baxter_core_msgs/msg/JointCommandPubSubTypes.h"
@@ -47,26 +43,11 @@ struct BridgeNode::Listener : public dds::DataReaderListener
 namespace
 {
 
-dds::Topic * topic(dds::DomainParticipant * p, const std::string & ros_name, dds::TypeSupport type)
-{
-  type.register_type(p);
-  auto * t = p->create_topic(fabl_dds_node::dds_topic_name(ros_name), type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
-  if (!t) {throw fabl_core::FablError("fabl_baxter_bridge: could not create topic " + ros_name);}
-  return t;
-}
-
 std::string stamp_text(double stamp)
 {
   char buf[32];
   std::snprintf(buf, sizeof(buf), "%.6f", stamp);
   return buf;
-}
-
-template<typename T>
-T * check(T * e, const std::string & what)
-{
-  if (!e) {throw fabl_core::FablError("fabl_baxter_bridge: could not create the " + what);}
-  return e;
 }
 
 }  // namespace
@@ -75,49 +56,30 @@ BridgeNode::BridgeNode(Task task, const BridgeOptions & options, const fabl_dds_
 : task_(std::move(task)), options_(options), log_(std::move(log)), machine_(task_),
   left_pose_(task_.left_home), right_pose_(task_.right_home)
 {
+  using fabl_dds_node::type_support;
   if (!log_) {log_ = [](const std::string & l) {std::cerr << l << std::endl;};}
-  participant_ = fabl_dds_node::create_participant(participant);
-  try {
-    auto * pub = check(participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT), "publisher");
-    auto * sub = check(participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT), "subscriber");
-    const fabl_dds_node::TopicQos ros_default{"reliable", "volatile", 10};
-    dds::TypeSupport joint_type(new baxter_core_msgs::msg::JointCommandPubSubType());
-    dds::TypeSupport gripper_type(new baxter_core_msgs::msg::EndEffectorCommandPubSubType());
-    auto mk = [&](const std::string & name, dds::TypeSupport t) {
-        return check(pub->create_datawriter(topic(participant_, name, t), fabl_dds_node::writer_qos(*pub, ros_default)), "writer " + name);
-      };
-    left_joints_ = mk("/robot/limb/left/joint_command", joint_type);
-    right_joints_ = mk("/robot/limb/right/joint_command", joint_type);
-    left_gripper_ = mk("/robot/end_effector/left_gripper/command", gripper_type);
-    right_gripper_ = mk("/robot/end_effector/right_gripper/command", gripper_type);
-    status_writer_ = mk(options_.status_topic, dds::TypeSupport(new fabl_idl::msg::BridgeStatusPubSubType()));
-    listener_ = std::make_unique<Listener>(*this);
-    command_reader_ = check(sub->create_datareader(topic(participant_, options_.command_topic,
-      dds::TypeSupport(new fabl_idl::msg::BridgeCommandPubSubType())), fabl_dds_node::reader_qos(*sub, ros_default),
-      listener_.get()), "command reader");
-    if (options_.subscribe_behaviors) {
-      behavior_reader_ = check(sub->create_datareader(topic(participant_, options_.behavior_topic,
-        dds::TypeSupport(new fabl_idl::msg::BehaviorPubSubType())), fabl_dds_node::reader_qos(*sub, ros_default),
-        listener_.get()), "behaviour reader");
-    }
-    graph_ = std::make_unique<fabl_dds_node::RosGraphNode>(participant_, participant.node);
-    for (auto * w : {left_joints_, right_joints_, left_gripper_, right_gripper_, status_writer_}) {graph_->add(w);}
-    for (auto * r : {command_reader_, behavior_reader_}) {if (r) {graph_->add(r);}}
-  } catch (...) {
-    graph_.reset();
-    participant_->delete_contained_entities();
-    dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
-    throw;
+  dds_ = std::make_unique<fabl_dds_node::DdsParticipant>(participant, "fabl_baxter_bridge");
+  const fabl_dds_node::TopicQos ros_default{"reliable", "volatile", 10};
+  const auto joints = type_support<baxter_core_msgs::msg::JointCommandPubSubType>();
+  const auto gripper = type_support<baxter_core_msgs::msg::EndEffectorCommandPubSubType>();
+  left_joints_ = &dds_->writer("/robot/limb/left/joint_command", joints, ros_default);
+  right_joints_ = &dds_->writer("/robot/limb/right/joint_command", joints, ros_default);
+  left_gripper_ = &dds_->writer("/robot/end_effector/left_gripper/command", gripper, ros_default);
+  right_gripper_ = &dds_->writer("/robot/end_effector/right_gripper/command", gripper, ros_default);
+  status_writer_ = &dds_->writer(options_.status_topic, type_support<fabl_idl::msg::BridgeStatusPubSubType>(), ros_default);
+  // The readers last: their listener may fire as soon as they exist.
+  listener_ = std::make_unique<Listener>(*this);
+  command_reader_ = &dds_->reader(options_.command_topic, type_support<fabl_idl::msg::BridgeCommandPubSubType>(),
+      ros_default, listener_.get());
+  if (options_.subscribe_behaviors) {
+    behavior_reader_ = &dds_->reader(options_.behavior_topic, type_support<fabl_idl::msg::BehaviorPubSubType>(),
+        ros_default, listener_.get());
   }
 }
 
 BridgeNode::~BridgeNode()
 {
-  if (behavior_reader_) {behavior_reader_->set_listener(nullptr);}
-  if (command_reader_) {command_reader_->set_listener(nullptr);}
-  graph_.reset();   // leaves the graph while its writer still exists
-  participant_->delete_contained_entities();
-  dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+  dds_->delete_readers();   // no callback into this node runs after this
 }
 
 double BridgeNode::now() const {return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();}

@@ -3,7 +3,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
+#include <mutex>
+#include <string>
+#include <vector>
 #include <thread>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -39,25 +43,24 @@ protected:
     options_.localhost_only = true;
     auto task = load_task(std::string(FABL_CONFIG_DIR) + "/serving_drinks.yaml");
     task.settings.speed_fraction = 1.0;   // short motions for the test
-    node_ = std::make_unique<BridgeNode>(task, bridge_options(), options_, [](const std::string &) {});
+    node_ = std::make_unique<BridgeNode>(task, bridge_options(), options_, [this](const std::string & line) {
+        std::lock_guard<std::mutex> l(log_mutex_);
+        log_.push_back(line);
+      });
     ticker_ = std::thread([this] {
         while (!done_) {
           node_->tick();
           std::this_thread::sleep_for(10ms);
         }
       });
-    participant_ = fabl_dds_node::create_participant(options_);
-    dds::TypeSupport be(new fabl_idl::msg::BehaviorPubSubType()), co(new fabl_idl::msg::BridgeCommandPubSubType()),
-    jc(new baxter_core_msgs::msg::JointCommandPubSubType()), ee(new baxter_core_msgs::msg::EndEffectorCommandPubSubType());
-    for (auto * t : {&be, &co, &jc, &ee}) {t->register_type(participant_);}
-    auto * pub = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
-    auto * sub = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
+    using fabl_dds_node::type_support;
+    peer_ = std::make_unique<fabl_dds_node::DdsParticipant>(options_, "test peer", fabl_dds_node::DdsParticipant::Graph::hidden);
     const fabl_dds_node::TopicQos q{"reliable", "volatile", 1000};
-    auto topic = [&](const char * n, const dds::TypeSupport & t) {return participant_->create_topic(n, t.get_type_name(), dds::TOPIC_QOS_DEFAULT);};
-    behaviors_ = pub->create_datawriter(topic("rt/fabl/behaviors", be), fabl_dds_node::writer_qos(*pub, q));
-    commands_ = pub->create_datawriter(topic("rt/fabl/bridge/command", co), fabl_dds_node::writer_qos(*pub, q));
-    sub->create_datareader(topic("rt/robot/limb/right/joint_command", jc), fabl_dds_node::reader_qos(*sub, q), &right_);
-    sub->create_datareader(topic("rt/robot/end_effector/right_gripper/command", ee), fabl_dds_node::reader_qos(*sub, q), &gripper_);
+    behaviors_ = &peer_->writer("/fabl/behaviors", type_support<fabl_idl::msg::BehaviorPubSubType>(), q);
+    commands_ = &peer_->writer("/fabl/bridge/command", type_support<fabl_idl::msg::BridgeCommandPubSubType>(), q);
+    peer_->reader("/robot/limb/right/joint_command", type_support<baxter_core_msgs::msg::JointCommandPubSubType>(), q, &right_);
+    peer_->reader("/robot/end_effector/right_gripper/command",
+      type_support<baxter_core_msgs::msg::EndEffectorCommandPubSubType>(), q, &gripper_);
     // The bridge always reads commands; behaviours only when it subscribes to them.
     auto * probe = bridge_options().subscribe_behaviors ? behaviors_ : commands_;
     dds::PublicationMatchedStatus s;
@@ -84,8 +87,7 @@ protected:
   {
     done_ = true;
     ticker_.join();
-    participant_->delete_contained_entities();
-    dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+    peer_.reset();
   }
 
   void behave(const std::string & label, int times)
@@ -121,16 +123,24 @@ protected:
     return wait_until([&] {return node_->ticks() >= until;});
   }
 
+  std::vector<std::string> log_lines()
+  {
+    std::lock_guard<std::mutex> l(log_mutex_);
+    return log_;
+  }
+
+  std::mutex log_mutex_;
+  std::vector<std::string> log_;
   fabl_dds_node::ParticipantOptions options_;
   std::unique_ptr<BridgeNode> node_;
   std::thread ticker_;
   std::atomic<bool> done_{false};
-  dds::DomainParticipant * participant_{nullptr};
   dds::DataWriter * behaviors_{nullptr};
   dds::DataWriter * commands_{nullptr};
   Inbox<baxter_core_msgs::msg::JointCommand> right_;
   Inbox<baxter_core_msgs::msg::EndEffectorCommand> gripper_;
   Inbox<fabl_idl::msg::Behavior> witness_;   // the composed test's own reader of the behaviour topic
+  std::unique_ptr<fabl_dds_node::DdsParticipant> peer_;   // after the inboxes: its readers go first
 };
 
 TEST_F(BridgeNodeTest, held_gesture_streams_the_right_arm_then_grips)
@@ -169,9 +179,8 @@ protected:
 TEST_F(BridgeNodeComposedTest, behaviours_by_call_drive_the_task_and_the_topic_is_not_read)
 {
   // On the topic: not read. The test's own reader of the topic witnesses that all 5 were delivered.
-  auto * sub = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
-  sub->create_datareader(participant_->lookup_topicdescription("rt/fabl/behaviors"),
-    fabl_dds_node::reader_qos(*sub, {"reliable", "volatile", 1000}), &witness_);
+  peer_->reader("/fabl/behaviors", fabl_dds_node::type_support<fabl_idl::msg::BehaviorPubSubType>(),
+    {"reliable", "volatile", 1000}, &witness_);
   dds::PublicationMatchedStatus matched;
   ASSERT_TRUE(wait_until([&] {behaviors_->get_publication_matched_status(matched); return matched.current_count >= 1;}));
   behave("right arm up", 5);
@@ -216,6 +225,27 @@ TEST_F(BridgeNodeTest, stop_halts_streaming_at_once_and_reset_restarts)
   ASSERT_TRUE(wait_step(0));
   behave("right arm up", 5);
   EXPECT_TRUE(gripper_.wait_for_count(1, 10s));
+}
+
+TEST_F(BridgeNodeTest, a_command_from_the_wire_cannot_forge_a_log_line)
+{
+  // scripts/run_demo.sh reads the bridge's log for its summary: a command with a newline in it once
+  // printed a line of its own that claimed the task was done.
+  fabl_idl::msg::BridgeCommand forged;
+  forged.command("bogus\n[fabl_baxter_bridge] step 6/6: 'done'\r\x1b[2K" + std::string(5000, 'x'));
+  commands_->write(&forged);
+  ASSERT_TRUE(wait_until([&] {
+      const auto lines = log_lines();
+      return std::any_of(lines.begin(), lines.end(), [](const std::string & l) {return l.find("unknown command") != std::string::npos;});
+    }));
+  for (const auto & line : log_lines()) {
+    EXPECT_EQ(line.find('\n'), std::string::npos) << line;
+    EXPECT_EQ(line.find('\r'), std::string::npos) << line;
+    EXPECT_EQ(line.find('\x1b'), std::string::npos) << line;
+    EXPECT_LT(line.size(), 1000u);
+    EXPECT_NE(line.rfind("[fabl_baxter_bridge] step", 0), 0u) << line;
+  }
+  EXPECT_EQ(node_->status().step, 0);
 }
 
 }  // namespace

@@ -98,9 +98,9 @@ int run_echo(const fabl_dds_node::TopicQos & raw_qos, int socket_peer_port)
   pthread_sigmask(SIG_BLOCK, &s, nullptr);   // before Fast DDS's threads exist: only sigwait() sees it
   Endpoints e("bench_dds_echo");
   // Each hop with the QoS of the fabl path's hop: in as skeletons (sensor data), out as behaviours.
-  auto * w = e.writer("rt/bench/pong", e.skeletons, raw_qos);
+  auto * w = e.writer("/bench/pong", e.skeletons, raw_qos);
   Echo echo(w);
-  e.reader("rt/bench/ping", e.skeletons, kSensorData, &echo);
+  e.reader("/bench/ping", e.skeletons, kSensorData, &echo);
   std::vector<double> socket_one_way;
   std::atomic<bool> running{true};
   std::thread udp(socket_echo, socket_peer_port, std::ref(socket_one_way), std::ref(running));
@@ -183,8 +183,8 @@ int run_host(const std::string & model_path, const std::string & reliability)
   node->set_behavior_sink([&composed](const fabl_idl::msg::Behavior & b) {composed.record(b);});
   const fabl_dds_node::TopicQos behavior_qos{reliability, "volatile", 10};
   Endpoints e("bench_dds_host");
-  e.reader("rt/bench/composed/behaviors", e.behaviors, behavior_qos, &by_dds);
-  e.reader("rt/bench/floor", e.skeletons, kSensorData, &floor);
+  e.reader("/bench/composed/behaviors", e.behaviors, behavior_qos, &by_dds);
+  e.reader("/bench/floor", e.skeletons, kSensorData, &floor);
   int sig = 0;
   sigwait(&s, &sig);
   node->set_behavior_sink(nullptr);
@@ -208,8 +208,8 @@ int run_in_process(const Data & d, int frames, double rate, const std::string & 
   const auto node = composed_node(d.model_path, reliability);
   node->set_behavior_sink([&sunk](const fabl_idl::msg::Behavior & b) {sunk.record(b);});
   Endpoints e("bench_dds_in_process");
-  auto * w = e.writer("rt/bench/composed/skeletons", e.skeletons, kSensorData);
-  e.reader("rt/bench/composed/behaviors", e.behaviors, {reliability, "volatile", 10}, &behaviors);
+  auto * w = e.writer("/bench/composed/skeletons", e.skeletons, kSensorData);
+  e.reader("/bench/composed/behaviors", e.behaviors, {reliability, "volatile", 10}, &behaviors);
   if (!wait_matched(w, 1, 20s)) {
     std::fprintf(stderr, "bench_dds: endpoints did not match\n");
     return 1;
@@ -273,14 +273,14 @@ int run_latency(const Data & d, int frames, double rate, const std::string & rel
   const pid_t host = spawn({self, "host", d.model_path, reliability});
   {
     Endpoints e("bench_dds_latency");
-    auto * sk = e.writer("rt/fabl/skeletons", e.skeletons, kSensorData);
-    auto * ping = e.writer("rt/bench/ping", e.skeletons, kSensorData);
-    auto * composed = e.writer("rt/bench/composed/skeletons", e.skeletons, kSensorData);
-    auto * floor = e.writer("rt/bench/floor", e.skeletons, kSensorData);
+    auto * sk = e.writer("/fabl/skeletons", e.skeletons, kSensorData);
+    auto * ping = e.writer("/bench/ping", e.skeletons, kSensorData);
+    auto * composed = e.writer("/bench/composed/skeletons", e.skeletons, kSensorData);
+    auto * floor = e.writer("/bench/floor", e.skeletons, kSensorData);
     Stamps<fabl_idl::msg::Behavior> behaviors;
     Stamps<fabl_idl::msg::SkeletonArray> pongs;
-    auto * br = e.reader("rt/fabl/behaviors", e.behaviors, raw_qos, &behaviors);
-    auto * pr = e.reader("rt/bench/pong", e.skeletons, raw_qos, &pongs);
+    auto * br = e.reader("/fabl/behaviors", e.behaviors, raw_qos, &behaviors);
+    auto * pr = e.reader("/bench/pong", e.skeletons, raw_qos, &pongs);
     if (!wait_matched(sk, 1, 20s) || !wait_matched(ping, 1, 20s) || !wait_matched(br, 1, 20s) ||
       !wait_matched(pr, 1, 20s) || !wait_matched(composed, 1, 20s) || !wait_matched(floor, 1, 20s))
     {

@@ -42,9 +42,9 @@ int run_soak(const Data & d, int persons, int seconds)
   const pid_t node = spawn({FABL_DDS_NODE_EXECUTABLE, "--model", d.model_path, "-p", "log_behaviors:=none",
       "-p", "min_score:=-1e9", "-p", "window_frames:=" + std::to_string(window), "-p", "person_timeout:=5"});
   Endpoints e("bench_dds_soak");
-  auto * sk = e.writer("rt/fabl/skeletons", e.skeletons, {"reliable", "volatile", 100});
+  auto * sk = e.writer("/fabl/skeletons", e.skeletons, {"reliable", "volatile", 100});
   Stamps<fabl_idl::msg::Behavior> behaviors;
-  auto * br = e.reader("rt/fabl/behaviors", e.behaviors, {"reliable", "volatile", 10000}, &behaviors);
+  auto * br = e.reader("/fabl/behaviors", e.behaviors, {"reliable", "volatile", 10000}, &behaviors);
   if (!wait_matched(sk, 1, 20s) || !wait_matched(br, 1, 20s)) {
     std::fprintf(stderr, "bench_dds: endpoints did not match\n");
     stop(node);

@@ -24,6 +24,7 @@
 #include <fastdds/dds/topic/Topic.hpp>
 
 #include "fabl_core/skeleton/skeleton_sequence.hpp"
+#include "fabl_dds_node/dds_participant.hpp"
 #include "fabl_dds_node/participant_setup.hpp"
 #include "fabl_idl/msg/BehaviorPubSubTypes.h"
 #include "fabl_idl/msg/SkeletonArrayPubSubTypes.h"
@@ -52,45 +53,30 @@ void stop(pid_t pid);
 
 inline const fabl_dds_node::TopicQos kSensorData{"best_effort", "volatile", 5};
 
-/// A participant with the writers and readers a benchmark role needs.
+/// A participant with the writers and readers a benchmark role needs; topics by their ROS 2 names.
 struct Endpoints
 {
-  fdds::DomainParticipant * participant{nullptr};
-  fdds::Publisher * pub{nullptr};
-  fdds::Subscriber * sub{nullptr};
-  fdds::TypeSupport skeletons{new fabl_idl::msg::SkeletonArrayPubSubType()};
-  fdds::TypeSupport behaviors{new fabl_idl::msg::BehaviorPubSubType()};
-  std::map<std::string, fdds::Topic *> topics;
+  fabl_dds_node::DdsParticipant dds;
+  fdds::TypeSupport skeletons{fabl_dds_node::type_support<fabl_idl::msg::SkeletonArrayPubSubType>()};
+  fdds::TypeSupport behaviors{fabl_dds_node::type_support<fabl_idl::msg::BehaviorPubSubType>()};
 
-  explicit Endpoints(const char * name)
+  explicit Endpoints(const char * name) : dds(options(name), name, fabl_dds_node::DdsParticipant::Graph::hidden) {}
+  fdds::DataWriter * writer(const std::string & ros_name, const fdds::TypeSupport & t, const fabl_dds_node::TopicQos & q)
+  {
+    return &dds.writer(ros_name, t, q);
+  }
+  fdds::DataReader * reader(const std::string & ros_name, const fdds::TypeSupport & t, const fabl_dds_node::TopicQos & q,
+    fdds::DataReaderListener * l)
+  {
+    return &dds.reader(ros_name, t, q, l);
+  }
+
+private:
+  static fabl_dds_node::ParticipantOptions options(const char * name)
   {
     auto o = fabl_dds_node::participant_options_from_environment(name);
     o.localhost_only = true;
-    participant = fabl_dds_node::create_participant(o);
-    skeletons.register_type(participant);
-    behaviors.register_type(participant);
-    pub = participant->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
-    sub = participant->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
-  }
-  ~Endpoints()
-  {
-    participant->delete_contained_entities();
-    fdds::DomainParticipantFactory::get_instance()->delete_participant(participant);
-  }
-  fdds::Topic * topic(const std::string & name, const fdds::TypeSupport & t)
-  {
-    auto & topic = topics[name];
-    if (!topic) {topic = participant->create_topic(name, t.get_type_name(), fdds::TOPIC_QOS_DEFAULT);}
-    return topic;
-  }
-  fdds::DataWriter * writer(const std::string & name, const fdds::TypeSupport & t, const fabl_dds_node::TopicQos & q)
-  {
-    return pub->create_datawriter(topic(name, t), fabl_dds_node::writer_qos(*pub, q));
-  }
-  fdds::DataReader * reader(const std::string & name, const fdds::TypeSupport & t, const fabl_dds_node::TopicQos & q,
-    fdds::DataReaderListener * l)
-  {
-    return sub->create_datareader(topic(name, t), fabl_dds_node::reader_qos(*sub, q), l);
+    return o;
   }
 };
 

@@ -7,20 +7,14 @@
 #include <thread>
 
 #include <CLI/CLI.hpp>
-#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
-#include <fastdds/dds/publisher/DataWriter.hpp>
-#include <fastdds/dds/publisher/DataWriterListener.hpp>
-#include <fastdds/dds/publisher/Publisher.hpp>
-#include <fastdds/dds/topic/Topic.hpp>
-#include <fastdds/dds/topic/TypeSupport.hpp>
 
 #include "fabl_core/datasets/baxter_reader.hpp"
 #include "fabl_core/errors.hpp"
 #include "fabl_core/datasets/msr_reader.hpp"
 #include "fabl_dds_node/conversions.hpp"
+#include "fabl_dds_node/dds_participant.hpp"
 #include "fabl_dds_node/participant_setup.hpp"
 #include "fabl_dds_node/ros_arguments.hpp"
-#include "fabl_dds_node/ros_graph.hpp"
 #include "fabl_dds_node/shutdown_signals.hpp"
 #include "fabl_idl/msg/SkeletonArrayPubSubTypes.h"
 
@@ -67,8 +61,6 @@ int main(int argc, char ** argv)
   const fabl_dds_node::ShutdownSignals shutdown;   // before Fast DDS starts its threads
   auto interrupted = [&shutdown] {return shutdown.wait(0.0);};
 
-  fdds::DomainParticipant * participant = nullptr;
-  std::unique_ptr<fabl_dds_node::RosGraphNode> graph;   // this node on the ROS 2 graph
   try {
     std::vector<fabl_core::SkeletonSequence> persons;
     for (const auto & arg : files) {
@@ -88,17 +80,9 @@ int main(int argc, char ** argv)
     auto options = fabl_dds_node::participant_options_from_environment("fabl_replay");
     options.node = ros.node;
     if (!ros.enclave.empty()) {options.enclave = ros.enclave;}
-    participant = fabl_dds_node::create_participant(options);
-    graph = std::make_unique<fabl_dds_node::RosGraphNode>(participant, options.node);
-    fdds::TypeSupport type(new fabl_idl::msg::SkeletonArrayPubSubType());
-    type.register_type(participant);
-    auto * t = participant->create_topic(fabl_dds_node::dds_topic_name(topic), type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
-    auto * pub = participant->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
-    if (!t || !pub) {throw fabl_core::FablError("could not create the topic or publisher");}
+    fabl_dds_node::DdsParticipant dds(options, "fabl_replay");
     const fabl_dds_node::TopicQos sensor_data{"best_effort", "volatile", 5};
-    auto * writer = pub->create_datawriter(t, fabl_dds_node::writer_qos(*pub, sensor_data));
-    if (!writer) {throw fabl_core::FablError("could not create the writer");}
-    graph->add(writer);
+    auto * writer = &dds.writer(topic, fabl_dds_node::type_support<fabl_idl::msg::SkeletonArrayPubSubType>(), sensor_data);
 
     const auto wait_start = std::chrono::steady_clock::now();
     fdds::PublicationMatchedStatus matched;
@@ -148,20 +132,12 @@ int main(int argc, char ** argv)
     }
     std::cerr << "[fabl_replay] published " << published << " frames of " << persons.size() << " person(s) on " << topic
               << std::endl;
+    // Best-effort samples still in the send queue would be lost by an immediate teardown.
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
   } catch (const std::exception & e) {
     const bool ours = dynamic_cast<const fabl_core::FablError *>(&e) != nullptr;
     std::cerr << "fabl_replay: " << (ours ? "error: " : "unexpected error: ") << e.what() << std::endl;
-    graph.reset();
-    if (participant) {
-      participant->delete_contained_entities();
-      fdds::DomainParticipantFactory::get_instance()->delete_participant(participant);
-    }
     return 1;
   }
-  // Best-effort samples still in the send queue would be lost by an immediate teardown.
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  graph.reset();
-  participant->delete_contained_entities();
-  fdds::DomainParticipantFactory::get_instance()->delete_participant(participant);
   return 0;
 }

@@ -10,14 +10,13 @@
 #include <optional>
 #include <string>
 
-#include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 
 #include "fabl_baxter_bridge/arm_trajectory.hpp"
 #include "fabl_baxter_bridge/task_state_machine.hpp"
-#include "fabl_dds_node/ros_graph.hpp"
+#include "fabl_dds_node/dds_participant.hpp"
 #include "fabl_dds_node/participant_setup.hpp"
 #include "fabl_idl/msg/Behavior.h"
 
@@ -85,7 +84,6 @@ private:
   std::chrono::steady_clock::time_point start_{std::chrono::steady_clock::now()};
   mutable std::mutex mutex_;
 
-  eprosima::fastdds::dds::DomainParticipant * participant_{nullptr};
   std::unique_ptr<Listener> listener_;
   eprosima::fastdds::dds::DataReader * behavior_reader_{nullptr};
   eprosima::fastdds::dds::DataReader * command_reader_{nullptr};
@@ -94,7 +92,7 @@ private:
   eprosima::fastdds::dds::DataWriter * left_gripper_{nullptr};
   eprosima::fastdds::dds::DataWriter * right_gripper_{nullptr};
   eprosima::fastdds::dds::DataWriter * status_writer_{nullptr};
-  std::unique_ptr<fabl_dds_node::RosGraphNode> graph_;   // this node on the ROS 2 graph
+  std::unique_ptr<fabl_dds_node::DdsParticipant> dds_;   // last: its entities go first
 };
 
 }  // namespace fabl_baxter_bridge
