@@ -68,6 +68,22 @@ if(BUILD_TESTING)
   gtest_discover_tests(test_ros_graph DISCOVERY_TIMEOUT 60)
 endif()
 
+# Faults survived by processes: fabl_dds_node and fabl_baxter_bridge killed (SIGKILL) and restarted mid-task,
+# a skeleton source killed beside another; the test is the camera and the robot's side of the wire.
+if(BUILD_TESTING)
+  find_package(fabl_dds_node REQUIRED)
+  find_package(fabl_baxter_bridge REQUIRED)
+  add_executable(test_faults test_faults.cpp)
+  target_compile_features(test_faults PRIVATE cxx_std_17)
+  target_compile_options(test_faults PRIVATE -Wall -Wextra -Wpedantic)
+  target_link_libraries(test_faults PRIVATE fabl_dds_node::fabl_dds_node_lib fabl_baxter_bridge::fabl_baxter_bridge_core
+    fabl_core::fabl_tools GTest::gtest GTest::gtest_main)
+  target_compile_definitions(test_faults PRIVATE FABL_INSTALL_ROOT="${FABL_INSTALL_ROOT}"
+    FABL_EXECUTABLE="$<TARGET_FILE:fabl_core::fabl>")
+  # One at a time: each runs processes at the camera's real 30 Hz, and a domain of its own.
+  gtest_discover_tests(test_faults DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+endif()
+
 # The demo across three hosts (network namespaces joined by a virtual LAN; needs root, as CI runs), with
 # ordinary multicast discovery and with a Fast DDS discovery server and multicast off.
 if(BUILD_TESTING)

@@ -265,8 +265,17 @@ int run_latency(const Data & d, int frames, double rate, const std::string & rel
 {
   const fabl_dds_node::TopicQos raw_qos{reliability, "volatile", 10};
   use_private_domain(150);
-  const pid_t node = spawn({FABL_DDS_NODE_EXECUTABLE, "--model", d.model_path, "-p", "window_frames:=20",
-      "-p", "log_behaviors:=none", "-p", "min_score:=-1e9", "-p", "qos.behaviors.reliability:=" + reliability});
+  // The node as it ships (recognition on its worker thread) and, on topics of its own, the same node with
+  // recognition on Fast DDS's receive thread (processing_thread: listener), the design before the worker.
+  const auto node_args = [&](const std::string & design, const std::string & prefix) {
+      return std::vector<std::string>{FABL_DDS_NODE_EXECUTABLE, "--model", d.model_path, "-p", "window_frames:=20",
+        "-p", "log_behaviors:=none", "-p", "min_score:=-1e9", "-p", "qos.behaviors.reliability:=" + reliability,
+        "-p", "processing_thread:=" + design, "-p", "skeleton_topic:=" + prefix + "/skeletons",
+        "-p", "behavior_topic:=" + prefix + "/behaviors", "-p", "statistics_topic:=" + prefix + "/statistics",
+        "--ros-args", "-r", "__node:=fabl_dds_node_" + design};
+    };
+  const pid_t node = spawn(node_args("worker", "/fabl"));
+  const pid_t node_listener = spawn(node_args("listener", "/bench/listener"));
   sockaddr_in socket_address{};
   const int socket_fd = loopback_socket(socket_address);
   const pid_t echo = spawn({self, "echo", reliability, std::to_string(ntohs(socket_address.sin_port))});
@@ -274,62 +283,76 @@ int run_latency(const Data & d, int frames, double rate, const std::string & rel
   {
     Endpoints e("bench_dds_latency");
     auto * sk = e.writer("/fabl/skeletons", e.skeletons, kSensorData);
+    auto * sk_listener = e.writer("/bench/listener/skeletons", e.skeletons, kSensorData);
     auto * ping = e.writer("/bench/ping", e.skeletons, kSensorData);
     auto * composed = e.writer("/bench/composed/skeletons", e.skeletons, kSensorData);
     auto * floor = e.writer("/bench/floor", e.skeletons, kSensorData);
     Stamps<fabl_idl::msg::Behavior> behaviors;
     Stamps<fabl_idl::msg::SkeletonArray> pongs;
+    Stamps<fabl_idl::msg::Behavior> behaviors_listener;
     auto * br = e.reader("/fabl/behaviors", e.behaviors, raw_qos, &behaviors);
+    auto * br_listener = e.reader("/bench/listener/behaviors", e.behaviors, raw_qos, &behaviors_listener);
     auto * pr = e.reader("/bench/pong", e.skeletons, raw_qos, &pongs);
     if (!wait_matched(sk, 1, 20s) || !wait_matched(ping, 1, 20s) || !wait_matched(br, 1, 20s) ||
-      !wait_matched(pr, 1, 20s) || !wait_matched(composed, 1, 20s) || !wait_matched(floor, 1, 20s))
+      !wait_matched(pr, 1, 20s) || !wait_matched(composed, 1, 20s) || !wait_matched(floor, 1, 20s) ||
+      !wait_matched(sk_listener, 1, 20s) || !wait_matched(br_listener, 1, 20s))
     {
       std::fprintf(stderr, "bench_dds: endpoints did not match\n");
       stop(node);
+      stop(node_listener);
       stop(echo);
       stop(host);
       return 1;
     }
     std::this_thread::sleep_for(500ms);   // let discovery settle on both sides
-    std::unordered_map<long, double> sent_fabl, sent_raw;
+    std::unordered_map<long, double> sent_fabl, sent_listener, sent_raw;
     const auto & seq = d.sequences.front();
+    const double cpu0 = cpu_seconds(node), cpu0_listener = cpu_seconds(node_listener);
     const auto start = Clock::now();
-    // Each frame period is cut in four: each path sends in its own quarter, so that no path's hops
-    // compete with another's for the two cores (written back to back, each inflated the other's figures).
-    const auto at = [&](int f, int quarter) {return start + std::chrono::duration<double>((f + quarter / 4.0) / rate);};
+    // Each frame period is cut in five: each path sends in its own fifth, so that no path's hops compete
+    // with another's for the two cores (written back to back, each inflated the other's figures).
+    const auto at = [&](int f, int fifth) {return start + std::chrono::duration<double>((f + fifth / 5.0) / rate);};
     for (int f = 0; f < frames; ++f) {
       // The same message on every path; all but the fabl path carry their send time as the stamp.
       fabl_idl::msg::SkeletonArray m;
       const double stamp = 1000.0 + f / rate;   // at the send rate: stamps keep pace with the receive clock
       m.header().stamp(fabl_dds_node::to_time(stamp));
       m.skeletons().push_back(skeleton(1, stamp, seq.positions.row(f % seq.frames())));
-      std::this_thread::sleep_until(at(f, 0));
-      const double t_fabl = mono_now();
-      sk->write(&m);
-      sent_fabl[stamp_key(stamp)] = t_fabl;
-      std::this_thread::sleep_until(at(f, 1));
+      // Fifths 0 and 1: the two designs, in turn first and second (the same stamp: each node has its own
+      // topics). 2: the raw round trip. 3 and 4: the composed path and its floor, also in turn, since
+      // whichever comes second finds its process woken a fifth before by the other.
+      const auto designs = f % 2 == 0 ? std::array<fdds::DataWriter *, 2>{sk, sk_listener} :
+        std::array<fdds::DataWriter *, 2>{sk_listener, sk};
+      for (int i = 0; i < 2; ++i) {
+        std::this_thread::sleep_until(at(f, i));
+        const double t = mono_now();
+        designs[static_cast<std::size_t>(i)]->write(&m);
+        (designs[static_cast<std::size_t>(i)] == sk ? sent_fabl : sent_listener)[stamp_key(stamp)] = t;
+      }
+      std::this_thread::sleep_until(at(f, 2));
       const double t_raw = mono_now();
       m.header().stamp(fabl_dds_node::to_time(t_raw));
       m.skeletons()[0].header().stamp(fabl_dds_node::to_time(t_raw));
       ping->write(&m);
       sent_raw[stamp_key(t_raw)] = t_raw;
-      // The composed path and its floor (the host measures one-way), in turn first and second: whichever
-      // comes second finds the host process woken 2.5 ms (at 100 Hz) before by the other, so a fixed order
-      // would favour one of them.
-      int quarter = 2;
       const auto turn = f % 2 == 0 ? std::array<fdds::DataWriter *, 2>{composed, floor} : std::array<fdds::DataWriter *, 2>{floor, composed};
-      for (auto * w : turn) {
-        std::this_thread::sleep_until(at(f, quarter++));
+      for (int i = 0; i < 2; ++i) {
+        std::this_thread::sleep_until(at(f, 3 + i));
         const double t = mono_now();
         m.header().stamp(fabl_dds_node::to_time(t));
         m.skeletons()[0].header().stamp(fabl_dds_node::to_time(t));
-        w->write(&m);
+        turn[static_cast<std::size_t>(i)]->write(&m);
       }
     }
     std::this_thread::sleep_for(1s);
-    std::vector<double> fabl, raw;
+    const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+    const double cpu = cpu_seconds(node) - cpu0, cpu_listener = cpu_seconds(node_listener) - cpu0_listener;
+    std::vector<double> fabl, fabl_listener, raw;
     for (const auto & [k, t] : behaviors.received()) {
       if (auto it = sent_fabl.find(k); it != sent_fabl.end()) {fabl.push_back(t - it->second);}
+    }
+    for (const auto & [k, t] : behaviors_listener.received()) {
+      if (auto it = sent_listener.find(k); it != sent_listener.end()) {fabl_listener.push_back(t - it->second);}
     }
     for (const auto & [k, t] : pongs.received()) {
       if (auto it = sent_raw.find(k); it != sent_raw.end()) {raw.push_back(t - it->second);}
@@ -339,9 +362,15 @@ int run_latency(const Data & d, int frames, double rate, const std::string & rel
     print_latency("fabl   skeleton written -> behaviour received (2 hops + recognition):", fabl);
     print_latency("raw    same message, echo round trip (2 hops):                        ", raw);
     print_ratio("ratio  fabl / raw round trip:", fabl, raw);
+    print_latency("fabl   the same, recognition on Fast DDS's listener thread (processing_thread: listener):",
+      fabl_listener);
+    print_ratio("ratio  worker / listener design:", fabl, fabl_listener);
+    std::printf("cpu    node process, %% of one core over %.1f s: worker %.1f%%, listener %.1f%%\n", seconds,
+      100.0 * cpu / seconds, 100.0 * cpu_listener / seconds);
     std::fflush(stdout);
   }
   stop(node);
+  stop(node_listener);
   if (socket_fd >= 0) {
     const auto rtt = socket_round_trips(socket_fd, frames, rate);
     print_latency("socket UDP datagram of " + std::to_string(kDatagramBytes) + " bytes, echo round trip (no DDS):             ",

@@ -15,26 +15,6 @@ namespace fabl_dds_bench
 
 using namespace std::chrono_literals;
 
-long rss_kib(pid_t pid)
-{
-  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
-  for (std::string line; std::getline(in, line); ) {
-    if (line.rfind("VmRSS:", 0) == 0) {return std::stol(line.substr(6));}
-  }
-  return -1;
-}
-
-double cpu_seconds(pid_t pid)
-{
-  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
-  std::string s;
-  std::getline(in, s);
-  std::istringstream ss(s.substr(s.rfind(')') + 2));
-  std::vector<std::string> f;
-  for (std::string t; ss >> t; ) {f.push_back(t);}
-  return (std::stod(f[11]) + std::stod(f[12])) / static_cast<double>(sysconf(_SC_CLK_TCK));   // utime + stime
-}
-
 int run_soak(const Data & d, int persons, int seconds)
 {
   use_private_domain(190);

@@ -9,6 +9,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <thread>
 
 #include "fabl_core/datasets/baxter_reader.hpp"
@@ -95,6 +97,26 @@ pid_t spawn(const std::vector<std::string> & args)
     std::exit(1);
   }
   return pid;
+}
+
+long rss_kib(pid_t pid)
+{
+  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
+  for (std::string line; std::getline(in, line); ) {
+    if (line.rfind("VmRSS:", 0) == 0) {return std::stol(line.substr(6));}
+  }
+  return -1;
+}
+
+double cpu_seconds(pid_t pid)
+{
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  std::string s;
+  std::getline(in, s);
+  std::istringstream ss(s.substr(s.rfind(')') + 2));
+  std::vector<std::string> f;
+  for (std::string t; ss >> t; ) {f.push_back(t);}
+  return (std::stod(f[11]) + std::stod(f[12])) / static_cast<double>(sysconf(_SC_CLK_TCK));   // utime + stime
 }
 
 void stop(pid_t pid)

@@ -50,6 +50,9 @@ bool wait_matched(fdds::DataReader * r, int n, std::chrono::seconds timeout);
 pid_t spawn(const std::vector<std::string> & args);
 /// SIGTERM, then waits for it.
 void stop(pid_t pid);
+/// A process's resident memory (KiB) and the CPU time it has used (user + system, s), from /proc.
+long rss_kib(pid_t pid);
+double cpu_seconds(pid_t pid);
 
 inline const fabl_dds_node::TopicQos kSensorData{"best_effort", "volatile", 5};
 

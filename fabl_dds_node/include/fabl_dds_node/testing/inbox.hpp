@@ -48,6 +48,11 @@ public:
     std::lock_guard<std::mutex> lock(mutex_);
     return messages_;
   }
+  void clear()
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    messages_.clear();
+  }
   std::size_t size()
   {
     std::lock_guard<std::mutex> lock(mutex_);
