@@ -6,6 +6,9 @@ project(fabl_core VERSION 0.1.0 LANGUAGES CXX)
 option(FABL_NATIVE "Compile this project's targets for this machine's CPU (-march=native; never exported)" OFF)
 option(FABL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(BUILD_TESTING "Build the unit tests" ON)
+# libFuzzer targets of every parser of outside input (fuzz/); clang only. scripts/fuzz.sh builds the
+# workspace with clang, the sanitizers and fuzzer coverage, and runs them.
+option(FABL_FUZZ "Build the libFuzzer targets (clang)" OFF)
 option(FABL_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -132,6 +135,18 @@ install(FILES
 set(FABL_DATASETS_DIR ${CMAKE_CURRENT_SOURCE_DIR}/../../shared/datasets CACHE PATH "Folder with the real data sets")
 # Inputs that fuzzing found to break the parsers; read by path where present (never copied here).
 set(FABL_FUZZ_FINDINGS_DIR ${CMAKE_CURRENT_SOURCE_DIR}/../../shared/fuzz_findings CACHE PATH "Folder of the fuzz findings")
+
+if(FABL_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "FABL_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  foreach(target model_file layout_file baxter_reader msr_reader cad60_reader generic_sequence generic_manifest)
+    add_executable(fuzz_${target} fuzz/fuzz_${target}.cpp)
+    target_link_libraries(fuzz_${target} PRIVATE fabl_tools)
+    target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
+    install(TARGETS fuzz_${target} RUNTIME DESTINATION ${CMAKE_INSTALL_LIBDIR}/${PROJECT_NAME}/fuzz)
+  endforeach()
+endif()
 
 if(BUILD_TESTING)
   include(CTest)

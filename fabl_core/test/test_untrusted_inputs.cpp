@@ -106,6 +106,9 @@ TEST_F(UntrustedInputs, out_of_range_frame_and_joint_numbers_are_errors_not_conv
   expect_error([&] {fabl_core::read_baxter_sequence(frame, 15);}, "frame 1e300 is outside");
   const auto joint = write("joint.txt", "1 -1e300 0.1 0.2 0.3\n");
   expect_error([&] {fabl_core::read_baxter_sequence(joint, 15);}, "joint -1e300 is not a joint number");
+  // Found by scripts/fuzz.sh (fuzz_baxter_reader): below the frame bound, above int's range.
+  const auto joint_beyond_int = write("joint_int.txt", "1 11111111111 0.1 0.2 0.3\n");
+  expect_error([&] {fabl_core::read_baxter_sequence(joint_beyond_int, 15);}, "joint 11111111111 is not a joint number");
   for (const char * name : {"baxter_frame_huge.txt", "baxter_joint_huge.txt"}) {
     if (const auto f = finding(name); !f.empty()) {
       expect_error([&] {fabl_core::read_baxter_sequence(f, 15);}, f);

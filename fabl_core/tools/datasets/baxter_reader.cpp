@@ -26,6 +26,8 @@ namespace
 
 /// Largest frame number of a recording: days at 30 Hz, and exactly representable in a double and a long.
 constexpr double kMaxFrameNumber = 1e12;
+/// Far above any layout's joint count, and far inside int's range.
+constexpr double kMaxJointNumber = 1e6;
 
 /// Parses one whitespace-separated field as a finite double; fails naming the field.
 double parse_field(const std::string & token, const std::string & path, std::size_t line_no, const char * field)
@@ -73,7 +75,7 @@ SkeletonSequence read_baxter_sequence(const std::string & path, int joint_count,
     if (!(frame_v >= 0.0 && frame_v <= kMaxFrameNumber)) {
       throw ParseError(path, line_no, "frame " + fields[0] + " is outside 0.." + std::to_string(static_cast<long>(kMaxFrameNumber)));
     }
-    if (!(std::abs(joint_v) <= kMaxFrameNumber)) {   // the check against the layout below says more
+    if (!(std::abs(joint_v) <= kMaxJointNumber)) {   // the check against the layout below says more
       throw ParseError(path, line_no, "joint " + fields[1] + " is not a joint number");
     }
     const long frame = static_cast<long>(frame_v);
