@@ -2,11 +2,11 @@
 # Fuzzes every parser of outside input with libFuzzer: model, layout, node parameter and task files, the
 # generic manifest and CSV, the MSR, Baxter and CAD-60 readers, and a skeleton message as CDR bytes off
 # the wire. Builds fabl_core, fabl_idl, fabl_dds_node and fabl_baxter_bridge with clang, AddressSanitizer,
-# UndefinedBehaviorSanitizer and fuzzer coverage (in build_fuzz/, apart from the colcon build), then runs
+# UndefinedBehaviorSanitizer and fuzzer coverage (scripts/build_sanitized.sh, in build_sanitize/), then runs
 # each target for a bounded time from its seed corpus (<package>/fuzz/corpus/<target>/, plus the shipped
 # config files where they are of the target's kind). An input that crashes, leaks, trips a sanitizer,
 # lets an exception other than the library's own error escape, takes more than 10 s or 2 GiB is a
-# finding: it is kept in build_fuzz/runs/<target>/artifacts/ and the script exits 1. Turn every finding
+# finding: it is kept in build_sanitize/runs/<target>/artifacts/ and the script exits 1. Turn every finding
 # into a regression test (fabl_core/test/test_untrusted_inputs.cpp and its kin) before fixing it.
 # Usage: scripts/fuzz.sh [SECONDS_PER_TARGET [TARGET ...]]   (default 60 s, every target; CI runs 20 s)
 # Needs clang (scripts/install_deps.sh installs it).
@@ -14,24 +14,9 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-60}
 [ $# -gt 0 ] && shift
-build=$PWD/build_fuzz
+scripts/build_sanitized.sh
+build=$PWD/build_sanitize
 prefix=$build/install
-mkdir -p "$build"
-flags="-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
-common=(-DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo
-  "-DCMAKE_CXX_FLAGS=$flags" "-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=address,undefined"
-  "-DCMAKE_INSTALL_PREFIX=$prefix" "-DCMAKE_PREFIX_PATH=$prefix" -DBUILD_TESTING=OFF -DFABL_BUILD_BENCHMARKS=OFF)
-echo "[fuzz] building with clang and the sanitizers in $build (log: $build/<package>.log)"
-for pkg in fabl_core fabl_idl fabl_dds_node fabl_baxter_bridge; do
-  fuzz_option=-DFABL_FUZZ=ON
-  [ "$pkg" = fabl_idl ] && fuzz_option=""
-  if ! { cmake -S "$pkg" -B "$build/$pkg" "${common[@]}" $fuzz_option && cmake --build "$build/$pkg" -j 2 --target install; } \
-    > "$build/$pkg.log" 2>&1; then
-    tail -40 "$build/$pkg.log"
-    echo "[fuzz] building $pkg failed" >&2
-    exit 1
-  fi
-done
 
 # target | binary | seed folders
 targets=(

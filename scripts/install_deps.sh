@@ -15,6 +15,8 @@ packages=(
   # tests and benchmarks; qemu-user runs the portable build on an older CPU model (no AVX); iproute2
   # makes the multi-host test's network namespaces, fastdds-tools its discovery server
   libgtest-dev libgmock-dev googletest libbenchmark-dev qemu-user iproute2 fastdds-tools
+  # scripts/fuzz.sh: clang's libFuzzer and sanitizer runtimes
+  clang libclang-rt-14-dev
   # colcon (the command, as ROS users type it) and the extensions this workspace relies on; without
   # recursive-crawl colcon finds no packages and still exits 0
   colcon python3-colcon-core python3-colcon-recursive-crawl python3-colcon-cmake
