@@ -24,10 +24,34 @@ TEST_F(RecognizerNodeTest, known_sequence_in_expected_behaviour_out)
   EXPECT_EQ(last.frames(), 20u);
   EXPECT_EQ(last.scores().size(), 3u);
   EXPECT_EQ(last.header().frame_id(), "camera");
+  // The peer may get the last behaviour before write() returns to the node and it is counted.
+  EXPECT_TRUE(tick_until([&] {return node_->counters().published == expected;}));
   const auto c = node_->counters();
   EXPECT_EQ(c.received, static_cast<std::uint64_t>(frames));
   EXPECT_EQ(c.accepted, static_cast<std::uint64_t>(frames));
   EXPECT_EQ(c.published, expected);
+}
+
+TEST_F(RecognizerNodeTest, the_listener_thread_design_publishes_the_same_behaviours_as_the_worker)
+{
+  const auto run = [&] {
+      peer_->behaviors.clear();
+      stream({{5, 2}, {6, 0}}, 3);
+      const int frames = fabl_core::testing::synthetic_skeleton(2, 3, 3).frames();
+      const std::size_t expected = 2 * static_cast<std::size_t>(frames - 20 + 1);
+      EXPECT_TRUE(peer_->behaviors.wait_for_count(expected, kMessageTimeout));
+      std::map<std::uint32_t, std::vector<std::pair<std::string, std::vector<double>>>> by_person;
+      for (const auto & b : peer_->behaviors.messages()) {by_person[b.person_id()].emplace_back(b.label(), b.scores());}
+      return by_person;
+    };
+  const auto worker = run();
+  node_.reset();
+  config_.processing_thread = "listener";
+  node_ = std::make_unique<fabl_dds_node::RecognizerNode>(config_, model(), options_);
+  ASSERT_TRUE(peer_->wait_for_node());
+  const auto listener = run();
+  ASSERT_EQ(worker.size(), 2u);
+  EXPECT_EQ(listener, worker);
 }
 
 TEST_F(RecognizerNodeTest, behavior_sink_sees_what_is_published)
