@@ -13,6 +13,7 @@ find_package(CLI11 REQUIRED)
 add_library(fabl_baxter_bridge_core
   src/arm_trajectory.cpp
   src/baxter_limits.cpp
+  src/simulated_arm.cpp
   src/task.cpp
   src/task_state_machine.cpp
 )
@@ -23,14 +24,16 @@ target_include_directories(fabl_baxter_bridge_core PUBLIC
 target_link_libraries(fabl_baxter_bridge_core PUBLIC fabl_core::fabl_core PRIVATE yaml-cpp)
 target_compile_options(fabl_baxter_bridge_core PRIVATE -Wall -Wextra -Wpedantic)
 
-add_library(fabl_baxter_bridge_node_lib src/bridge_node.cpp)
+add_library(fabl_baxter_bridge_node_lib src/bridge_node.cpp src/baxter_sim_node.cpp)
 target_link_libraries(fabl_baxter_bridge_node_lib PUBLIC fabl_baxter_bridge_core fabl_dds_node::fabl_dds_node_lib fabl_idl::fabl_idl)
 target_compile_options(fabl_baxter_bridge_node_lib PRIVATE -Wall -Wextra -Wpedantic)
 add_executable(fabl_baxter_bridge src/bridge_main.cpp)
 target_link_libraries(fabl_baxter_bridge PRIVATE fabl_baxter_bridge_node_lib CLI11::CLI11)
 
 include(GNUInstallDirs)
-install(TARGETS fabl_baxter_bridge RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+add_executable(fabl_baxter_sim src/baxter_sim_main.cpp)
+target_link_libraries(fabl_baxter_sim PRIVATE fabl_baxter_bridge_node_lib CLI11::CLI11)
+install(TARGETS fabl_baxter_bridge fabl_baxter_sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS fabl_baxter_bridge_core fabl_baxter_bridge_node_lib EXPORT fabl_baxter_bridgeTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(EXPORT fabl_baxter_bridgeTargets NAMESPACE fabl_baxter_bridge:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/${PROJECT_NAME})
@@ -62,15 +65,17 @@ if(BUILD_TESTING)
   include(CTest)
   find_package(GTest REQUIRED)
   include(GoogleTest)
-  foreach(t test_task test_task_state_machine test_arm_trajectory)
+  foreach(t test_task test_task_state_machine test_arm_trajectory test_simulated_arm)
     add_executable(${t} test/${t}.cpp)
     target_link_libraries(${t} PRIVATE fabl_baxter_bridge_core GTest::gtest GTest::gtest_main)
     target_compile_definitions(${t} PRIVATE FABL_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config"
       FABL_FUZZ_FINDINGS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../shared/fuzz_findings")
     gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60)
   endforeach()
-  add_executable(test_bridge_node test/test_bridge_node.cpp)
-  target_link_libraries(test_bridge_node PRIVATE fabl_baxter_bridge_node_lib GTest::gtest GTest::gtest_main)
-  target_compile_definitions(test_bridge_node PRIVATE FABL_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")
-  gtest_discover_tests(test_bridge_node DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "ROS_LOCALHOST_ONLY=1")
+  foreach(t test_bridge_node test_closed_loop)
+    add_executable(${t} test/${t}.cpp)
+    target_link_libraries(${t} PRIVATE fabl_baxter_bridge_node_lib GTest::gtest GTest::gtest_main)
+    target_compile_definitions(${t} PRIVATE FABL_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")
+    gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "ROS_LOCALHOST_ONLY=1")
+  endforeach()
 endif()

@@ -66,6 +66,8 @@ endforeach()
 foreach(m ${BAXTER_MESSAGES})
   fabl_generate(baxter_core_msgs ${m} ${deps}/baxter_core_msgs)
 endforeach()
+# What a robot publishes of its joints (Baxter on /robot/joint_states; fabl_baxter_sim too), as ROS 2 defines it.
+fabl_generate(sensor_msgs JointState ${deps}/sensor_msgs ${deps}/std_msgs ${deps}/builtin_interfaces)
 # ROS 2's graph messages (rmw_dds_common), so that this workspace's executables appear in `ros2 node list`.
 # Gid's size differs between distributions: 16 bytes from Iron on (the default, Jazzy), 24 in Humble.
 set(FABL_ROS_GID_SIZE 16 CACHE STRING "Bytes of rmw_dds_common/msg/Gid: 16 (Iron, Jazzy and later) or 24 (Humble)")

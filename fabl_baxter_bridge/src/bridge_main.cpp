@@ -32,6 +32,20 @@ int main(int argc, char ** argv)
   app.add_option("--status-topic", o.status_topic, "Status out (fabl_idl/msg/BridgeStatus)")->capture_default_str();
   app.add_option("--person-id", o.person_id, "Follow only this person; 0: any")->capture_default_str();
   app.add_option("--gripper-id", o.gripper_id, "Baxter gripper hardware id in EndEffectorCommand")->capture_default_str();
+  app.add_option("--joint-state-topic", o.joint_state_topic, "The robot's measured joints (sensor_msgs/JointState)")
+    ->capture_default_str();
+  app.add_option("--joint-state-timeout", o.joint_state_timeout,
+    "No motion starts, and a running one stops, without a joint state of its arm younger than this, s")
+    ->capture_default_str()->check(CLI::Range(0.01, 10.0));
+  app.add_option("--arrival-tolerance", o.arrival_tolerance,
+    "An action ends when every measured joint is this close to its last waypoint, rad")->capture_default_str()
+    ->check(CLI::Range(0.001, 0.5));
+  app.add_option("--arrival-timeout", o.arrival_timeout,
+    "Time after a motion's planned end for the arm to arrive before the action is cut short, s")->capture_default_str()
+    ->check(CLI::Range(0.1, 60.0));
+  bool open_loop = false;
+  app.add_flag("--open-loop", open_loop,
+    "Ignore joint states: motions start from the last commanded pose (for a setup without a robot; never with one)");
   std::string recognizer_file;
   std::vector<std::string> recognizer_params;
   auto * recognizer_opt = app.add_option("--recognizer", recognizer_file,
@@ -45,6 +59,7 @@ int main(int argc, char ** argv)
   const auto program_argv = ros.program_argv();
   CLI11_PARSE(app, static_cast<int>(program_argv.size()), program_argv.data());
 
+  o.require_joint_states = !open_loop;
   const fabl_dds_node::ShutdownSignals shutdown;   // before Fast DDS starts its threads
   try {
     auto task = fabl_baxter_bridge::load_task(task_file);
@@ -57,7 +72,9 @@ int main(int argc, char ** argv)
       o.behavior_topic = composed->behavior_topic;
       o.subscribe_behaviors = false;
     }
-    for (auto * topic : {&o.behavior_topic, &o.command_topic, &o.status_topic}) {*topic = ros.resolve_topic(*topic);}
+    for (auto * topic : {&o.behavior_topic, &o.command_topic, &o.status_topic, &o.joint_state_topic}) {
+      *topic = ros.resolve_topic(*topic);
+    }
     auto participant = fabl_dds_node::participant_options_from_environment("fabl_baxter_bridge");
     participant.node = ros.node;
     if (!ros.enclave.empty()) {participant.enclave = ros.enclave;}

@@ -1,5 +1,7 @@
 #include "fabl_baxter_bridge/bridge_node.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 
@@ -13,6 +15,7 @@
 #include "fabl_idl/msg/BehaviorPubSubTypes.h"
 #include "fabl_idl/msg/BridgeCommandPubSubTypes.h"
 #include "fabl_idl/msg/BridgeStatusPubSubTypes.h"
+#include "sensor_msgs/msg/JointStatePubSubTypes.h"
 
 namespace fabl_baxter_bridge
 {
@@ -25,7 +28,11 @@ struct BridgeNode::Listener : public dds::DataReaderListener
   void on_data_available(dds::DataReader * r) override
   {
     dds::SampleInfo info;
-    if (r == node.behavior_reader_) {
+    if (r == node.joint_state_reader_) {
+      while (r->take_next_sample(&joints, &info) == ReturnCode_t::RETCODE_OK) {
+        if (info.valid_data) {node.on_joint_state(joints.name(), joints.position());}
+      }
+    } else if (r == node.behavior_reader_) {
       while (r->take_next_sample(&behavior, &info) == ReturnCode_t::RETCODE_OK) {
         if (info.valid_data) {node.deliver(behavior);}
       }
@@ -38,6 +45,7 @@ struct BridgeNode::Listener : public dds::DataReaderListener
   BridgeNode & node;
   fabl_idl::msg::Behavior behavior;
   fabl_idl::msg::BridgeCommand command;
+  sensor_msgs::msg::JointState joints;
 };
 
 namespace
@@ -71,6 +79,11 @@ BridgeNode::BridgeNode(Task task, const BridgeOptions & options, const fabl_dds_
   listener_ = std::make_unique<Listener>(*this);
   command_reader_ = &dds_->reader(options_.command_topic, type_support<fabl_idl::msg::BridgeCommandPubSubType>(),
       ros_default, listener_.get());
+  if (options_.require_joint_states) {
+    // Baxter's driver publishes joint states with ROS 2's default profile; keep only the newest few.
+    joint_state_reader_ = &dds_->reader(options_.joint_state_topic, type_support<sensor_msgs::msg::JointStatePubSubType>(),
+        {"reliable", "volatile", 5}, listener_.get());
+  }
   if (options_.subscribe_behaviors) {
     behavior_reader_ = &dds_->reader(options_.behavior_topic, type_support<fabl_idl::msg::BehaviorPubSubType>(),
         ros_default, listener_.get());
@@ -84,9 +97,84 @@ BridgeNode::~BridgeNode()
 
 double BridgeNode::now() const {return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();}
 
+namespace
+{
+
+/// Why a behaviour cannot be the recogniser's, or "" when it can.
+std::string implausible(const fabl_idl::msg::Behavior & b)
+{
+  constexpr double kMaxScore = 1000.0;   // FABL's scores are near [0, 1] for one-hot targets
+  if (!std::isfinite(b.score()) || std::abs(b.score()) > kMaxScore) {return "score not finite or beyond ±1000";}
+  if (b.label().empty() || b.label().size() > 256) {return "empty or over-long label";}
+  const auto & scores = b.scores();
+  if (b.class_index() < -1 || (!scores.empty() && b.class_index() >= static_cast<int>(scores.size()))) {
+    return "class index " + std::to_string(b.class_index()) + " outside the " + std::to_string(scores.size()) + " scores";
+  }
+  if (b.class_index() >= 0 && !scores.empty() &&
+    !(std::abs(scores[static_cast<std::size_t>(b.class_index())] - b.score()) <= 1e-9 * std::max(1.0, std::abs(b.score()))))
+  {
+    return "score is not the score of its class index";
+  }
+  if (b.class_index() == -1 && b.label() != "none") {return "class index -1 with a label other than none";}
+  return "";
+}
+
+}  // namespace
+
 void BridgeNode::deliver(const fabl_idl::msg::Behavior & b)
 {
+  if (const auto why = implausible(b); !why.empty()) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    // Reported at the 1st, 2nd, 4th ... one, so that a flood cannot flood the log.
+    const auto n = ++behaviors_rejected_;
+    if ((n & (n - 1)) == 0) {
+      log_("[fabl_baxter_bridge] warning: refused a behaviour of person " + std::to_string(b.person_id()) + " on " +
+        options_.behavior_topic + " (" + std::to_string(behaviors_rejected_) + " so far): " + why);
+    }
+    return;
+  }
   on_behavior(b.label(), b.score(), b.person_id(), fabl_dds_node::to_seconds(b.header().stamp()));
+}
+
+void BridgeNode::on_joint_state(const std::vector<std::string> & names, const std::vector<double> & positions)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  ++joint_states_received_;
+  if (names.size() != positions.size()) {return;}
+  const double t = now();
+  for (const Arm arm : {Arm::left, Arm::right}) {
+    // An arm's measurement counts only whole: all seven joints, finite, inside the limits.
+    ArmPose pose{};
+    int found = 0;
+    for (int j = 0; j < kArmJoints; ++j) {
+      const auto name = joint_name(arm, j);
+      for (std::size_t i = 0; i < names.size(); ++i) {
+        if (names[i] == name && std::isfinite(positions[i])) {
+          pose[static_cast<std::size_t>(j)] = positions[i];
+          ++found;
+          break;
+        }
+      }
+    }
+    if (found == kArmJoints && first_joint_out_of_limits(pose) < 0) {
+      (arm == Arm::left ? left_measured_ : right_measured_) = Measured{pose, t, true};
+    }
+  }
+}
+
+bool BridgeNode::measured_fresh(Arm arm, double t) const
+{
+  if (!options_.require_joint_states) {return true;}
+  const auto & m = arm == Arm::left ? left_measured_ : right_measured_;
+  return m.valid && t - m.received <= options_.joint_state_timeout;
+}
+
+void BridgeNode::abort_motion(const std::string & why)
+{
+  motion_.reset();   // nothing more is streamed; the limb holds where it was last commanded
+  machine_.on_action_aborted(why);
+  log_("[fabl_baxter_bridge] halted: " + why);
+  publish_status();
 }
 
 void BridgeNode::on_behavior(const std::string & label, double score, std::uint32_t person, double stamp)
@@ -94,10 +182,20 @@ void BridgeNode::on_behavior(const std::string & label, double score, std::uint3
   std::lock_guard<std::mutex> lock(mutex_);
   ++behaviors_received_;
   if (options_.person_id != 0 && person != options_.person_id) {return;}
-  const auto event = machine_.on_behavior(label, score, now());
+  const double t = now();
+  last_behavior_ = t;
+  const auto event = machine_.on_behavior(label, score, t);
   if (!event) {return;}
   const auto & action = task_.actions.at(event->action);
-  const ArmPose & from = action.arm == Arm::left ? left_pose_ : right_pose_;
+  if (!measured_fresh(action.arm, t)) {
+    abort_motion("no joint state of the " + std::string(to_string(action.arm)) + " arm younger than " +
+      std::to_string(options_.joint_state_timeout).substr(0, 4) + " s on " + options_.joint_state_topic +
+      ": its pose is unknown, not moving");
+    return;
+  }
+  // Closed loop: from where the arm is, as measured; open loop: from where it was last sent.
+  const ArmPose & from = options_.require_joint_states ?
+    (action.arm == Arm::left ? left_measured_ : right_measured_).pose : (action.arm == Arm::left ? left_pose_ : right_pose_);
   motion_.emplace(Motion{action.arm, ArmTrajectory(from, action.waypoints, task_.settings.speed_fraction), action.gripper, now()});
   log_("[fabl_baxter_bridge] step " + std::to_string(event->step + 1) + "/" + std::to_string(task_.steps.size()) + ": '" +
     event->trigger + "' -> " + event->action + " (" + to_string(action.arm) + " arm, " +
@@ -128,6 +226,14 @@ void BridgeNode::tick()
   ++ticks_;
   const double t = now();
   machine_.on_tick(t);
+  if (motion_ && !measured_fresh(motion_->arm, t)) {
+    // Watchdog: the arm's state is unknown, so is where a command would take it.
+    abort_motion("joint states of the " + std::string(to_string(motion_->arm)) + " arm stopped mid-motion (none for " +
+      std::to_string(options_.joint_state_timeout).substr(0, 4) + " s)");
+  } else if (motion_ && t - last_behavior_ > task_.settings.stale_seconds) {
+    // Watchdog: nobody recognises what the person does any more (recogniser gone, person gone).
+    abort_motion("behaviours stopped mid-motion (none for " + std::to_string(task_.settings.stale_seconds).substr(0, 4) + " s)");
+  }
   if (motion_) {
     const double elapsed = t - motion_->start;
     const ArmPose pose = motion_->trajectory.at(elapsed);
@@ -144,19 +250,35 @@ void BridgeNode::tick()
       (motion_->arm == Arm::left ? left_joints_ : right_joints_)->write(&cmd);
       (motion_->arm == Arm::left ? left_pose_ : right_pose_) = pose;
       if (elapsed >= motion_->trajectory.duration()) {
-        if (!motion_->gripper.empty()) {
-          baxter_core_msgs::msg::EndEffectorCommand g;
-          g.id(options_.gripper_id);
-          g.command(motion_->gripper);
-          g.args("{}");
-          g.sender("fabl_baxter_bridge");
-          g.sequence_number(++sequence_);
-          (motion_->arm == Arm::left ? left_gripper_ : right_gripper_)->write(&g);
+        // Closed loop: done when the arm is there as measured, not when the last command was sent.
+        double off = 0.0;
+        int worst = 0;
+        if (options_.require_joint_states) {
+          const auto & m = (motion_->arm == Arm::left ? left_measured_ : right_measured_).pose;
+          for (int j = 0; j < kArmJoints; ++j) {
+            const double d = std::abs(m[static_cast<std::size_t>(j)] - motion_->trajectory.end()[static_cast<std::size_t>(j)]);
+            if (d > off) {off = d; worst = j;}
+          }
         }
-        log_("[fabl_baxter_bridge] done: " + machine_.status().running_action +
-          (motion_->gripper.empty() ? "" : " (" + motion_->gripper + ")"));
-        motion_.reset();
-        machine_.on_action_finished();
+        if (off <= options_.arrival_tolerance) {
+          if (!motion_->gripper.empty()) {
+            baxter_core_msgs::msg::EndEffectorCommand g;
+            g.id(options_.gripper_id);
+            g.command(motion_->gripper);
+            g.args("{}");
+            g.sender("fabl_baxter_bridge");
+            g.sequence_number(++sequence_);
+            (motion_->arm == Arm::left ? left_gripper_ : right_gripper_)->write(&g);
+          }
+          log_("[fabl_baxter_bridge] done: " + machine_.status().running_action +
+            (motion_->gripper.empty() ? "" : " (" + motion_->gripper + ")"));
+          motion_.reset();
+          machine_.on_action_finished();
+        } else if (elapsed > motion_->trajectory.duration() + options_.arrival_timeout) {
+          abort_motion("the " + std::string(to_string(motion_->arm)) + " arm did not arrive: joint " +
+            joint_name(motion_->arm, worst) + " still " + std::to_string(off).substr(0, 5) + " rad off, " +
+            std::to_string(options_.arrival_timeout).substr(0, 4) + " s after the motion's end");
+        }
       }
     }
   }
@@ -199,6 +321,18 @@ std::uint64_t BridgeNode::behaviors_received() const
 {
   std::lock_guard<std::mutex> lock(mutex_);
   return behaviors_received_;
+}
+
+std::uint64_t BridgeNode::behaviors_rejected() const
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  return behaviors_rejected_;
+}
+
+std::uint64_t BridgeNode::joint_states_received() const
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  return joint_states_received_;
 }
 
 }  // namespace fabl_baxter_bridge

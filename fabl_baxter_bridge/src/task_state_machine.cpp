@@ -90,6 +90,15 @@ void TaskStateMachine::on_action_finished()
   clear_hold();
 }
 
+void TaskStateMachine::on_action_aborted(const std::string & why)
+{
+  if (status_.phase != Phase::running) {return;}
+  status_.running_action.clear();
+  status_.phase = Phase::paused;
+  status_.last_ignored = why;
+  clear_hold();
+}
+
 void TaskStateMachine::on_tick(double now)
 {
   if (status_.phase == Phase::waiting && seen_behavior_ && now - last_behavior_ > task_.settings.stale_seconds) {

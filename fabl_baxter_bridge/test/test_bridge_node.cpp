@@ -19,6 +19,7 @@
 
 #include "baxter_core_msgs/msg/EndEffectorCommandPubSubTypes.h"
 #include "baxter_core_msgs/msg/JointCommandPubSubTypes.h"
+#include "fabl_baxter_bridge/baxter_sim_node.hpp"
 #include "fabl_baxter_bridge/bridge_node.hpp"
 #include "fabl_dds_node/testing/inbox.hpp"
 #include "fabl_idl/msg/BehaviorPubSubTypes.h"
@@ -43,12 +44,15 @@ protected:
     options_.localhost_only = true;
     auto task = load_task(std::string(FABL_CONFIG_DIR) + "/serving_drinks.yaml");
     task.settings.speed_fraction = 1.0;   // short motions for the test
+    // The robot: a simulated Baxter in this process, stepped by the ticker with the bridge.
+    sim_ = std::make_unique<BaxterSimNode>(BaxterSimOptions{}, options_, [](const std::string &) {});
     node_ = std::make_unique<BridgeNode>(task, bridge_options(), options_, [this](const std::string & line) {
         std::lock_guard<std::mutex> l(log_mutex_);
         log_.push_back(line);
       });
     ticker_ = std::thread([this] {
         while (!done_) {
+          sim_->step(0.01);
           node_->tick();
           std::this_thread::sleep_for(10ms);
         }
@@ -70,6 +74,7 @@ protected:
       std::this_thread::sleep_for(10ms);
     } while (s.current_count < 1 && std::chrono::steady_clock::now() < deadline);
     ASSERT_GE(s.current_count, 1);
+    ASSERT_TRUE(wait_until([&] {return node_->joint_states_received() > 0;})) << "no joint state from the simulated Baxter";
   }
 
   virtual BridgeOptions bridge_options() const {return {};}
@@ -132,6 +137,7 @@ protected:
   std::mutex log_mutex_;
   std::vector<std::string> log_;
   fabl_dds_node::ParticipantOptions options_;
+  std::unique_ptr<BaxterSimNode> sim_;
   std::unique_ptr<BridgeNode> node_;
   std::thread ticker_;
   std::atomic<bool> done_{false};

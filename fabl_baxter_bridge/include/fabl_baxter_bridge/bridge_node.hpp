@@ -33,6 +33,15 @@ struct BridgeOptions
   std::string status_topic{"/fabl/bridge/status"};
   std::uint32_t person_id{0};                          ///< follow this person; 0: any
   std::uint32_t gripper_id{65538};                     ///< Baxter's electric gripper hardware id
+  /// The robot's measured joints (sensor_msgs/JointState, Baxter's /robot/joint_states). Closed loop:
+  /// every motion starts from the measured pose, none starts without a joint state of its arm younger
+  /// than joint_state_timeout, a motion stops when they go stale, and an action ends when the measured
+  /// pose is within arrival_tolerance of its last waypoint.
+  std::string joint_state_topic{"/robot/joint_states"};
+  bool require_joint_states{true};   ///< false: open loop, motions from the last commanded pose (no robot)
+  double joint_state_timeout{0.5};   ///< s
+  double arrival_tolerance{0.05};    ///< rad, every joint
+  double arrival_timeout{3.0};       ///< s after the planned end of a motion; then the action is cut short
 };
 
 class BridgeNode
@@ -54,12 +63,20 @@ public:
   /// processed, so that a caller can wait for it rather than for time.
   std::uint64_t ticks() const;
   std::uint64_t behaviors_received() const;
+  /// Behaviours refused as implausible: a score not finite or beyond ±1000, a class index outside the
+  /// scores or whose score is not the message's, an empty or over-long label.
+  std::uint64_t behaviors_rejected() const;
+  std::uint64_t joint_states_received() const;
   /// One behaviour, as the behaviour reader hands it over; for a recogniser in this process. Thread-safe.
   void deliver(const fabl_idl::msg::Behavior & behavior);
 
 private:
   struct Listener;
   void on_behavior(const std::string & label, double score, std::uint32_t person, double stamp);
+  void on_joint_state(const std::vector<std::string> & names, const std::vector<double> & positions);
+  /// Whether @p arm's measured pose is younger than joint_state_timeout (always true in open loop).
+  bool measured_fresh(Arm arm, double now) const;
+  void abort_motion(const std::string & why);
   void on_command(const std::string & command);
   void publish_status();
   double now() const;
@@ -76,7 +93,16 @@ private:
     double start;   ///< steady-clock seconds
   };
   std::optional<Motion> motion_;
-  ArmPose left_pose_{}, right_pose_{};
+  ArmPose left_pose_{}, right_pose_{};   // last commanded
+  struct Measured
+  {
+    ArmPose pose{};
+    double received{0.0};   ///< steady-clock seconds
+    bool valid{false};
+  };
+  Measured left_measured_, right_measured_;
+  double last_behavior_{0.0};
+  std::uint64_t behaviors_rejected_{0}, joint_states_received_{0};
   std::uint32_t sequence_{0};
   std::uint64_t ticks_{0}, behaviors_received_{0};
   double next_status_{0.0};
@@ -87,6 +113,7 @@ private:
   std::unique_ptr<Listener> listener_;
   eprosima::fastdds::dds::DataReader * behavior_reader_{nullptr};
   eprosima::fastdds::dds::DataReader * command_reader_{nullptr};
+  eprosima::fastdds::dds::DataReader * joint_state_reader_{nullptr};
   eprosima::fastdds::dds::DataWriter * left_joints_{nullptr};
   eprosima::fastdds::dds::DataWriter * right_joints_{nullptr};
   eprosima::fastdds::dds::DataWriter * left_gripper_{nullptr};

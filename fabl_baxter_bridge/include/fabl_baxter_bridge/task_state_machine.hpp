@@ -16,7 +16,7 @@ enum class Phase
 {
   waiting,   ///< for the current step's trigger
   running,   ///< an action is moving; triggers are ignored
-  paused,    ///< the behaviour stream went stale; resumes when behaviours arrive again
+  paused,    ///< the behaviour stream went stale, or an action was cut short; resumes when behaviours arrive again
   stopped,   ///< stop requested; nothing moves until reset()
   done,      ///< every step completed
 };
@@ -51,6 +51,10 @@ public:
   std::optional<TriggerEvent> on_behavior(const std::string & label, double score, double now);
   /// The running action has finished its motion (and gripper command).
   void on_action_finished();
+  /// The running action was cut short (the arm's state or the behaviour stream went stale, or the arm did
+  /// not arrive): the task pauses at the same step, which its trigger must start again; @p why is the
+  /// status's last_ignored. Also before a motion starts, when it cannot.
+  void on_action_aborted(const std::string & why);
   /// Clock tick: pauses the task when no behaviour came for stale_seconds.
   void on_tick(double now);
   void stop();
