@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Preview of the end-to-end chain on the real Baxter data: trains a model on subject 1, starts
-# fabl_dds_node and fabl_baxter_bridge (serving-drinks task), and replays subject 2 performing the six
+# fabl_dds_node, fabl_baxter_bridge (serving-drinks task) and a simulated Baxter, and replays subject 2 performing the six
 # task gestures in order. Prints the recognised behaviours and the robot actions as they happen.
 # Usage: scripts/run_bridge_demo.sh [DATASETS_DIR]
 set -euo pipefail
@@ -11,11 +11,13 @@ if [ ! -d "$data" ]; then echo "run_bridge_demo.sh: skipped: no Baxter data in $
 scripts/build.sh >/dev/null
 export ROS_LOCALHOST_ONLY=1 ROS_DOMAIN_ID="${ROS_DOMAIN_ID:-43}"
 work=$(mktemp -d)
-trap 'kill $node_pid $bridge_pid 2>/dev/null || true; rm -rf "$work"' EXIT
+trap 'kill $node_pid $bridge_pid $sim_pid 2>/dev/null || true; rm -rf "$work"' EXIT
 install/fabl_core/bin/fabl -q train --data "$data" --subjects 1 -o "$work/model.yaml"
 install/fabl_dds_node/bin/fabl_dds_node --config config/fabl_dds_node.yaml -p model:="$work/model.yaml" -p stride:=1 \
   -p log_behaviors:=changes 2> >(grep --line-buffered -v ': none' >&2) &
 node_pid=$!
+install/fabl_baxter_bridge/bin/fabl_baxter_sim 2> "$work/sim.log" &   # the robot, simulated
+sim_pid=$!
 install/fabl_baxter_bridge/bin/fabl_baxter_bridge --task config/serving_drinks.yaml 2> >(tee "$work/bridge.log" >&2) &
 bridge_pid=$!
 sleep 1
@@ -25,6 +27,7 @@ install/fabl_dds_node/bin/fabl_replay --format baxter --wait-for-subscribers 1 "
 sleep 3
 kill -INT $bridge_pid; wait $bridge_pid || true
 kill -INT $node_pid; wait $node_pid || true
+kill -INT $sim_pid; wait $sim_pid || true
 sleep 0.5
 # Exit 0 only if the task completed in order.
 if grep -q "shutting down at step 6/6 (done)" "$work/bridge.log"; then

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The end-to-end demo, on a machine with no camera and no robot: generates synthetic people performing the
-# serving-drinks gestures, trains a model on four of them, starts fabl_dds_node and fabl_baxter_bridge, and
+# serving-drinks gestures, trains a model on four of them, starts fabl_dds_node, fabl_baxter_bridge and a
+# simulated Baxter (fabl_baxter_sim), and
 # replays a fifth person's scripted session (the task's gestures in order, with idle, random and
 # distracting motion between them). Prints the recognised gestures and the robot actions as they happen,
 # then a summary. Exit 0 only if the task completed in order. All traffic stays on 127.0.0.1.
@@ -23,12 +24,16 @@ camera=${FABL_DEMO_CAMERA:-} perception=${FABL_DEMO_PERCEPTION:-} robot=${FABL_D
 speed="${FABL_DEMO_SPEED:-1}"
 bin=install
 work=$(mktemp -d)
-node_pid=""; bridge_pid=""
-trap 'kill $node_pid $bridge_pid 2>/dev/null || true; rm -rf "$work"' EXIT
+node_pid=""; bridge_pid=""; sim_pid=""
+trap 'kill $node_pid $bridge_pid $sim_pid 2>/dev/null || true; rm -rf "$work"' EXIT
 echo "[demo] generating 4 synthetic people x (8 gestures + idle) x 10 repetitions and training a model"
 $bin/fabl_core/bin/fabl -q synth --out "$work/train" --subjects 1,2,3,4 --repetitions 10 --idle-class
 $bin/fabl_core/bin/fabl -q train --data "$work/train" -o "$work/model.yaml"
 $bin/fabl_core/bin/fabl -q synth --session "$work/session.txt" --session-subject 9 > "$work/schedule.json"
+# The robot: a simulated Baxter (fabl_baxter_sim), its arms raised, not at the task's home; the bridge moves
+# them from where they are measured to be.
+$robot $bin/fabl_baxter_bridge/bin/fabl_baxter_sim 2> "$work/sim.log" &
+sim_pid=$!
 if [ "${FABL_DEMO_COMPOSED:-0}" = 1 ]; then
   echo "[demo] composed: the recogniser runs inside fabl_baxter_bridge (one DDS hop less)"
   $robot $bin/fabl_baxter_bridge/bin/fabl_baxter_bridge --task config/serving_drinks.yaml \
@@ -48,6 +53,7 @@ $camera $bin/fabl_dds_node/bin/fabl_replay --format baxter --speed "$speed" --wa
 sleep 3
 kill -INT $bridge_pid; wait $bridge_pid || true
 if [ -n "$node_pid" ]; then kill -INT $node_pid; wait $node_pid || true; fi
+kill -INT $sim_pid; wait $sim_pid || true
 sleep 0.5
 # Summary: steps done, wrong triggers, and for each step how long after the gesture's last frame the
 # triggering decision came (stamp time: the replay stamps frames 1/30 s apart from its first stamp).

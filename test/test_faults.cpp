@@ -173,6 +173,11 @@ protected:
         kRoot + "/fabl_dds_node/share/fabl_dds_node/config/fabl_dds_node.yaml", "-p", "model:=" + (dir_ / "model.yaml").string(),
         "-p", "statistics_period:=0.2"}, (dir_ / "node.log").string());
   }
+  std::unique_ptr<Process> start_sim()
+  {
+    return std::make_unique<Process>(std::vector<std::string>{kRoot + "/fabl_baxter_bridge/bin/fabl_baxter_sim"},
+        (dir_ / "sim.log").string());
+  }
   std::unique_ptr<Process> start_bridge()
   {
     return std::make_unique<Process>(std::vector<std::string>{kRoot + "/fabl_baxter_bridge/bin/fabl_baxter_bridge",
@@ -250,29 +255,32 @@ protected:
 
 fs::path FaultTest::dir_;
 
-TEST_F(FaultTest, the_node_killed_mid_task_pauses_the_bridge_and_the_task_goes_on_after_its_restart)
+TEST_F(FaultTest, the_node_killed_mid_task_stops_the_arm_and_the_task_goes_on_after_its_restart)
 {
+  auto sim = start_sim();
   auto node = start_node();
   auto bridge = start_bridge();
-  ASSERT_TRUE(node->started() && bridge->started());
+  ASSERT_TRUE(sim->started() && node->started() && bridge->started());
   ASSERT_TRUE(wait_status([](const auto & s) {return s.phase() == "waiting";})) << bridge->log();
   ASSERT_TRUE(perform_until(kTriggers[0], [&] {return step_done(1);})) << node->log() << bridge->log();
-  // Killed while the second action runs: the motion was planned within the limits and completes, then
-  // the stale behaviour stream pauses the task.
+  // Killed while the second action runs: no behaviour comes any more, and the bridge's watchdog stops
+  // the arm within stale_seconds (1 s); the task pauses at that step.
   ASSERT_TRUE(perform_until(kTriggers[1], [&] {
       const auto st = last_status();
       return st.step() >= 2 || (st.step() == 1 && st.phase() == "running");
     }));
   node->kill(SIGKILL);
-  ASSERT_TRUE(wait_status([](const auto & s) {return s.step() == 2 && s.phase() == "paused";}, 20s))
+  ASSERT_TRUE(wait_status([](const auto & s) {return s.phase() == "paused";}, 20s))
     << "phase " << last_status().phase() << ", step " << last_status().step() << "\n" << bridge->log();
+  const auto paused_step = last_status().step();
+  std::this_thread::sleep_for(300ms);   // what was written before the pause has arrived
   const auto commands_when_paused = joints_.count();
   perform(SyntheticGesture::idle);   // the camera goes on; nothing recognises it
   EXPECT_EQ(joints_.count(), commands_when_paused) << "the arm moved while the task was paused";
   EXPECT_EQ(last_status().phase(), "paused");
 
   node = start_node();
-  for (std::uint32_t step = 2; step < 6; ++step) {
+  for (std::uint32_t step = paused_step; step < 6; ++step) {
     ASSERT_TRUE(perform_until(kTriggers[step], [&] {return step_done(step + 1);}))
       << "step " << step + 1 << ": phase " << last_status().phase() << "\n" << bridge->log();
   }
@@ -283,6 +291,7 @@ TEST_F(FaultTest, the_node_killed_mid_task_pauses_the_bridge_and_the_task_goes_o
 
 TEST_F(FaultTest, a_restarted_bridge_starts_the_task_afresh_and_commands_nothing_until_its_first_trigger)
 {
+  auto sim = start_sim();
   auto node = start_node();
   auto bridge = start_bridge();
   ASSERT_TRUE(wait_status([](const auto & s) {return s.phase() == "waiting";}));
@@ -291,7 +300,8 @@ TEST_F(FaultTest, a_restarted_bridge_starts_the_task_afresh_and_commands_nothing
   status_.clear();
   const auto commands_before = joints_.count();
   bridge = start_bridge();
-  // The documented policy: a new bridge knows nothing of the old one's task; it starts at step 1, waiting.
+  // The documented policy: a new bridge knows nothing of the old one's task; it starts at step 1, waiting,
+  // and its first motion starts from where the arm is measured to be.
   ASSERT_TRUE(wait_status([](const auto & s) {return s.step() == 0 && s.phase() == "waiting";})) << bridge->log();
   perform(SyntheticGesture::idle);
   perform(kTriggers[1]);   // not step 1's trigger: a wrong trigger, no motion
