@@ -76,11 +76,13 @@ if(BUILD_TESTING)
   include(CTest)
   find_package(GTest REQUIRED)
   include(GoogleTest)
-  foreach(t test_node_config test_conversions test_recognizer_node test_recognizer_node_faults test_ros_arguments test_participant_setup)
+  foreach(t test_node_config test_conversions test_recognizer_node test_recognizer_node_faults test_ros_arguments test_participant_setup
+      test_security)
     add_executable(${t} test/${t}.cpp)
     target_link_libraries(${t} PRIVATE fabl_dds_node_lib fabl_core::fabl_tools GTest::gtest GTest::gtest_main)
     target_compile_definitions(${t} PRIVATE FABL_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config"
-      FABL_FUZZ_FINDINGS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../shared/fuzz_findings")
+      FABL_FUZZ_FINDINGS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../shared/fuzz_findings"
+      FABL_CREATE_KEYSTORE="${CMAKE_CURRENT_SOURCE_DIR}/../scripts/create_keystore.sh")
     # Every participant in the tests stays on 127.0.0.1 (Jazzy's variable here, Humble's in the other tests).
     gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST")
   endforeach()

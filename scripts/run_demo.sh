@@ -5,7 +5,10 @@
 # replays a fifth person's scripted session (the task's gestures in order, with idle, random and
 # distracting motion between them). Prints the recognised gestures and the robot actions as they happen,
 # then a summary. Exit 0 only if the task completed in order. All traffic stays on 127.0.0.1.
-# Usage: scripts/run_demo.sh [--baxter-data [DATASETS_DIR]]
+# Usage: scripts/run_demo.sh [--secure] [--baxter-data [DATASETS_DIR]]
+#   --secure: the same chain under DDS-Security, as ROS 2 runs it (ROS_SECURITY_ENABLE=true,
+#   ROS_SECURITY_STRATEGY=Enforce, a fresh keystore of scripts/create_keystore.sh; each executable in its
+#   enclave /fabl/<executable>): only the recogniser may publish behaviours, only the bridge Baxter's commands.
 #   --baxter-data: the same chain on the real recordings in ../shared/datasets/baxter_fabl instead
 #   (FABL_DEMO_SPEED=2 replays twice as fast, but the robot's motions keep their own speed, so the person
 #   then gestures while the arm still moves and the task falls behind: the bridge ignores those triggers
@@ -16,6 +19,8 @@
 #   FABL_DEMO_NETWORK=hosts then leaves discovery to the environment instead of keeping it on 127.0.0.1)
 set -euo pipefail
 cd "$(dirname "$0")/.."
+secure=0
+if [ "${1:-}" = "--secure" ]; then secure=1; shift; fi
 if [ "${1:-}" = "--baxter-data" ]; then shift; exec scripts/run_bridge_demo.sh "$@"; fi
 [ "${FABL_DEMO_NO_BUILD:-0}" = 1 ] || scripts/build.sh >/dev/null
 if [ "${FABL_DEMO_NETWORK:-localhost}" = localhost ]; then export ROS_LOCALHOST_ONLY=1; fi
@@ -26,6 +31,11 @@ bin=install
 work=$(mktemp -d)
 node_pid=""; bridge_pid=""; sim_pid=""
 trap 'kill $node_pid $bridge_pid $sim_pid 2>/dev/null || true; rm -rf "$work"' EXIT
+if [ "$secure" = 1 ]; then
+  scripts/create_keystore.sh "$work/keystore" | sed 's/^/[demo] /'
+  export ROS_SECURITY_ENABLE=true ROS_SECURITY_STRATEGY=Enforce ROS_SECURITY_KEYSTORE="$work/keystore"
+  echo "[demo] DDS-Security on: authentication, access control and encryption of every topic"
+fi
 echo "[demo] generating 4 synthetic people x (8 gestures + idle) x 10 repetitions and training a model"
 $bin/fabl_core/bin/fabl -q synth --out "$work/train" --subjects 1,2,3,4 --repetitions 10 --idle-class
 $bin/fabl_core/bin/fabl -q train --data "$work/train" -o "$work/model.yaml"

@@ -28,6 +28,10 @@ if(BUILD_TESTING)
   add_test(NAME end_to_end_demo COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/../scripts/run_demo.sh)
   set_tests_properties(end_to_end_demo PROPERTIES TIMEOUT 300
     ENVIRONMENT "FABL_DEMO_NO_BUILD=1;ROS_LOCALHOST_ONLY=1;ROS_DOMAIN_ID=91")
+  # The same under DDS-Security (a fresh keystore, every executable in its enclave, Enforce).
+  add_test(NAME end_to_end_demo_secure COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/../scripts/run_demo.sh --secure)
+  set_tests_properties(end_to_end_demo_secure PROPERTIES TIMEOUT 300
+    ENVIRONMENT "FABL_DEMO_NO_BUILD=1;ROS_LOCALHOST_ONLY=1;ROS_DOMAIN_ID=93")
   # The same with the recogniser inside the bridge's process (fabl_baxter_bridge --recognizer).
   add_test(NAME end_to_end_demo_composed COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/../scripts/run_demo.sh)
   set_tests_properties(end_to_end_demo_composed PROPERTIES TIMEOUT 300

@@ -1,5 +1,8 @@
 #include "fabl_dds_node/participant_setup.hpp"
 
+#include <filesystem>
+#include <iostream>
+
 #include <algorithm>
 #include <cstdlib>
 #include <memory>
@@ -93,6 +96,19 @@ ParticipantOptions participant_options_from_environment(const std::string & name
       o.static_peers.push_back(peer);
     }
   }
+  o.enclave = "/fabl/" + name;
+  if (const char * e = std::getenv("ROS_SECURITY_ENABLE")) {o.security = std::string(e) == "true";}
+  if (const char * s = std::getenv("ROS_SECURITY_STRATEGY"); s && *s) {
+    const std::string strategy = s;
+    if (strategy != "Enforce" && strategy != "Permissive") {
+      throw fabl_core::ConfigError("ROS_SECURITY_STRATEGY='" + strategy + "': expected Enforce or Permissive");
+    }
+    o.security_enforce = strategy == "Enforce";
+  }
+  if (const char * k = std::getenv("ROS_SECURITY_KEYSTORE")) {o.keystore = k;}
+  if (o.security && o.keystore.empty() && o.security_enforce) {
+    throw fabl_core::ConfigError("ROS_SECURITY_ENABLE=true and ROS_SECURITY_STRATEGY=Enforce, but ROS_SECURITY_KEYSTORE is not set");
+  }
   if (const char * e = std::getenv("ROS_SECURITY_ENCLAVE_OVERRIDE"); e && *e) {
     if (e[0] != '/') {throw fabl_core::ConfigError(std::string("ROS_SECURITY_ENCLAVE_OVERRIDE='") + e + "': an enclave name starts with /");}
     o.enclave = e;
@@ -100,11 +116,53 @@ ParticipantOptions participant_options_from_environment(const std::string & name
   return o;
 }
 
+std::vector<std::string> enclave_files()
+{
+  return {"identity_ca.cert.pem", "cert.pem", "key.pem", "permissions_ca.cert.pem", "governance.p7s", "permissions.p7s"};
+}
+
+bool apply_security(const ParticipantOptions & o, eprosima::fastrtps::rtps::PropertyPolicy & properties, std::string & missing)
+{
+  missing.clear();
+  if (!o.security) {return false;}
+  const std::string dir = o.keystore + "/enclaves" + (o.enclave == "/" ? "" : o.enclave);
+  for (const auto & f : enclave_files()) {
+    if (!std::filesystem::is_regular_file(dir + "/" + f)) {   // follows sros2's links
+      missing = dir + "/" + f;
+      if (o.security_enforce) {
+        throw fabl_core::ConfigError("ROS_SECURITY_STRATEGY=Enforce: the enclave " + o.enclave + " has no " + f + " (" +
+          missing + "; ROS_SECURITY_KEYSTORE=" + o.keystore + "; scripts/create_keystore.sh makes a keystore)");
+      }
+      return false;
+    }
+  }
+  const std::string uri = "file://" + std::filesystem::absolute(dir).string() + "/";
+  auto & p = properties.properties();
+  // The properties rmw_fastrtps sets for Fast DDS's builtin plugins.
+  p.emplace_back("dds.sec.auth.plugin", "builtin.PKI-DH");
+  p.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_ca", uri + "identity_ca.cert.pem");
+  p.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_certificate", uri + "cert.pem");
+  p.emplace_back("dds.sec.auth.builtin.PKI-DH.private_key", uri + "key.pem");
+  p.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+  p.emplace_back("dds.sec.access.plugin", "builtin.Access-Permissions");
+  p.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions_ca", uri + "permissions_ca.cert.pem");
+  p.emplace_back("dds.sec.access.builtin.Access-Permissions.governance", uri + "governance.p7s");
+  p.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions", uri + "permissions.p7s");
+  return true;
+}
+
 dds::DomainParticipant * create_participant(const ParticipantOptions & o)
 {
   auto * factory = dds::DomainParticipantFactory::get_instance();
   dds::DomainParticipantQos qos = factory->get_default_participant_qos();
   qos.name(o.name);
+  std::string missing;
+  const bool secure = apply_security(o, qos.properties(), missing);
+  if (o.security && !secure) {
+    // ROS 2's Permissive: without the enclave's files the participant runs unprotected, and says so.
+    std::cerr << "[" << o.name << "] warning: ROS_SECURITY_ENABLE=true but " << missing << " is missing; "
+              << "ROS_SECURITY_STRATEGY=Permissive: running WITHOUT security" << std::endl;
+  }
   // As rmw_fastrtps writes it: ROS 2's graph tools read the participant's enclave from here.
   const std::string user_data = "enclave=" + o.enclave + ";";
   qos.user_data().data_vec(std::vector<eprosima::fastrtps::rtps::octet>(user_data.begin(), user_data.end()));
@@ -148,7 +206,16 @@ dds::DomainParticipant * create_participant(const ParticipantOptions & o)
     for (const auto & peer : o.static_peers) {builtin.initialPeersList.push_back(udp_locator(peer));}
   }
   auto * p = factory->create_participant(static_cast<dds::DomainId_t>(o.domain_id), qos);
+  if (!p && secure) {
+    throw fabl_core::FablError("Fast DDS refused the security files of enclave " + o.enclave + " in " + o.keystore +
+      "/enclaves" + o.enclave + ": a certificate or key that does not match its CA, or a governance or permissions "
+      "document whose signature does not verify against permissions_ca.cert.pem (Fast DDS's log above says which)");
+  }
   if (!p) {throw fabl_core::FablError("Fast DDS could not create a participant on domain " + std::to_string(o.domain_id));}
+  if (secure) {
+    std::cerr << "[" << o.name << "] DDS-Security: enclave " << o.enclave << " of " << o.keystore << " ("
+              << (o.security_enforce ? "Enforce" : "Permissive") << ")" << std::endl;
+  }
   return p;
 }
 

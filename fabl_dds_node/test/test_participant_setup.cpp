@@ -26,7 +26,8 @@ protected:
     for (const char * v : kVariables) {unsetenv(v);}
   }
   static constexpr const char * kVariables[] = {"ROS_DOMAIN_ID", "ROS_LOCALHOST_ONLY", "ROS_AUTOMATIC_DISCOVERY_RANGE",
-    "ROS_STATIC_PEERS", "ROS_SECURITY_ENCLAVE_OVERRIDE"};
+    "ROS_STATIC_PEERS", "ROS_SECURITY_ENCLAVE_OVERRIDE", "ROS_SECURITY_ENABLE", "ROS_SECURITY_STRATEGY",
+    "ROS_SECURITY_KEYSTORE"};
 
   static void expect_error(const std::string & fragment)
   {
@@ -46,7 +47,7 @@ TEST_F(ParticipantEnvironment, defaults_are_ros2s)
   EXPECT_FALSE(o.localhost_only);
   EXPECT_EQ(o.discovery, DiscoveryRange::subnet);
   EXPECT_TRUE(o.static_peers.empty());
-  EXPECT_EQ(o.enclave, "/");
+  EXPECT_EQ(o.enclave, "/fabl/" + o.name);
   EXPECT_EQ(o.node.fully_qualified(), "/fabl_replay");
 }
 
@@ -85,6 +86,27 @@ TEST_F(ParticipantEnvironment, bad_values_name_the_variable)
   expect_error("starts with /");
   setenv("ROS_SECURITY_ENCLAVE_OVERRIDE", "/fabl/node", 1);
   EXPECT_EQ(participant_options_from_environment("n").enclave, "/fabl/node");
+}
+
+TEST_F(ParticipantEnvironment, ros2s_security_variables)
+{
+  setenv("ROS_SECURITY_ENABLE", "true", 1);
+  setenv("ROS_SECURITY_STRATEGY", "Enforce", 1);
+  setenv("ROS_SECURITY_KEYSTORE", "/keys", 1);
+  auto o = participant_options_from_environment("fabl_dds_node");
+  EXPECT_TRUE(o.security);
+  EXPECT_TRUE(o.security_enforce);
+  EXPECT_EQ(o.keystore, "/keys");
+  EXPECT_EQ(o.enclave, "/fabl/fabl_dds_node");
+  setenv("ROS_SECURITY_STRATEGY", "Permissive", 1);
+  EXPECT_FALSE(participant_options_from_environment("n").security_enforce);
+  setenv("ROS_SECURITY_STRATEGY", "enforce", 1);
+  expect_error("ROS_SECURITY_STRATEGY='enforce': expected Enforce or Permissive");
+  setenv("ROS_SECURITY_STRATEGY", "Enforce", 1);
+  unsetenv("ROS_SECURITY_KEYSTORE");
+  expect_error("ROS_SECURITY_KEYSTORE is not set");
+  setenv("ROS_SECURITY_ENABLE", "1", 1);   // ROS 2 takes only "true"
+  EXPECT_FALSE(participant_options_from_environment("n").security);
 }
 
 }  // namespace
