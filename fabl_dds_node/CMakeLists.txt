@@ -51,10 +51,12 @@ install(FILES config/fabl_dds_node.yaml DESTINATION share/${PROJECT_NAME}/config
 
 if(FABL_BUILD_BENCHMARKS)
   set(FABL_DATASETS_DIR ${CMAKE_CURRENT_SOURCE_DIR}/../../shared/datasets CACHE PATH "Folder with the real data sets")
-  add_executable(bench_dds bench/bench_dds_main.cpp bench/bench_dds_support.cpp bench/bench_dds_latency.cpp bench/bench_dds_soak.cpp)
+  add_executable(bench_dds bench/bench_dds_main.cpp bench/bench_dds_support.cpp bench/bench_dds_latency.cpp bench/bench_dds_soak.cpp
+    bench/bench_dds_secure.cpp)
   target_link_libraries(bench_dds PRIVATE fabl_dds_node_lib fabl_core::fabl_tools)
   target_compile_definitions(bench_dds PRIVATE FABL_DDS_NODE_EXECUTABLE="$<TARGET_FILE:fabl_dds_node>"
-    FABL_DATASETS_DIR="${FABL_DATASETS_DIR}" FABL_LAYOUTS_DIR="${fabl_core_LAYOUTS_DIR}")
+    FABL_DATASETS_DIR="${FABL_DATASETS_DIR}" FABL_LAYOUTS_DIR="${fabl_core_LAYOUTS_DIR}"
+    FABL_CREATE_KEYSTORE="${CMAKE_CURRENT_SOURCE_DIR}/../scripts/create_keystore.sh")
   install(TARGETS bench_dds RUNTIME DESTINATION ${CMAKE_INSTALL_LIBDIR}/${PROJECT_NAME})
 endif()
 

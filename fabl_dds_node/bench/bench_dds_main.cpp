@@ -13,6 +13,8 @@
 //       process, no transport.
 //   bench_dds soak [--persons P] [--seconds S]   P persons x 30 Hz through fabl_dds_node: behaviours
 //       lost, the node's memory over time and its CPU use.
+//   bench_dds secure [--frames N] [--rate HZ]   the same path through a node under DDS-Security (a fresh
+//       keystore of scripts/create_keystore.sh) and through a plain node, in turn, in one run; their CPU.
 //   --recipe default|paper (both roles): the model's recipe, default as `fabl train` (temporal pyramid).
 //   bench_dds echo                               (internal) the echo process of `latency`.
 //
@@ -57,10 +59,11 @@ int main(int argc, char ** argv)
       return 1;
     }
   }
-  if (role != "latency" && role != "soak" && role != "in-process") {
+  if (role != "latency" && role != "soak" && role != "in-process" && role != "secure") {
     std::fprintf(stderr,
       "usage: bench_dds latency [--frames N] [--rate HZ] [--reliability reliable|best_effort] [--recipe default|paper]\n"
       "       bench_dds soak [--persons P] [--seconds S] [--recipe default|paper]\n"
+      "       bench_dds secure [--frames N] [--rate HZ] [--recipe default|paper]\n"
       "       bench_dds in-process [--frames N] [--rate HZ] [--reliability reliable|best_effort] [--recipe default|paper]\n");
     return 1;
   }
@@ -88,6 +91,7 @@ int main(int argc, char ** argv)
   const int frames = static_cast<int>(arg("--frames", 2000));
   const int rc = role == "latency" ? run_latency(d, frames, arg("--rate", 100), reliability, self) :
     role == "in-process" ? run_in_process(d, frames, arg("--rate", 100), reliability) :
+    role == "secure" ? run_secure(d, frames, arg("--rate", 100)) :
     run_soak(d, static_cast<int>(arg("--persons", 100)), static_cast<int>(arg("--seconds", 60)));
   std::remove(d.model_path.c_str());
   return rc;

@@ -131,5 +131,6 @@ int run_host(const std::string & model_path, const std::string & reliability);
 int run_in_process(const Data & d, int frames, double rate, const std::string & reliability);
 int run_latency(const Data & d, int frames, double rate, const std::string & reliability, const char * self);
 int run_soak(const Data & d, int persons, int seconds);
+int run_secure(const Data & d, int frames, double rate);
 
 }  // namespace fabl_dds_bench
