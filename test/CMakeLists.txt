@@ -88,6 +88,27 @@ if(BUILD_TESTING)
   gtest_discover_tests(test_faults DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
 endif()
 
+# Only the recogniser may move the arm: the secure chain as processes, intruders without credentials on
+# plain Fast DDS and plain Cyclone DDS (its C types in a library of their own: their headers share names
+# with Fast DDS's).
+if(BUILD_TESTING)
+  set(cyclone_intruder_gen ${CMAKE_CURRENT_BINARY_DIR}/cyclone_intruder_types)
+  fabl_idl_cyclone_types(cyclone_intruder_sources ${cyclone_intruder_gen} builtin_interfaces/msg/Time
+    std_msgs/msg/Header fabl_idl/msg/Behavior fabl_idl/msg/BridgeCommand)
+  add_library(cyclone_intruder STATIC cyclone_intruder.cpp ${cyclone_intruder_sources})
+  target_include_directories(cyclone_intruder PRIVATE ${cyclone_intruder_gen})
+  target_link_libraries(cyclone_intruder PUBLIC CycloneDDS::ddsc)
+  target_compile_features(cyclone_intruder PRIVATE cxx_std_17)
+  add_executable(test_secure_chain test_secure_chain.cpp)
+  target_compile_features(test_secure_chain PRIVATE cxx_std_17)
+  target_link_libraries(test_secure_chain PRIVATE cyclone_intruder fabl_dds_node::fabl_dds_node_lib fabl_core::fabl_tools
+    GTest::gtest GTest::gtest_main)
+  target_compile_definitions(test_secure_chain PRIVATE FABL_INSTALL_ROOT="${FABL_INSTALL_ROOT}"
+    FABL_EXECUTABLE="$<TARGET_FILE:fabl_core::fabl>"
+    FABL_CREATE_KEYSTORE="${CMAKE_CURRENT_SOURCE_DIR}/../scripts/create_keystore.sh")
+  gtest_discover_tests(test_secure_chain DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+endif()
+
 # The demo across three hosts (network namespaces joined by a virtual LAN; needs root, as CI runs), with
 # ordinary multicast discovery and with a Fast DDS discovery server and multicast off.
 if(BUILD_TESTING)
