@@ -76,6 +76,7 @@ if(BUILD_TESTING)
     add_executable(${t} test/${t}.cpp)
     target_link_libraries(${t} PRIVATE fabl_baxter_bridge_node_lib GTest::gtest GTest::gtest_main)
     target_compile_definitions(${t} PRIVATE FABL_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")
-    gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "ROS_LOCALHOST_ONLY=1")
+    # One at a time: each test's domain is picked from its pid, and two on one domain would hear each other.
+    gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "ROS_LOCALHOST_ONLY=1" RUN_SERIAL TRUE)
   endforeach()
 endif()

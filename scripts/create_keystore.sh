@@ -17,8 +17,9 @@
 #   /fabl/fabl_baxter_bridge   behaviours, stop/reset commands and joint states in; Baxter's commands and status out
 #   /fabl/fabl_replay, /fabl/tracker   skeletons out: the only senders of skeletons
 #   /fabl/fabl_baxter_sim      Baxter's commands in; joint states out (the robot's side)
-#   /fabl/operator             stop/reset out; status, behaviours and statistics in: the only sender of commands
-#   /fabl/observer             reads behaviours, statistics and status; publishes nothing (panels, tests)
+#   /fabl/operator, /fabl/panel   stop/reset out; status, behaviours and statistics in: the only senders of
+#                              commands (an operator's console; a panel, or a test acting as one)
+#   /fabl/observer             reads behaviours, statistics and status; publishes nothing (displays, tests)
 # Usage: scripts/create_keystore.sh DIR [--days N]   (DIR must not exist; N: validity, default 3650)
 set -euo pipefail
 dir=${1:?usage: scripts/create_keystore.sh DIR [--days N]}
@@ -129,6 +130,7 @@ enclave fabl_replay "rt/fabl/skeletons" ""
 enclave tracker "rt/fabl/skeletons" ""
 enclave fabl_baxter_sim "rt/robot/joint_states" "$commands"
 enclave operator "rt/fabl/bridge/command" "rt/fabl/bridge/status rt/fabl/behaviors rt/fabl/statistics"
+enclave panel "rt/fabl/bridge/command" "rt/fabl/bridge/status rt/fabl/behaviors rt/fabl/statistics"
 enclave observer "" "rt/fabl/behaviors rt/fabl/statistics rt/fabl/bridge/status"
 rm -f "$dir/public/"*.srl
 echo "create_keystore.sh: keystore in $dir, enclaves: $(cd "$dir/enclaves" && find fabl -mindepth 1 -maxdepth 1 -type d | sed 's|^|/|' | sort | tr '\n' ' ')"

@@ -123,7 +123,16 @@ std::string implausible(const fabl_idl::msg::Behavior & b)
 
 void BridgeNode::deliver(const fabl_idl::msg::Behavior & b)
 {
-  if (const auto why = implausible(b); !why.empty()) {
+  std::string why = implausible(b);
+  if (why.empty() && b.class_index() >= 0 && b.label() != "none") {
+    // One model's classes: an index keeps its label.
+    std::lock_guard<std::mutex> lock(mutex_);
+    const auto [it, fresh] = class_labels_.try_emplace(b.class_index(), b.label());
+    if (!fresh && it->second != b.label()) {
+      why = "class index " + std::to_string(b.class_index()) + " came before as '" + fabl_dds_node::log_text(it->second) + "'";
+    }
+  }
+  if (!why.empty()) {
     std::lock_guard<std::mutex> lock(mutex_);
     // Reported at the 1st, 2nd, 4th ... one, so that a flood cannot flood the log.
     const auto n = ++behaviors_rejected_;
@@ -183,6 +192,10 @@ void BridgeNode::on_behavior(const std::string & label, double score, std::uint3
   ++behaviors_received_;
   if (options_.person_id != 0 && person != options_.person_id) {return;}
   const double t = now();
+  if (options_.person_id == 0) {
+    if (followed_ != 0 && person != followed_ && t - last_behavior_ <= task_.settings.stale_seconds) {return;}
+    followed_ = person;
+  }
   last_behavior_ = t;
   const auto event = machine_.on_behavior(label, score, t);
   if (!event) {return;}
@@ -213,6 +226,8 @@ void BridgeNode::on_command(const std::string & command)
   } else if (command == "reset") {
     machine_.reset();
     motion_.reset();
+    followed_ = 0;
+    class_labels_.clear();
     log_("[fabl_baxter_bridge] reset: task restarted at step 1");
   } else {
     log_("[fabl_baxter_bridge] warning: unknown command '" + fabl_dds_node::log_text(command) + "' on " + options_.command_topic + " (stop, reset)");

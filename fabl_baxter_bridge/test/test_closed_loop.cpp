@@ -238,4 +238,36 @@ TEST_F(ClosedLoopTest, implausible_behaviours_are_refused_and_counted)
   EXPECT_EQ(right_.size(), 0u);
 }
 
+TEST_F(ClosedLoopTest, one_person_is_followed_and_two_persons_decisions_never_add_up_to_a_hold)
+{
+  make_bridge();
+  ASSERT_TRUE(publish_until_taken(task_.left_home, task_.right_home));
+  const auto of = [&](std::uint32_t person) {
+      auto b = behavior("right arm up");
+      b.person_id(person);
+      return b;
+    };
+  // Person 1 holds for one decision less than needed, person 2 interleaved: no trigger.
+  for (int i = 0; i + 1 < task_.settings.hold_decisions; ++i) {
+    bridge_->deliver(of(1));
+    bridge_->deliver(of(2));
+  }
+  bridge_->tick();
+  EXPECT_EQ(bridge_->status().phase, Phase::waiting);
+  // Person 1, followed, completes the hold: the first step starts.
+  bridge_->deliver(of(1));
+  EXPECT_EQ(bridge_->status().phase, Phase::running) << bridge_->status().last_ignored;
+}
+
+TEST_F(ClosedLoopTest, a_class_index_that_changes_its_label_is_refused)
+{
+  make_bridge();
+  ASSERT_TRUE(publish_until_taken(task_.left_home, task_.right_home));
+  bridge_->deliver(behavior("right arm up"));   // index 0 is "right arm up" from now on
+  auto liar = behavior("left arm up");          // the same index, another label
+  for (int i = 0; i < task_.settings.hold_decisions; ++i) {bridge_->deliver(liar);}
+  EXPECT_EQ(bridge_->behaviors_rejected(), static_cast<std::uint64_t>(task_.settings.hold_decisions));
+  EXPECT_EQ(bridge_->behaviors_received(), 1u);
+}
+
 }  // namespace

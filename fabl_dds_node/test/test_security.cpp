@@ -7,6 +7,7 @@
 #include "recognizer_node_fixture.hpp"
 
 #include "fabl_core/errors.hpp"
+#include "fabl_idl/msg/BridgeCommandPubSubTypes.h"
 
 #include <cstdlib>
 #include <filesystem>
@@ -141,6 +142,11 @@ TEST_F(Security, an_authenticated_participant_without_the_permission_cannot_publ
   EXPECT_THROW(observer.writer("/fabl/behaviors", behavior, qos), fabl_core::FablError);
   fabl_dds_node::DdsParticipant tracker(options("/fabl/tracker"), "tracker", fabl_dds_node::DdsParticipant::Graph::hidden);
   EXPECT_THROW(tracker.writer("/fabl/behaviors", behavior, qos), fabl_core::FablError);
+  const auto command = type_support<fabl_idl::msg::BridgeCommandPubSubType>();
+  EXPECT_THROW(tracker.writer("/fabl/bridge/command", command, qos), fabl_core::FablError);
+  EXPECT_THROW(observer.writer("/fabl/bridge/command", command, qos), fabl_core::FablError);
+  fabl_dds_node::DdsParticipant panel(options("/fabl/panel"), "panel", fabl_dds_node::DdsParticipant::Graph::hidden);
+  EXPECT_NO_THROW(panel.writer("/fabl/bridge/command", command, qos));
   // What it may do, it can.
   EXPECT_NO_THROW(observer.reader("/fabl/behaviors", behavior, qos));
 }

@@ -7,6 +7,7 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <map>
 #include <optional>
 #include <string>
 
@@ -31,7 +32,9 @@ struct BridgeOptions
   bool subscribe_behaviors{true};
   std::string command_topic{"/fabl/bridge/command"};   ///< fabl_idl/msg/BridgeCommand: stop | reset
   std::string status_topic{"/fabl/bridge/status"};
-  std::uint32_t person_id{0};                          ///< follow this person; 0: any
+  /// Follow this person; 0: the first person whose behaviours come, until they stop for stale_seconds
+  /// (decisions of two persons never add up to one held gesture).
+  std::uint32_t person_id{0};
   std::uint32_t gripper_id{65538};                     ///< Baxter's electric gripper hardware id
   /// The robot's measured joints (sensor_msgs/JointState, Baxter's /robot/joint_states). Closed loop:
   /// every motion starts from the measured pose, none starts without a joint state of its arm younger
@@ -64,7 +67,8 @@ public:
   std::uint64_t ticks() const;
   std::uint64_t behaviors_received() const;
   /// Behaviours refused as implausible: a score not finite or beyond ±1000, a class index outside the
-  /// scores or whose score is not the message's, an empty or over-long label.
+  /// scores or whose score is not the message's, an empty or over-long label, a class index that came
+  /// before with another label.
   std::uint64_t behaviors_rejected() const;
   std::uint64_t joint_states_received() const;
   /// One behaviour, as the behaviour reader hands it over; for a recogniser in this process. Thread-safe.
@@ -102,6 +106,8 @@ private:
   };
   Measured left_measured_, right_measured_;
   double last_behavior_{0.0};
+  std::uint32_t followed_{0};                      // the person followed now (person_id 0)
+  std::map<int, std::string> class_labels_;        // class index -> label, as the recogniser sent them
   std::uint64_t behaviors_rejected_{0}, joint_states_received_{0};
   std::uint32_t sequence_{0};
   std::uint64_t ticks_{0}, behaviors_received_{0};
