@@ -57,11 +57,7 @@ void DdsParticipant::delete_readers()
 
 dds::Topic & DdsParticipant::topic(const std::string & ros_name, const dds::TypeSupport & type)
 {
-  return dds_topic(dds_topic_name(ros_name), type);
-}
-
-dds::Topic & DdsParticipant::dds_topic(const std::string & dds_name, const dds::TypeSupport & type)
-{
+  const std::string dds_name = dds_topic_name(ros_name);
   const auto found = topics_.find(dds_name);
   if (found != topics_.end()) {
     if (found->second->get_type_name() != type.get_type_name()) {
@@ -95,20 +91,6 @@ dds::DataReader & DdsParticipant::reader(
 {
   auto & r = check(subscriber_->create_datareader(&topic(ros_name, type), reader_qos(*subscriber_, qos), listener, mask),
       "reader of " + ros_name);
-  if (graph_) {graph_->add(&r);}
-  return r;
-}
-
-dds::DataWriter & DdsParticipant::writer(dds::Topic & t, const dds::DataWriterQos & qos)
-{
-  auto & w = check(publisher_->create_datawriter(&t, qos), "writer of " + t.get_name());
-  if (graph_) {graph_->add(&w);}
-  return w;
-}
-
-dds::DataReader & DdsParticipant::reader(dds::Topic & t, const dds::DataReaderQos & qos, dds::DataReaderListener * listener)
-{
-  auto & r = check(subscriber_->create_datareader(&t, qos, listener), "reader of " + t.get_name());
   if (graph_) {graph_->add(&r);}
   return r;
 }

@@ -51,9 +51,6 @@ public:
   /// The topic of ROS 2 name @p ros_name ("/fabl/skeletons" becomes "rt/fabl/skeletons"), created on first
   /// use; the type is registered under its name once (a later type support of the same name is not needed).
   eprosima::fastdds::dds::Topic & topic(const std::string & ros_name, const eprosima::fastdds::dds::TypeSupport & type);
-  /// A topic under its DDS name as it is (ROS 2's own graph topics have no "rt/" prefix).
-  eprosima::fastdds::dds::Topic & dds_topic(const std::string & dds_name, const eprosima::fastdds::dds::TypeSupport & type);
-
   eprosima::fastdds::dds::DataWriter & writer(
     const std::string & ros_name, const eprosima::fastdds::dds::TypeSupport & type, const TopicQos & qos);
   /// @p listener must stay valid until detach_listeners() or the destructor.
@@ -61,22 +58,11 @@ public:
     const std::string & ros_name, const eprosima::fastdds::dds::TypeSupport & type, const TopicQos & qos,
     eprosima::fastdds::dds::DataReaderListener * listener = nullptr,
     const eprosima::fastdds::dds::StatusMask & mask = eprosima::fastdds::dds::StatusMask::all());
-  /// Readers and writers on a topic from dds_topic(); the QoS as given.
-  eprosima::fastdds::dds::DataWriter & writer(
-    eprosima::fastdds::dds::Topic & topic, const eprosima::fastdds::dds::DataWriterQos & qos);
-  eprosima::fastdds::dds::DataReader & reader(
-    eprosima::fastdds::dds::Topic & topic, const eprosima::fastdds::dds::DataReaderQos & qos,
-    eprosima::fastdds::dds::DataReaderListener * listener = nullptr);
-
   /// Deletes the readers created here: no listener of theirs runs after this returns. An owner whose
   /// members a listener uses calls it first in its destructor (the destructor calls it too, but later).
   void delete_readers();
 
-  eprosima::fastdds::dds::DomainParticipant & get() {return *participant_;}
-  eprosima::fastdds::dds::Publisher & publisher() {return *publisher_;}
   eprosima::fastdds::dds::Subscriber & subscriber() {return *subscriber_;}
-  /// The ROS node on the graph; nullptr with Graph::hidden.
-  RosGraphNode * graph() {return graph_.get();}
 
 private:
   template<typename T>
