@@ -50,15 +50,7 @@ install(FILES config/serving_drinks.yaml DESTINATION share/${PROJECT_NAME}/confi
 # libFuzzer targets of the parsers of outside input (fuzz/; clang only): scripts/fuzz.sh builds and runs them.
 option(FABL_FUZZ "Build the libFuzzer targets (clang)" OFF)
 if(FABL_FUZZ)
-  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
-    message(FATAL_ERROR "FABL_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++")
-  endif()
-  foreach(target task_file)
-    add_executable(fuzz_${target} fuzz/fuzz_${target}.cpp)
-    target_link_libraries(fuzz_${target} PRIVATE fabl_baxter_bridge_core)
-    target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
-    install(TARGETS fuzz_${target} RUNTIME DESTINATION ${CMAKE_INSTALL_LIBDIR}/${PROJECT_NAME}/fuzz)
-  endforeach()
+  fabl_fuzz_targets(fabl_baxter_bridge_core task_file)   # from fabl_core's package
 endif()
 
 if(BUILD_TESTING)

@@ -129,6 +129,7 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/fabl_coreConfigVers
 install(FILES
   ${CMAKE_CURRENT_BINARY_DIR}/fabl_coreConfig.cmake
   ${CMAKE_CURRENT_BINARY_DIR}/fabl_coreConfigVersion.cmake
+  cmake/fabl_fuzz_targets.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fabl_core)
 
 # Real data sets live outside the repository; tests and benchmarks that need them skip without them.
@@ -137,15 +138,8 @@ set(FABL_DATASETS_DIR ${CMAKE_CURRENT_SOURCE_DIR}/../../shared/datasets CACHE PA
 set(FABL_FUZZ_FINDINGS_DIR ${CMAKE_CURRENT_SOURCE_DIR}/../../shared/fuzz_findings CACHE PATH "Folder of the fuzz findings")
 
 if(FABL_FUZZ)
-  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
-    message(FATAL_ERROR "FABL_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++")
-  endif()
-  foreach(target model_file layout_file baxter_reader msr_reader cad60_reader generic_sequence generic_manifest)
-    add_executable(fuzz_${target} fuzz/fuzz_${target}.cpp)
-    target_link_libraries(fuzz_${target} PRIVATE fabl_tools)
-    target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
-    install(TARGETS fuzz_${target} RUNTIME DESTINATION ${CMAKE_INSTALL_LIBDIR}/${PROJECT_NAME}/fuzz)
-  endforeach()
+  include(cmake/fabl_fuzz_targets.cmake)
+  fabl_fuzz_targets(fabl_tools model_file layout_file baxter_reader msr_reader cad60_reader generic_sequence generic_manifest)
 endif()
 
 if(BUILD_TESTING)
