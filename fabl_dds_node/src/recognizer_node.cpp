@@ -337,4 +337,10 @@ std::size_t RecognizerNode::person_count() const
   return recognizer_.person_count();
 }
 
+std::size_t RecognizerNode::queued() const
+{
+  std::lock_guard<std::mutex> lock(queue_mutex_);
+  return count_;
+}
+
 }  // namespace fabl_dds_node

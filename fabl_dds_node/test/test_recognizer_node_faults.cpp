@@ -291,7 +291,11 @@ TEST_F(RecognizerNodeTest, a_held_up_worker_never_holds_up_the_listener_and_a_fu
   for (int t = 0; t < 20; ++t) {   // one at a time, each processed; the 20th fills the window and blocks
     send(t);
     if (t < 19) {
-      ASSERT_TRUE(tick_until([&] {return node_->counters().accepted == static_cast<std::uint64_t>(t + 1);}));
+      // Accepted is counted before the worker gives its slot back: wait for both, or the next message can
+      // find the one-slot queue still taken.
+      ASSERT_TRUE(tick_until([&] {
+          return node_->counters().accepted == static_cast<std::uint64_t>(t + 1) && node_->queued() == 0;
+        })) << node_->counters().summary();
     }
   }
   {

@@ -65,6 +65,9 @@ public:
   void set_behavior_sink(BehaviorSink sink);
   InputCounters counters() const;
   std::size_t person_count() const;
+  /// Messages taken and not yet done with by the worker (the one it is on included); 0 with
+  /// `processing_thread: listener`.
+  std::size_t queued() const;
 
 private:
   class SkeletonListener;
@@ -126,7 +129,7 @@ private:
 
   // processing_thread: worker. A ring of input_queue_depth messages, taken into in place by the listener
   // (their buffers reused) and processed in order by the worker; head_ and count_ under queue_mutex_.
-  std::mutex queue_mutex_;
+  mutable std::mutex queue_mutex_;
   std::condition_variable queue_ready_;
   std::vector<fabl_idl::msg::SkeletonArray> ring_;
   std::size_t head_{0}, count_{0};
