@@ -9,6 +9,27 @@ find_package(fabl_idl REQUIRED)
 find_package(fastrtps REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(SQLite3 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
+pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)
+find_package(ZLIB REQUIRED)
+
+# rosbag2 bags (sqlite3 and MCAP), without DDS: messages stay serialized.
+add_library(fabl_rosbag2
+  src/rosbag2/bag_reader.cpp
+  src/rosbag2/bag_writer.cpp
+  src/rosbag2/metadata_yaml.cpp
+  src/rosbag2/mcap_reader.cpp
+  src/rosbag2/mcap_writer.cpp
+  src/rosbag2/sqlite3_storage.cpp
+)
+add_library(fabl_dds_node::fabl_rosbag2 ALIAS fabl_rosbag2)
+target_compile_features(fabl_rosbag2 PUBLIC cxx_std_17)
+target_include_directories(fabl_rosbag2 PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+target_link_libraries(fabl_rosbag2 PRIVATE yaml-cpp SQLite::SQLite3 PkgConfig::ZSTD PkgConfig::LZ4 ZLIB::ZLIB)
+target_compile_options(fabl_rosbag2 PRIVATE -Wall -Wextra -Wpedantic)
 
 add_library(fabl_dds_node_lib
   src/conversions.cpp
@@ -46,7 +67,8 @@ include(CMakePackageConfigHelpers)
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/fabl_dds_nodeConfigVersion.cmake COMPATIBILITY SameMajorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/fabl_dds_nodeConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/fabl_dds_nodeConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fabl_dds_node)
-install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# The rosbag2 library serves this package's tools only and is not exported; its headers stay here too.
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} PATTERN rosbag2 EXCLUDE)
 install(FILES config/fabl_dds_node.yaml DESTINATION share/${PROJECT_NAME}/config)   # its own; config/ at the root links here
 
 if(FABL_BUILD_BENCHMARKS)
@@ -71,15 +93,18 @@ if(BUILD_TESTING)
   find_package(GTest REQUIRED)
   include(GoogleTest)
   foreach(t test_node_config test_conversions test_recognizer_node test_recognizer_node_faults test_ros_arguments test_participant_setup
-      test_security)
+      test_security test_rosbag2)
     add_executable(${t} test/${t}.cpp)
-    target_link_libraries(${t} PRIVATE fabl_dds_node_lib fabl_core::fabl_tools GTest::gtest GTest::gtest_main)
+    target_link_libraries(${t} PRIVATE fabl_dds_node_lib fabl_rosbag2 fabl_core::fabl_tools GTest::gtest GTest::gtest_main)
     target_compile_definitions(${t} PRIVATE FABL_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config"
       FABL_FUZZ_FINDINGS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../shared/fuzz_findings"
-      FABL_CREATE_KEYSTORE="${CMAKE_CURRENT_SOURCE_DIR}/../scripts/create_keystore.sh")
+      FABL_CREATE_KEYSTORE="${CMAKE_CURRENT_SOURCE_DIR}/../scripts/create_keystore.sh"
+      FABL_ROS2_BAGS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../shared/ros2_bags")
     # Every participant in the tests stays on 127.0.0.1 (Jazzy's variable here, Humble's in the other tests).
     gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST")
   endforeach()
+
+  target_link_libraries(test_rosbag2 PRIVATE SQLite::SQLite3 yaml-cpp)
 
   # Cyclone DDS side of the interoperability test: C types by idlc from the same IDL (no type
   # information, so that matching is by ROS 2 type name as with Fast DDS).

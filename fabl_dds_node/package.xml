@@ -13,6 +13,10 @@
   <depend>fastrtps</depend>
   <depend>yaml-cpp</depend>
   <build_depend>libcli11-dev</build_depend>
+  <depend>sqlite3</depend>
+  <depend>zstd</depend>
+  <depend>lz4</depend>
+  <depend>zlib</depend>
   <test_depend>gtest</test_depend>
   <test_depend>cyclonedds-dev</test_depend>
 

@@ -68,6 +68,22 @@ foreach(m ${BAXTER_MESSAGES})
 endforeach()
 # What a robot publishes of its joints (Baxter on /robot/joint_states; fabl_baxter_sim too), as ROS 2 defines it.
 fabl_generate(sensor_msgs JointState ${deps}/sensor_msgs ${deps}/std_msgs ${deps}/builtin_interfaces)
+# What trackers publish and RViz draws (ros2/common_interfaces, ros2/geometry2): the Azure Kinect driver's
+# MarkerArray of body joints, OpenNI-style skeletons on /tf, and the node's own markers for RViz.
+# std_msgs/String is what the rosbag2 test bags hold.
+fabl_generate(builtin_interfaces Duration ${deps}/builtin_interfaces)
+foreach(m String ColorRGBA)
+  fabl_generate(std_msgs ${m} ${deps}/std_msgs)
+endforeach()
+foreach(m Point Vector3 Quaternion Pose Transform TransformStamped)
+  fabl_generate(geometry_msgs ${m} ${deps}/geometry_msgs ${deps}/std_msgs ${deps}/builtin_interfaces)
+endforeach()
+fabl_generate(tf2_msgs TFMessage ${deps}/tf2_msgs ${deps}/geometry_msgs ${deps}/std_msgs ${deps}/builtin_interfaces)
+fabl_generate(sensor_msgs CompressedImage ${deps}/sensor_msgs ${deps}/std_msgs ${deps}/builtin_interfaces)
+foreach(m UVCoordinate MeshFile Marker MarkerArray)
+  fabl_generate(visualization_msgs ${m} ${deps}/visualization_msgs ${deps}/geometry_msgs ${deps}/std_msgs
+    ${deps}/builtin_interfaces ${deps}/sensor_msgs)
+endforeach()
 # ROS 2's graph messages (rmw_dds_common), so that this workspace's executables appear in `ros2 node list`.
 # Gid's size differs between distributions: 16 bytes from Iron on (the default, Jazzy), 24 in Humble.
 set(FABL_ROS_GID_SIZE 16 CACHE STRING "Bytes of rmw_dds_common/msg/Gid: 16 (Iron, Jazzy and later) or 24 (Humble)")

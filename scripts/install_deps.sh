@@ -12,6 +12,8 @@ packages=(
   # fabl_idl and fabl_dds_node: Fast DDS, its code generator and ROS 2's message translator;
   # Cyclone DDS (and its idlc) as the second vendor of the interoperability test
   libfastrtps-dev fastddsgen rosidl-tools cyclonedds-dev cyclonedds-tools
+  # fabl_dds_node's rosbag2 bags: sqlite3 storage, MCAP's zstd and lz4 chunks and its CRC32 (zlib)
+  libsqlite3-dev libzstd-dev liblz4-dev zlib1g-dev
   # tests and benchmarks; qemu-user runs the portable build on an older CPU model (no AVX); iproute2
   # makes the multi-host test's network namespaces, fastdds-tools its discovery server
   libgtest-dev libgmock-dev googletest libbenchmark-dev qemu-user iproute2 fastdds-tools

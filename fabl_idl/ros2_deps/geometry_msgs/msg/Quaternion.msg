@@ -1,0 +1,5 @@
+# geometry_msgs/msg/Quaternion as ROS 2 defines it (identity by default).
+float64 x 0
+float64 y 0
+float64 z 0
+float64 w 1

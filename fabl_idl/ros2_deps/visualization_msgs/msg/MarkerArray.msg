@@ -1,0 +1,2 @@
+# visualization_msgs/msg/MarkerArray as ROS 2 defines it.
+Marker[] markers
