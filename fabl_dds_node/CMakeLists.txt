@@ -41,6 +41,8 @@ add_library(fabl_dds_node_lib
   src/recognizer_node.cpp
   src/ros_arguments.cpp
   src/ros_graph.cpp
+  src/rviz_markers.cpp
+  src/tracker_input.cpp
 )
 add_library(fabl_dds_node::fabl_dds_node_lib ALIAS fabl_dds_node_lib)
 target_compile_features(fabl_dds_node_lib PUBLIC cxx_std_17)
@@ -48,6 +50,8 @@ target_include_directories(fabl_dds_node_lib PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(fabl_dds_node_lib PUBLIC fabl_core::fabl_core fabl_idl::fabl_idl fastrtps PRIVATE yaml-cpp)
 target_compile_options(fabl_dds_node_lib PRIVATE -Wall -Wextra -Wpedantic)
+# The trackers' layouts (azure_kinect_32, openni15) as fabl_core installs them.
+target_compile_definitions(fabl_dds_node_lib PRIVATE FABL_LAYOUTS_DIR="${fabl_core_LAYOUTS_DIR}")
 
 add_executable(fabl_dds_node src/node_main.cpp)
 target_link_libraries(fabl_dds_node PRIVATE fabl_dds_node_lib CLI11::CLI11)

@@ -300,7 +300,7 @@ TEST_F(FaultTest, a_killed_skeleton_source_times_its_person_out_and_the_other_go
     last.dropped_unknown_layout() + last.dropped_non_finite() + last.dropped_timestamp_backwards() +
     last.dropped_duplicate() + last.dropped_deserialization() + last.dropped_invalid_stamp() +
     last.dropped_stamp_out_of_range() + last.dropped_frame_id_too_long() + last.dropped_too_many_persons() +
-    last.dropped_queue_full());
+    last.dropped_queue_full() + last.dropped_bad_marker_id() + last.dropped_incomplete_skeleton());
 }
 
 }  // namespace

@@ -80,6 +80,8 @@ void to_statistics(
   out.dropped_frame_id_too_long(d(DropReason::frame_id_too_long));
   out.dropped_too_many_persons(d(DropReason::too_many_persons));
   out.dropped_queue_full(d(DropReason::queue_full));
+  out.dropped_bad_marker_id(d(DropReason::bad_marker_id));
+  out.dropped_incomplete_skeleton(d(DropReason::incomplete_skeleton));
   out.samples_lost(c.lost);
   out.persons_tracked(static_cast<uint32_t>(persons));
   out.persons_timed_out(c.timed_out);

@@ -17,6 +17,8 @@ const char * to_string(DropReason r)
     case DropReason::frame_id_too_long: return "frame_id_too_long";
     case DropReason::too_many_persons: return "too_many_persons";
     case DropReason::queue_full: return "queue_full";
+    case DropReason::bad_marker_id: return "bad_marker_id";
+    case DropReason::incomplete_skeleton: return "incomplete_skeleton";
   }
   return "unknown";
 }

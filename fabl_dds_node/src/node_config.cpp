@@ -11,6 +11,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "fabl_core/errors.hpp"
+#include "fabl_dds_node/tracker_input.hpp"
 
 namespace fabl_dds_node
 {
@@ -46,6 +47,16 @@ const std::map<std::string, Key> & keys()
         [](NodeConfig & c, const YAML::Node & v) {c.model = scalar<std::string>(v, "model", "a path");}}},
     {"skeleton_topic", {"ROS topic of fabl_idl/msg/SkeletonArray input",
         [](NodeConfig & c, const YAML::Node & v) {c.skeleton_topic = scalar<std::string>(v, "skeleton_topic", "a topic name");}}},
+    {"input", {"what the node reads: skeletons (fabl_idl/SkeletonArray), azure_kinect_markers (the Azure Kinect ROS driver's MarkerArray) or openni_tf (an OpenNI tracker's tf2 frames)",
+        [](NodeConfig & c, const YAML::Node & v) {c.input = scalar<std::string>(v, "input", "a string");}}},
+    {"input_topic", {"the input's topic; empty: skeleton_topic for skeletons, /body_tracking_data or /tf for the trackers",
+        [](NodeConfig & c, const YAML::Node & v) {c.input_topic = scalar<std::string>(v, "input_topic", "a topic name");}}},
+    {"publish_markers", {"publish RViz markers (visualization_msgs/MarkerArray) of each person's skeleton and decision",
+        [](NodeConfig & c, const YAML::Node & v) {c.publish_markers = scalar<bool>(v, "publish_markers", "true or false");}}},
+    {"markers_topic", {"ROS topic of the RViz markers",
+        [](NodeConfig & c, const YAML::Node & v) {c.markers_topic = scalar<std::string>(v, "markers_topic", "a topic name");}}},
+    {"marker_lifetime", {"seconds a person's markers stay in RViz without a new decision",
+        [](NodeConfig & c, const YAML::Node & v) {c.marker_lifetime = scalar<double>(v, "marker_lifetime", "a number");}}},
     {"behavior_topic", {"ROS topic of fabl_idl/msg/Behavior output",
         [](NodeConfig & c, const YAML::Node & v) {c.behavior_topic = scalar<std::string>(v, "behavior_topic", "a topic name");}}},
     {"statistics_topic", {"ROS topic of fabl_idl/msg/RecognizerStatistics output",
@@ -114,12 +125,12 @@ bool set_qos_override(NodeConfig & c, const std::string & key, const YAML::Node 
   }
   const std::string topic = rest.substr(0, p1), entity = rest.substr(p1 + 1, p2 - p1 - 1), policy = rest.substr(p2 + 1);
   TopicQos * q = nullptr;
-  if (topic == c.skeleton_topic && entity == "subscription") {
+  if (topic == c.effective_input_topic() && entity == "subscription") {
     q = &c.skeleton_qos;
   } else if (topic == c.behavior_topic && entity == "publisher") {
     q = &c.behavior_qos;
   } else {
-    throw ConfigError("key '" + key + "': this node's endpoints are the subscription " + c.skeleton_topic +
+    throw ConfigError("key '" + key + "': this node's endpoints are the subscription " + c.effective_input_topic() +
       " and the publisher " + c.behavior_topic + " (the statistics publisher shares its QoS)");
   }
   if (policy == "reliability") {
@@ -191,10 +202,23 @@ std::string dds_topic_name(const std::string & ros_topic)
   return "rt" + ros_topic;
 }
 
+std::string NodeConfig::effective_input_topic() const
+{
+  if (!input_topic.empty()) {return input_topic;}
+  const auto kind = parse_input_kind(input);
+  return kind == InputKind::skeletons ? skeleton_topic : conventional_topic(kind);
+}
+
 void NodeConfig::validate() const
 {
   if (model.empty()) {throw ConfigError("key 'model': no model file given");}
+  parse_input_kind(input);
   dds_topic_name(skeleton_topic);
+  dds_topic_name(effective_input_topic());
+  dds_topic_name(markers_topic);
+  if (!(marker_lifetime > 0.0) || !std::isfinite(marker_lifetime)) {
+    throw ConfigError("key 'marker_lifetime': must be > 0 seconds");
+  }
   dds_topic_name(behavior_topic);
   dds_topic_name(statistics_topic);
   if (!(statistics_period > 0.0)) {throw ConfigError("key 'statistics_period': must be > 0 seconds");}

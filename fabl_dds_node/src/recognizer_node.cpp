@@ -15,6 +15,8 @@
 #include "fabl_idl/msg/BehaviorPubSubTypes.h"
 #include "fabl_idl/msg/RecognizerStatisticsPubSubTypes.h"
 #include "fabl_idl/msg/SkeletonArrayPubSubTypes.h"
+#include "tf2_msgs/msg/TFMessagePubSubTypes.h"
+#include "visualization_msgs/msg/MarkerArrayPubSubTypes.h"
 
 namespace fabl_dds_node
 {
@@ -44,6 +46,22 @@ RecognizerNode::RecognizerNode(
   recognizer_(model_, config.streaming), warnings_(config.warning_period)
 {
   if (!log_) {log_ = [](const std::string & line) {std::cerr << line << std::endl;};}
+  input_kind_ = parse_input_kind(config_.input);
+  tf_assembler_ = OpenniTfAssembler(static_cast<std::size_t>(config_.max_persons));
+  if (input_kind_ != InputKind::skeletons) {
+    const auto tracker = fabl_core::find_joint_layout(tracker_layout_name(input_kind_), tracker_layout_dirs());
+    try {
+      tracker_mapping_ = fabl_core::layout_mapping(tracker, model_->layout);
+    } catch (const fabl_core::InvalidInput & e) {
+      throw fabl_core::ConfigError(std::string("input: ") + to_string(input_kind_) + " gives skeletons in layout " +
+              tracker.name + ", which the model's layout " + model_->layout.name + " cannot be reached from: " + e.what());
+    }
+    tracker_layout_ = tracker.name;
+    tracker_joints_ = tracker.size();
+    mapped_.resize(3 * model_->layout.size());
+  }
+  joint_importance_ = joint_importance(*model_);
+  marker_style_.lifetime = config_.marker_lifetime;
   next_statistics_ = steady_now() + config_.statistics_period;
   if (use_worker_) {
     ring_.resize(static_cast<std::size_t>(config_.input_queue_depth));
@@ -55,10 +73,27 @@ RecognizerNode::RecognizerNode(
         config_.behavior_qos);
     statistics_writer_ = &dds_->writer(config_.statistics_topic,
         type_support<fabl_idl::msg::RecognizerStatisticsPubSubType>(), config_.behavior_qos);
+    if (config_.publish_markers) {
+      markers_writer_ = &dds_->writer(config_.markers_topic,
+          type_support<visualization_msgs::msg::MarkerArrayPubSubType>(), config_.behavior_qos);
+    }
     // The reader last: its listener may fire as soon as it exists.
     listener_ = std::make_unique<SkeletonListener>(*this);
-    dds_->reader(config_.skeleton_topic, counted_type_support<fabl_idl::msg::SkeletonArrayPubSubType>(undecodable_),
-      config_.skeleton_qos, listener_.get());
+    const auto topic = config_.effective_input_topic();
+    switch (input_kind_) {
+      case InputKind::skeletons:
+        dds_->reader(topic, counted_type_support<fabl_idl::msg::SkeletonArrayPubSubType>(undecodable_),
+          config_.skeleton_qos, listener_.get());
+        break;
+      case InputKind::azure_kinect_markers:
+        dds_->reader(topic, counted_type_support<visualization_msgs::msg::MarkerArrayPubSubType>(undecodable_),
+          config_.skeleton_qos, listener_.get());
+        break;
+      case InputKind::openni_tf:
+        dds_->reader(topic, counted_type_support<tf2_msgs::msg::TFMessagePubSubType>(undecodable_),
+          config_.skeleton_qos, listener_.get());
+        break;
+    }
   } catch (...) {
     dds_.reset();
     if (worker_.joinable()) {
@@ -101,7 +136,7 @@ void RecognizerNode::take_samples(dds::DataReader & reader)
     std::lock_guard<std::mutex> lock(listener_mutex_);
     dds::SampleInfo info;
     for (;;) {
-      const auto rc = reader.take_next_sample(&listener_msg_, &info);
+      const auto rc = take_one(reader, listener_msg_, info);
       if (rc != ReturnCode_t::RETCODE_OK) {break;}
       if (!info.valid_data) {continue;}
       process(listener_msg_, listener_out_);
@@ -109,6 +144,42 @@ void RecognizerNode::take_samples(dds::DataReader & reader)
     }
   }
   account_undecodable();
+  account_input_drops();
+}
+
+ReturnCode_t RecognizerNode::take_one(dds::DataReader & reader, fabl_idl::msg::SkeletonArray & slot, dds::SampleInfo & info)
+{
+  switch (input_kind_) {
+    case InputKind::skeletons:
+      return reader.take_next_sample(&slot, &info);
+    case InputKind::azure_kinect_markers: {
+        const auto rc = reader.take_next_sample(&input_markers_, &info);
+        if (rc == ReturnCode_t::RETCODE_OK && info.valid_data) {markers_to_skeletons(input_markers_, slot, input_drops_);}
+        return rc;
+      }
+    case InputKind::openni_tf: {
+        const auto rc = reader.take_next_sample(&input_tf_, &info);
+        if (rc == ReturnCode_t::RETCODE_OK && info.valid_data) {tf_assembler_.add(input_tf_, slot, input_drops_);}
+        return rc;
+      }
+  }
+  return ReturnCode_t::RETCODE_ERROR;
+}
+
+void RecognizerNode::account_input_drops()
+{
+  if (input_drops_.empty()) {return;}
+  std::vector<std::string> lines;
+  {
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    const double now = steady_now();
+    for (const auto & d : input_drops_) {
+      ++counters_.received;
+      drop(d.reason, d.what + " on " + config_.effective_input_topic(), now, lines);
+    }
+  }
+  input_drops_.clear();
+  for (const auto & l : lines) {log_(l);}
 }
 
 void RecognizerNode::take_into_queue(dds::DataReader & reader)
@@ -121,9 +192,12 @@ void RecognizerNode::take_into_queue(dds::DataReader & reader)
       if (count_ < ring_.size()) {slot = &ring_[(head_ + count_) % ring_.size()];}
     }
     // Deserialised straight into the slot, outside the lock: the worker never touches slots past its count.
-    const auto rc = reader.take_next_sample(slot, &info);
+    const auto rc = take_one(reader, *slot, info);
     if (rc != ReturnCode_t::RETCODE_OK) {break;}
     if (!info.valid_data) {continue;}
+    // A tracker's message that completed no skeleton (a TF frame of a user still incomplete) has nothing
+    // for the worker.
+    if (input_kind_ != InputKind::skeletons && slot->skeletons().empty()) {continue;}
     if (slot == &overflow_msg_) {
       std::vector<std::string> lines;
       {
@@ -187,6 +261,7 @@ void RecognizerNode::process(const fabl_idl::msg::SkeletonArray & frame, Outbox 
 {
   out.size = 0;
   out.lines.clear();
+  out.markers.markers().clear();
   std::lock_guard<std::mutex> lock(state_mutex_);
   const double now = steady_now();
   for (const auto & s : frame.skeletons()) {
@@ -202,7 +277,15 @@ void RecognizerNode::process(const fabl_idl::msg::SkeletonArray & frame, Outbox 
       dropped(DropReason::frame_id_too_long);
       continue;
     }
-    if (!fits_layout(s, model_->layout, reason)) {
+    // A tracker's skeleton, in its own layout, is mapped onto the model's.
+    const bool tracker = !tracker_layout_.empty() && s.layout() == tracker_layout_;
+    if (tracker) {
+      if (s.positions().size() != static_cast<std::size_t>(3 * tracker_joints_)) {
+        dropped(DropReason::wrong_joint_count);
+        continue;
+      }
+      fabl_core::apply_layout_mapping(tracker_mapping_, s.positions().data(), mapped_.data());
+    } else if (!fits_layout(s, model_->layout, reason)) {
       dropped(reason);
       continue;
     }
@@ -220,7 +303,8 @@ void RecognizerNode::process(const fabl_idl::msg::SkeletonArray & frame, Outbox 
       dropped(DropReason::stamp_out_of_range);
       continue;
     }
-    const auto outcome = recognizer_.push(person, stamp, positions_of(s), decision_);
+    const auto outcome = tracker ? recognizer_.push(person, stamp, mapped_, decision_) :
+      recognizer_.push(person, stamp, positions_of(s), decision_);
     if (outcome.status != fabl_core::FrameStatus::accepted) {
       dropped(drop_reason(outcome.status));
       continue;
@@ -231,6 +315,13 @@ void RecognizerNode::process(const fabl_idl::msg::SkeletonArray & frame, Outbox 
       if (out.size == out.behaviors.size()) {out.behaviors.emplace_back();}
       to_behavior(decision_, model_->class_names, s.header(), out.behaviors[out.size++]);
       log_decision(decision_, out.lines);
+    }
+    if (outcome.decided && markers_writer_) {
+      if (tracker) {
+        append_person_markers(*model_, joint_importance_, s.header(), mapped_, decision_, marker_style_, out.markers);
+      } else {
+        append_person_markers(*model_, joint_importance_, s.header(), positions_of(s), decision_, marker_style_, out.markers);
+      }
     }
   }
 }
@@ -244,6 +335,7 @@ void RecognizerNode::publish(Outbox & out)
       ++counters_.published;
     }
   }
+  if (markers_writer_ && !out.markers.markers().empty()) {markers_writer_->write(&out.markers);}
   for (const auto & l : out.lines) {log_(l);}
 }
 

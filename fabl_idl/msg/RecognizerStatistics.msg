@@ -15,6 +15,8 @@ uint64 dropped_stamp_out_of_range  # stamped far (max_stamp_skew) from the perso
 uint64 dropped_frame_id_too_long   # header.frame_id longer than max_frame_id_length
 uint64 dropped_too_many_persons    # a new person while max_persons were tracked
 uint64 dropped_queue_full          # skeletons of a message that found the node's input queue full
+uint64 dropped_bad_marker_id       # tracker markers whose id encodes no body joint (Azure Kinect input)
+uint64 dropped_incomplete_skeleton # tracker bodies without all their joints (a marker or TF frame missing)
 uint64 samples_lost                # samples DDS reports lost before the reader got them (not received)
 uint32 persons_tracked             # persons with a window now
 uint64 persons_timed_out           # persons forgotten after person_timeout without frames

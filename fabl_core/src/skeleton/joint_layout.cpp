@@ -164,14 +164,49 @@ std::string joint_layout_to_yaml(const JointLayout & layout)
   return out.c_str();
 }
 
-SkeletonSequence map_to_layout(const SkeletonSequence & s, const JointLayout & from, const JointLayout & to)
+std::vector<std::vector<int>> layout_mapping(const JointLayout & from, const JointLayout & to)
 {
-  if (from.name == to.name && from.size() == to.size()) {return s;}
+  std::vector<std::vector<int>> mapping(static_cast<std::size_t>(to.size()));
+  if (from.name == to.name && from.size() == to.size()) {
+    for (int j = 0; j < to.size(); ++j) {mapping[static_cast<std::size_t>(j)] = {j};}
+    return mapping;
+  }
   const auto it = from.maps_to.find(to.name);
   if (it == from.maps_to.end()) {
     throw InvalidInput("layout '" + from.name + "' has no mapping onto '" + to.name + "' (add maps_to." + to.name +
             " to its layout file)");
   }
+  for (int tj = 0; tj < to.size(); ++tj) {
+    const auto src = it->second.find(to.joints[static_cast<std::size_t>(tj)].name);
+    if (src == it->second.end()) {
+      throw InvalidInput("mapping '" + from.name + "' -> '" + to.name + "' leaves joint '" +
+              to.joints[static_cast<std::size_t>(tj)].name + "' out");
+    }
+    mapping[static_cast<std::size_t>(tj)] = src->second;
+  }
+  return mapping;
+}
+
+void apply_layout_mapping(const std::vector<std::vector<int>> & mapping, const double * from, double * to)
+{
+  for (std::size_t tj = 0; tj < mapping.size(); ++tj) {
+    double x = 0.0, y = 0.0, z = 0.0;
+    for (int j : mapping[tj]) {
+      x += from[3 * j];
+      y += from[3 * j + 1];
+      z += from[3 * j + 2];
+    }
+    const double n = static_cast<double>(mapping[tj].size());
+    to[3 * tj] = x / n;
+    to[3 * tj + 1] = y / n;
+    to[3 * tj + 2] = z / n;
+  }
+}
+
+SkeletonSequence map_to_layout(const SkeletonSequence & s, const JointLayout & from, const JointLayout & to)
+{
+  if (from.name == to.name && from.size() == to.size()) {return s;}
+  const auto mapping = layout_mapping(from, to);
   if (s.joint_count != from.size()) {
     throw InvalidInput("sequence has " + std::to_string(s.joint_count) + " joints, layout '" + from.name + "' " +
             std::to_string(from.size()));
@@ -180,15 +215,11 @@ SkeletonSequence map_to_layout(const SkeletonSequence & s, const JointLayout & f
   out.joint_count = to.size();
   out.timestamps = s.timestamps;
   out.positions.resize(s.frames(), 3 * to.size());
-  for (int tj = 0; tj < to.size(); ++tj) {
-    const auto src = it->second.find(to.joints[static_cast<std::size_t>(tj)].name);
-    if (src == it->second.end()) {
-      throw InvalidInput("mapping '" + from.name + "' -> '" + to.name + "' leaves joint '" +
-              to.joints[static_cast<std::size_t>(tj)].name + "' out");
-    }
-    out.positions.middleCols(3 * tj, 3).setZero();
-    for (int j : src->second) {out.positions.middleCols(3 * tj, 3) += s.positions.middleCols(3 * j, 3);}
-    out.positions.middleCols(3 * tj, 3) /= static_cast<double>(src->second.size());
+  std::vector<double> in(static_cast<std::size_t>(3 * from.size())), mapped(static_cast<std::size_t>(3 * to.size()));
+  for (int f = 0; f < s.frames(); ++f) {
+    for (int c = 0; c < 3 * from.size(); ++c) {in[static_cast<std::size_t>(c)] = s.positions(f, c);}
+    apply_layout_mapping(mapping, in.data(), mapped.data());
+    for (int c = 0; c < 3 * to.size(); ++c) {out.positions(f, c) = mapped[static_cast<std::size_t>(c)];}
   }
   return out;
 }

@@ -22,8 +22,10 @@ enum class DropReason : int
   frame_id_too_long,      ///< longer than max_frame_id_length
   too_many_persons,       ///< a new person while max_persons are tracked
   queue_full,             ///< the worker's queue held input_queue_depth messages already
+  bad_marker_id,          ///< a tracker marker whose id encodes no body joint (input azure_kinect_markers)
+  incomplete_skeleton,    ///< a tracker's body without all its joints (a marker or a TF frame missing)
 };
-constexpr int kDropReasonCount = 11;
+constexpr int kDropReasonCount = 13;
 const char * to_string(DropReason reason);
 
 struct InputCounters

@@ -25,6 +25,16 @@ struct NodeConfig
 {
   std::string model;                                   ///< model file written by `fabl train` (required)
   std::string skeleton_topic{"/fabl/skeletons"};       ///< ROS topic name; DDS topic "rt" + name
+  /// What the node reads (tracker_input.hpp): "skeletons" (fabl_idl/SkeletonArray), "azure_kinect_markers"
+  /// (the Azure Kinect ROS driver's MarkerArray) or "openni_tf" (an OpenNI tracker's tf2 frames).
+  std::string input{"skeletons"};
+  /// The input's topic; empty: skeleton_topic for skeletons, /body_tracking_data, /tf for the trackers.
+  std::string input_topic;
+  /// RViz's picture of the decisions (visualization_msgs/MarkerArray): each person's skeleton, a label with
+  /// the behaviour and score, and the joints coloured by the learned importance of the recognised class.
+  bool publish_markers{true};
+  std::string markers_topic{"/fabl/markers"};
+  double marker_lifetime{0.5};                         ///< s a person's markers stay without a new decision
   std::string behavior_topic{"/fabl/behaviors"};
   std::string statistics_topic{"/fabl/statistics"};
   double statistics_period{1.0};                       ///< s between statistics messages
@@ -52,6 +62,9 @@ struct NodeConfig
   /// ROS 2's sensor-data profile for skeletons, its default profile for behaviours and statistics.
   TopicQos skeleton_qos{"best_effort", "volatile", 5};
   TopicQos behavior_qos{"reliable", "volatile", 10};
+
+  /// The topic the node subscribes to (input_topic, or the input's conventional one).
+  std::string effective_input_topic() const;
 
   /// @throws fabl_core::ConfigError naming the key and the value.
   void validate() const;

@@ -15,12 +15,15 @@
 
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
 
 #include "fabl_core/model/fabl_model.hpp"
 #include "fabl_core/streaming/streaming_recognizer.hpp"
 #include "fabl_dds_node/counted_decoding.hpp"
 #include "fabl_dds_node/dds_participant.hpp"
 #include "fabl_dds_node/input_counters.hpp"
+#include "fabl_dds_node/rviz_markers.hpp"
+#include "fabl_dds_node/tracker_input.hpp"
 #include "fabl_dds_node/node_config.hpp"
 #include "fabl_dds_node/participant_setup.hpp"
 #include "fabl_idl/msg/Behavior.h"
@@ -76,10 +79,16 @@ private:
   {
     std::vector<fabl_idl::msg::Behavior> behaviors;   // reused: the hot path does not allocate
     std::size_t size{0};
+    visualization_msgs::msg::MarkerArray markers;     // for RViz (publish_markers)
     std::vector<std::string> lines;
   };
 
   void take_samples(eprosima::fastdds::dds::DataReader & reader);
+  /// Takes one sample of the input's type and converts it into @p slot (tracker inputs); what could not
+  /// become a skeleton goes to input_drops_.
+  eprosima::fastrtps::types::ReturnCode_t take_one(eprosima::fastdds::dds::DataReader & reader,
+    fabl_idl::msg::SkeletonArray & slot, eprosima::fastdds::dds::SampleInfo & info);
+  void account_input_drops();
   void take_into_queue(eprosima::fastdds::dds::DataReader & reader);
   void account_undecodable();
   void run_worker();
@@ -118,6 +127,22 @@ private:
   std::mutex sink_mutex_;
   BehaviorSink sink_;
   std::uint64_t sink_failures_{0};
+
+  Eigen::MatrixXd joint_importance_;   // the model's, for the RViz markers
+  MarkerStyle marker_style_;
+  eprosima::fastdds::dds::DataWriter * markers_writer_{nullptr};
+
+  // The input (listener thread only): its kind, the tracker's message and what of it was dropped.
+  InputKind input_kind_{InputKind::skeletons};
+  visualization_msgs::msg::MarkerArray input_markers_;
+  tf2_msgs::msg::TFMessage input_tf_;
+  OpenniTfAssembler tf_assembler_;
+  std::vector<InputDrop> input_drops_;
+  // A tracker's layout and its mapping onto the model's (empty when the input is in the model's layout).
+  std::string tracker_layout_;
+  int tracker_joints_{0};
+  std::vector<std::vector<int>> tracker_mapping_;
+  Eigen::VectorXd mapped_;   // under state_mutex_
 
   /// Decoding failures of the skeleton type (counted_decoding.hpp), taken into the counters after each take.
   std::shared_ptr<DecodeFailures> undecodable_{std::make_shared<DecodeFailures>(0)};

@@ -63,4 +63,10 @@ const char * to_string(BodySide side);
 struct SkeletonSequence;
 SkeletonSequence map_to_layout(const SkeletonSequence & sequence, const JointLayout & from, const JointLayout & to);
 
+/// The same mapping for one frame at a time (a live tracker): for each joint of @p to, the joints of @p from
+/// whose mean it is. The identity when @p from is @p to. @throws InvalidInput as map_to_layout.
+std::vector<std::vector<int>> layout_mapping(const JointLayout & from, const JointLayout & to);
+/// @p from_xyz (3 values per joint of the source layout) mapped by @p mapping into @p to_xyz.
+void apply_layout_mapping(const std::vector<std::vector<int>> & mapping, const double * from_xyz, double * to_xyz);
+
 }  // namespace fabl_core
