@@ -97,13 +97,14 @@ if(BUILD_TESTING)
   find_package(GTest REQUIRED)
   include(GoogleTest)
   foreach(t test_node_config test_conversions test_recognizer_node test_recognizer_node_faults test_ros_arguments test_participant_setup
-      test_security test_rosbag2)
+      test_security test_rosbag2 test_tracker_input test_tracker_node)
     add_executable(${t} test/${t}.cpp)
     target_link_libraries(${t} PRIVATE fabl_dds_node_lib fabl_rosbag2 fabl_core::fabl_tools GTest::gtest GTest::gtest_main)
     target_compile_definitions(${t} PRIVATE FABL_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config"
       FABL_FUZZ_FINDINGS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../shared/fuzz_findings"
       FABL_CREATE_KEYSTORE="${CMAKE_CURRENT_SOURCE_DIR}/../scripts/create_keystore.sh"
-      FABL_ROS2_BAGS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../shared/ros2_bags")
+      FABL_ROS2_BAGS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../shared/ros2_bags"
+      FABL_LAYOUTS_DIR="${fabl_core_LAYOUTS_DIR}")
     # Every participant in the tests stays on 127.0.0.1 (Jazzy's variable here, Humble's in the other tests).
     gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST")
   endforeach()

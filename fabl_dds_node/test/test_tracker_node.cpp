@@ -1,0 +1,211 @@
+// The node on each tracker input gives the same decisions as on SkeletonArray for the same recording, and
+// its RViz markers decode with the right ids, lifetimes and labels.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <atomic>
+#include <set>
+#include <chrono>
+#include <mutex>
+#include <thread>
+
+#include "fabl_dds_node/dds_participant.hpp"
+#include "fabl_dds_node/recognizer_node.hpp"
+#include "fabl_dds_node/testing/inbox.hpp"
+#include "fabl_idl/msg/SkeletonArrayPubSubTypes.h"
+#include "tf2_msgs/msg/TFMessagePubSubTypes.h"
+#include "tracker_recordings.hpp"
+#include "visualization_msgs/msg/MarkerArrayPubSubTypes.h"
+
+namespace
+{
+
+using namespace std::chrono_literals;
+using fabl_dds_node::InputKind;
+
+int next_domain()
+{
+  static std::atomic<int> d{170 + static_cast<int>(::getpid() % 40)};
+  return d++;
+}
+
+struct Decision
+{
+  std::uint32_t person;
+  std::int32_t sec;
+  std::uint32_t nanosec;
+  std::string label;
+  std::vector<double> scores;
+  bool operator==(const Decision & o) const
+  {
+    return person == o.person && sec == o.sec && nanosec == o.nanosec && label == o.label && scores == o.scores;
+  }
+};
+
+class TrackerNodeTest : public ::testing::Test
+{
+public:
+  void start(InputKind input)
+  {
+    options_.domain_id = next_domain();
+    options_.localhost_only = true;
+    config_.model = "in-memory";
+    config_.input = fabl_dds_node::to_string(input);
+    config_.skeleton_qos = {"reliable", "volatile", 1000};
+    config_.behavior_qos = {"reliable", "volatile", 1000};
+    config_.streaming.window_frames = 30;
+    config_.input_queue_depth = 8192;   // the whole recording at once, none dropped
+    config_.warning_period = 100.0;
+    node_ = std::make_unique<fabl_dds_node::RecognizerNode>(config_, tracker_test::openni_model(), options_,
+        [](const std::string &) {});
+    node_->set_behavior_sink([this](const fabl_idl::msg::Behavior & b) {
+        std::lock_guard<std::mutex> l(mutex_);
+        decisions_.push_back({b.person_id(), b.header().stamp().sec(), b.header().stamp().nanosec(), b.label(),
+            std::vector<double>(b.scores().begin(), b.scores().end())});
+      });
+    peer_ = std::make_unique<fabl_dds_node::DdsParticipant>(options_, "tracker", fabl_dds_node::DdsParticipant::Graph::hidden);
+    const fabl_dds_node::TopicQos reliable{"reliable", "volatile", 1000};
+    using fabl_dds_node::type_support;
+    const auto topic = config_.effective_input_topic();
+    if (input == InputKind::skeletons) {
+      writer_ = &peer_->writer(topic, type_support<fabl_idl::msg::SkeletonArrayPubSubType>(), reliable);
+    } else if (input == InputKind::azure_kinect_markers) {
+      writer_ = &peer_->writer(topic, type_support<visualization_msgs::msg::MarkerArrayPubSubType>(), reliable);
+    } else {
+      writer_ = &peer_->writer(topic, type_support<tf2_msgs::msg::TFMessagePubSubType>(), reliable);
+    }
+    markers_reader_ = &peer_->reader("/fabl/markers", type_support<visualization_msgs::msg::MarkerArrayPubSubType>(),
+        reliable, &markers_);
+    const auto deadline = std::chrono::steady_clock::now() + 10s;
+    eprosima::fastdds::dds::PublicationMatchedStatus pub;
+    eprosima::fastdds::dds::SubscriptionMatchedStatus sub;
+    do {
+      writer_->get_publication_matched_status(pub);
+      markers_reader_->get_subscription_matched_status(sub);
+      if (pub.current_count > 0 && sub.current_count > 0) {return;}
+      std::this_thread::sleep_for(10ms);
+    } while (std::chrono::steady_clock::now() < deadline);
+    FAIL() << "the tracker and the node did not match";
+  }
+
+  /// Streams the recording as two persons (ids 5 and 8, the second a mirror-free copy shifted in space).
+  std::vector<Decision> run(InputKind input)
+  {
+    start(input);
+    const auto rec = tracker_test::recording();
+    for (int t = 0; t < rec.frames(); ++t) {
+      for (std::uint32_t person : {5u, 8u}) {
+        if (input == InputKind::skeletons) {
+          auto m = tracker_test::as_skeletons(rec, t, person);
+          writer_->write(&m);
+        } else if (input == InputKind::azure_kinect_markers) {
+          auto m = tracker_test::as_markers(rec, t, person);
+          writer_->write(&m);
+        } else {
+          for (auto & m : tracker_test::as_tf(rec, t, person)) {writer_->write(&m);}
+        }
+      }
+    }
+    const auto expected = static_cast<std::uint64_t>(2 * rec.frames());
+    const auto deadline = std::chrono::steady_clock::now() + 30s;
+    while (node_->counters().accepted < expected && std::chrono::steady_clock::now() < deadline) {
+      std::this_thread::sleep_for(10ms);
+    }
+    node_->stop();
+    EXPECT_EQ(node_->counters().accepted, expected) << node_->counters().summary();
+    EXPECT_EQ(node_->counters().dropped_total(), 0u) << node_->counters().summary();
+    std::lock_guard<std::mutex> l(mutex_);
+    return decisions_;
+  }
+
+  void TearDown() override
+  {
+    if (node_) {node_->set_behavior_sink(nullptr);}
+    node_.reset();
+    peer_.reset();
+  }
+
+  fabl_dds_node::ParticipantOptions options_;
+  fabl_dds_node::NodeConfig config_;
+  std::unique_ptr<fabl_dds_node::RecognizerNode> node_;
+  std::unique_ptr<fabl_dds_node::DdsParticipant> peer_;
+  eprosima::fastdds::dds::DataWriter * writer_{nullptr};
+  eprosima::fastdds::dds::DataReader * markers_reader_{nullptr};
+  fabl_dds_node::testing::Inbox<visualization_msgs::msg::MarkerArray> markers_;
+  std::mutex mutex_;
+  std::vector<Decision> decisions_;
+};
+
+std::vector<Decision> reference_decisions()
+{
+  static const auto d = [] {
+      struct Run : TrackerNodeTest {void TestBody() override {}};
+      Run r;
+      auto out = r.run(InputKind::skeletons);
+      r.TearDown();
+      return out;
+    }();
+  return d;
+}
+
+}  // namespace
+
+TEST_F(TrackerNodeTest, azure_kinect_markers_give_the_decisions_of_skeleton_arrays)
+{
+  const auto reference = reference_decisions();
+  ASSERT_GT(reference.size(), 100u);
+  // Both gestures are recognised in the reference, so that equal decisions mean something.
+  EXPECT_TRUE(std::any_of(reference.begin(), reference.end(), [](const Decision & d) {return d.label == "right_arm_up";}));
+  EXPECT_TRUE(std::any_of(reference.begin(), reference.end(), [](const Decision & d) {return d.label == "left_pour";}));
+  const auto markers = run(InputKind::azure_kinect_markers);
+  EXPECT_TRUE(markers == reference) << markers.size() << " vs " << reference.size() << " decisions";
+}
+
+TEST_F(TrackerNodeTest, openni_tf_frames_give_the_decisions_of_skeleton_arrays)
+{
+  const auto reference = reference_decisions();
+  const auto tf = run(InputKind::openni_tf);
+  EXPECT_TRUE(tf == reference) << tf.size() << " vs " << reference.size() << " decisions";
+}
+
+TEST_F(TrackerNodeTest, rviz_markers_decode_with_person_ids_lifetimes_and_labels)
+{
+  config_.marker_lifetime = 0.75;
+  const auto decisions = run(InputKind::skeletons);
+  ASSERT_TRUE(markers_.wait_for([&](const auto & m) {return m.size() >= decisions.size();}, 10s))
+    << markers_.messages().size() << " marker arrays for " << decisions.size() << " decisions";
+  const auto arrays = markers_.messages();
+  const auto model = tracker_test::openni_model();
+  std::set<std::string> labels;
+  for (const auto & a : arrays) {
+    ASSERT_EQ(a.markers().size(), 3u);   // one person per message here
+    const auto & bones = a.markers()[0], & joints = a.markers()[1], & label = a.markers()[2];
+    EXPECT_EQ(bones.ns(), "fabl/skeleton");
+    EXPECT_EQ(bones.type(), visualization_msgs::msg::Marker_Constants::LINE_LIST);
+    EXPECT_EQ(bones.points().size(), 2u * 14u);   // 14 bones of 15 joints
+    EXPECT_EQ(joints.ns(), "fabl/joints");
+    EXPECT_EQ(joints.type(), visualization_msgs::msg::Marker_Constants::SPHERE_LIST);
+    EXPECT_EQ(joints.points().size(), 15u);
+    EXPECT_EQ(joints.colors().size(), 15u);
+    EXPECT_EQ(label.ns(), "fabl/label");
+    EXPECT_EQ(label.type(), visualization_msgs::msg::Marker_Constants::TEXT_VIEW_FACING);
+    for (const auto * m : {&bones, &joints, &label}) {
+      EXPECT_TRUE(m->id() == 5 || m->id() == 8) << m->id();
+      EXPECT_EQ(m->id(), bones.id());
+      EXPECT_EQ(m->lifetime().sec(), 0);
+      EXPECT_EQ(m->lifetime().nanosec(), 750000000u);
+      EXPECT_EQ(m->header().frame_id(), "camera");
+      EXPECT_EQ(m->action(), visualization_msgs::msg::Marker_Constants::ADD);
+    }
+    labels.insert(label.text().substr(0, label.text().find(' ')));
+    // The label stands above the head (z up in this recording).
+    EXPECT_GT(label.pose().position().z(), joints.points()[0].z());
+  }
+  EXPECT_TRUE(labels.count("right_arm_up")) ;
+  EXPECT_TRUE(labels.count("left_pour"));
+  // The joints' colours come from the class's joint norms, scaled to the largest.
+  const auto importance = fabl_dds_node::joint_importance(*model);
+  EXPECT_DOUBLE_EQ(importance.col(0).maxCoeff(), 1.0);
+  EXPECT_GE(importance.minCoeff(), 0.0);
+}
