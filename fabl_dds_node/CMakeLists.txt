@@ -41,6 +41,8 @@ add_library(fabl_dds_node_lib
   src/recognizer_node.cpp
   src/ros_arguments.cpp
   src/ros_graph.cpp
+  src/message_types.cpp
+  src/replay_output.cpp
   src/rviz_markers.cpp
   src/tracker_input.cpp
 )
@@ -57,10 +59,12 @@ add_executable(fabl_dds_node src/node_main.cpp)
 target_link_libraries(fabl_dds_node PRIVATE fabl_dds_node_lib CLI11::CLI11)
 add_executable(fabl_replay src/replay_main.cpp)
 # The replay tool reads recordings with fabl_core's data-set readers; the node itself links the library only.
-target_link_libraries(fabl_replay PRIVATE fabl_dds_node_lib fabl_core::fabl_tools CLI11::CLI11)
+target_link_libraries(fabl_replay PRIVATE fabl_dds_node_lib fabl_rosbag2 fabl_core::fabl_tools CLI11::CLI11)
+add_executable(fabl_record src/record_main.cpp)
+target_link_libraries(fabl_record PRIVATE fabl_dds_node_lib fabl_rosbag2 CLI11::CLI11)
 
 include(GNUInstallDirs)
-install(TARGETS fabl_dds_node fabl_replay RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS fabl_dds_node fabl_replay fabl_record RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS fabl_dds_node_lib EXPORT fabl_dds_nodeTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 # So that sibling packages (fabl_baxter_bridge) reuse the participant setup and conversions.
 install(EXPORT fabl_dds_nodeTargets NAMESPACE fabl_dds_node:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fabl_dds_node)

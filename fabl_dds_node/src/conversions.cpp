@@ -85,6 +85,7 @@ void to_statistics(
   out.samples_lost(c.lost);
   out.persons_tracked(static_cast<uint32_t>(persons));
   out.persons_timed_out(c.timed_out);
+  out.model_reloads(c.model_reloads);
 }
 
 }  // namespace fabl_dds_node

@@ -57,6 +57,8 @@ const std::map<std::string, Key> & keys()
         [](NodeConfig & c, const YAML::Node & v) {c.markers_topic = scalar<std::string>(v, "markers_topic", "a topic name");}}},
     {"marker_lifetime", {"seconds a person's markers stay in RViz without a new decision",
         [](NodeConfig & c, const YAML::Node & v) {c.marker_lifetime = scalar<double>(v, "marker_lifetime", "a number");}}},
+    {"model_check_period", {"seconds between looks at the model file: a changed model is loaded and swapped in, tracked persons kept; 0: never",
+        [](NodeConfig & c, const YAML::Node & v) {c.model_check_period = scalar<double>(v, "model_check_period", "a number");}}},
     {"behavior_topic", {"ROS topic of fabl_idl/msg/Behavior output",
         [](NodeConfig & c, const YAML::Node & v) {c.behavior_topic = scalar<std::string>(v, "behavior_topic", "a topic name");}}},
     {"statistics_topic", {"ROS topic of fabl_idl/msg/RecognizerStatistics output",
@@ -216,6 +218,9 @@ void NodeConfig::validate() const
   dds_topic_name(skeleton_topic);
   dds_topic_name(effective_input_topic());
   dds_topic_name(markers_topic);
+  if (!(model_check_period >= 0.0) || !std::isfinite(model_check_period)) {
+    throw ConfigError("key 'model_check_period': must be >= 0 seconds (0: never)");
+  }
   if (!(marker_lifetime > 0.0) || !std::isfinite(marker_lifetime)) {
     throw ConfigError("key 'marker_lifetime': must be > 0 seconds");
   }

@@ -44,7 +44,10 @@ int main(int argc, char ** argv)
     if (config_file.empty() && !ros.params_files.empty()) {config_file = ros.params_files.back();}
     overrides.insert(overrides.begin(), ros.params.begin(), ros.params.end());   // the program's own -p win
     auto config = fabl_dds_node::resolve_node_config(config_file, overrides, model, ros.node);
-    for (auto * topic : {&config.skeleton_topic, &config.behavior_topic, &config.statistics_topic}) {
+    config.input_topic = config.effective_input_topic();
+    for (auto * topic : {&config.skeleton_topic, &config.input_topic, &config.behavior_topic, &config.statistics_topic,
+        &config.markers_topic})
+    {
       *topic = ros.resolve_topic(*topic);
     }
     auto m = std::make_shared<const fabl_core::FablModel>(fabl_core::load_model(config.model));
@@ -53,7 +56,7 @@ int main(int argc, char ** argv)
     if (!ros.enclave.empty()) {participant.enclave = ros.enclave;}
     fabl_dds_node::RecognizerNode node(config, m, participant);
     std::cerr << "[fabl_dds_node] node " << participant.node.fully_qualified() << ", domain " << participant.domain_id << (participant.localhost_only ? " (localhost only)" : "")
-              << ": " << config.skeleton_topic << " -> " << config.behavior_topic << ", model " << config.model << " ("
+              << ": " << config.input_topic << " (" << config.input << ") -> " << config.behavior_topic << ", model " << config.model << " ("
               << m->class_count() << " classes, layout " << m->layout.name << ")" << std::endl;
     constexpr double kTickSeconds = 0.05;   // timeouts and statistics are checked this often
     while (!shutdown.wait(kTickSeconds)) {node.tick();}

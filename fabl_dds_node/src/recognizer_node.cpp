@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <filesystem>
 #include <iostream>
 #include <string>
 #include <utility>
@@ -11,6 +12,7 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
 #include "fabl_core/errors.hpp"
+#include "fabl_core/model/model_io.hpp"
 #include "fabl_dds_node/conversions.hpp"
 #include "fabl_idl/msg/BehaviorPubSubTypes.h"
 #include "fabl_idl/msg/RecognizerStatisticsPubSubTypes.h"
@@ -363,8 +365,71 @@ void RecognizerNode::drop(DropReason reason, const std::string & what, double no
   }
 }
 
+void RecognizerNode::reload_model(std::shared_ptr<const fabl_core::FablModel> model)
+{
+  if (!model) {throw fabl_core::ConfigError("model reload: no model");}
+  if (model->layout.name != model_->layout.name || model->layout.size() != model_->layout.size()) {
+    throw fabl_core::ConfigError("model reload: the new model's layout " + model->layout.name +
+            " is not the running model's " + model_->layout.name + " (the tracker's mapping and the windows are "
+            "of that layout; restart the node for another)");
+  }
+  auto importance = joint_importance(*model);
+  std::size_t persons = 0;
+  {
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    try {
+      recognizer_.replace_model(model);
+    } catch (const fabl_core::InvalidInput & e) {
+      throw fabl_core::ConfigError(std::string("model reload: ") + e.what());
+    }
+    model_ = std::move(model);
+    joint_importance_ = std::move(importance);
+    last_logged_.clear();   // class indices name other classes now: the next decision of each is printed
+    ++counters_.model_reloads;
+    persons = recognizer_.person_count();
+  }
+  std::string classes;
+  for (const auto & c : model_->class_names) {classes += (classes.empty() ? "" : ", ") + c;}
+  log_("[fabl_dds_node] model reloaded: " + std::to_string(model_->class_count()) + " classes (" + classes + "), " +
+    std::to_string(persons) + " tracked person(s) kept");
+}
+
+void RecognizerNode::check_model_file()
+{
+  if (!(config_.model_check_period > 0.0)) {return;}
+  const double now = steady_now();
+  if (now < next_model_check_) {return;}
+  next_model_check_ = now + config_.model_check_period;
+  std::error_code ec;
+  const auto time = std::filesystem::last_write_time(config_.model, ec);
+  if (ec) {return;}   // not a file (a model given in memory), or gone for the moment: keep the running one
+  const auto size = std::filesystem::file_size(config_.model, ec);
+  if (ec) {return;}
+  const ModelFileState seen{time.time_since_epoch().count(), size};
+  if (!model_file_known_) {
+    model_file_ = seen;
+    model_file_known_ = true;
+    return;
+  }
+  // Loaded once it has changed and then stayed the same for one period (not while it is being written).
+  if (seen != model_file_) {
+    model_file_ = seen;
+    model_file_pending_ = true;
+    return;
+  }
+  if (!model_file_pending_) {return;}
+  model_file_pending_ = false;
+  try {
+    reload_model(std::make_shared<const fabl_core::FablModel>(fabl_core::load_model(config_.model)));
+  } catch (const std::exception & e) {
+    log_(std::string("[fabl_dds_node] error: ") + config_.model + " changed but was not loaded, the running model "
+      "stays: " + e.what());
+  }
+}
+
 void RecognizerNode::tick()
 {
+  check_model_file();
   std::vector<std::string> lines;
   bool statistics_due = false;
   fabl_idl::msg::RecognizerStatistics statistics;

@@ -218,4 +218,52 @@ void OpenniTfAssembler::add(const tf2_msgs::msg::TFMessage & in, fabl_idl::msg::
   }
 }
 
+std::vector<int> azure_joint_sources(const fabl_core::JointLayout & azure, const fabl_core::JointLayout & recorded)
+{
+  const auto mapping = fabl_core::layout_mapping(azure, recorded);   // [recorded joint] -> azure joints
+  std::vector<int> source(static_cast<std::size_t>(azure.size()), recorded.torso);
+  for (std::size_t r = 0; r < mapping.size(); ++r) {
+    for (int a : mapping[r]) {source[static_cast<std::size_t>(a)] = static_cast<int>(r);}
+  }
+  return source;
+}
+
+void append_as_markers(const fabl_idl::msg::Skeleton & s, const std::vector<int> & sources,
+  visualization_msgs::msg::MarkerArray & out)
+{
+  for (std::size_t j = 0; j < sources.size(); ++j) {
+    visualization_msgs::msg::Marker m;
+    m.header(s.header());
+    m.id(static_cast<std::int32_t>(s.person_id() * kAzureKinectIdsPerBody + j));
+    m.type(visualization_msgs::msg::Marker_Constants::SPHERE);
+    m.action(visualization_msgs::msg::Marker_Constants::ADD);
+    m.lifetime().nanosec(250000000);
+    m.scale().x(0.05);
+    m.scale().y(0.05);
+    m.scale().z(0.05);
+    m.color().g(1.0f);
+    m.color().a(1.0f);
+    const auto at = static_cast<std::size_t>(3 * sources[j]);
+    m.pose().position().x(s.positions()[at]);
+    m.pose().position().y(s.positions()[at + 1]);
+    m.pose().position().z(s.positions()[at + 2]);
+    out.markers().push_back(std::move(m));
+  }
+}
+
+void append_as_tf(const fabl_idl::msg::Skeleton & s, const std::string & camera_frame, tf2_msgs::msg::TFMessage & out)
+{
+  const auto & names = openni_frame_names();
+  for (std::size_t j = 0; j < names.size(); ++j) {
+    geometry_msgs::msg::TransformStamped t;
+    t.header().stamp(s.header().stamp());
+    t.header().frame_id(camera_frame);
+    t.child_frame_id(std::string(names[j]) + "_" + std::to_string(s.person_id()));
+    t.transform().translation().x(s.positions()[3 * j]);
+    t.transform().translation().y(s.positions()[3 * j + 1]);
+    t.transform().translation().z(s.positions()[3 * j + 2]);
+    out.transforms().push_back(std::move(t));
+  }
+}
+
 }  // namespace fabl_dds_node

@@ -5,11 +5,15 @@
 
 #include <algorithm>
 #include <atomic>
+#include <filesystem>
+#include <functional>
 #include <set>
 #include <chrono>
 #include <mutex>
 #include <thread>
 
+#include "fabl_core/model/model_io.hpp"
+#include "fabl_core/testing/synthetic_data.hpp"
 #include "fabl_dds_node/dds_participant.hpp"
 #include "fabl_dds_node/recognizer_node.hpp"
 #include "fabl_dds_node/testing/inbox.hpp"
@@ -208,4 +212,101 @@ TEST_F(TrackerNodeTest, rviz_markers_decode_with_person_ids_lifetimes_and_labels
   const auto importance = fabl_dds_node::joint_importance(*model);
   EXPECT_DOUBLE_EQ(importance.col(0).maxCoeff(), 1.0);
   EXPECT_GE(importance.minCoeff(), 0.0);
+}
+
+TEST_F(TrackerNodeTest, a_model_reloaded_mid_stream_keeps_the_persons_and_decides_with_the_new_model_from_the_next_frame)
+{
+  start(InputKind::skeletons);
+  const auto rec = tracker_test::recording();
+  const int half = rec.frames() / 2;
+  const auto send = [&](int from, int to) {
+      for (int t = from; t < to; ++t) {
+        for (std::uint32_t person : {5u, 8u}) {
+          auto m = tracker_test::as_skeletons(rec, t, person);
+          writer_->write(&m);
+        }
+      }
+      const auto deadline = std::chrono::steady_clock::now() + 20s;
+      while (node_->counters().accepted < static_cast<std::uint64_t>(2 * to) && std::chrono::steady_clock::now() < deadline) {
+        std::this_thread::sleep_for(5ms);
+      }
+      while (node_->queued() > 0 && std::chrono::steady_clock::now() < deadline) {std::this_thread::sleep_for(5ms);}
+      ASSERT_EQ(node_->counters().accepted, static_cast<std::uint64_t>(2 * to));
+    };
+  send(0, half);
+  std::size_t before = 0;
+  {
+    std::lock_guard<std::mutex> l(mutex_);
+    before = decisions_.size();
+    ASSERT_GT(before, 0u);
+    for (const auto & d : decisions_) {EXPECT_EQ(d.scores.size(), 3u);}
+  }
+  ASSERT_EQ(node_->person_count(), 2u);
+  const auto b = tracker_test::openni_model_b();
+  node_->reload_model(b);
+  EXPECT_EQ(node_->person_count(), 2u);                 // nobody lost
+  EXPECT_EQ(node_->counters().model_reloads, 1u);
+  send(half, rec.frames());
+  node_->stop();
+  std::lock_guard<std::mutex> l(mutex_);
+  // Every frame after the reload is decided (no new warm-up), each by the new model.
+  ASSERT_EQ(decisions_.size() - before, static_cast<std::size_t>(2 * (rec.frames() - half)));
+  for (std::size_t i = before; i < decisions_.size(); ++i) {
+    EXPECT_EQ(decisions_[i].scores.size(), 4u);
+    EXPECT_TRUE(decisions_[i].label == "none" ||
+      std::find(b->class_names.begin(), b->class_names.end(), decisions_[i].label) != b->class_names.end()) << decisions_[i].label;
+  }
+  // The first decision after the reload is the new model's over the window the old one decided last.
+  auto window = rec;
+  const int w = config_.streaming.window_frames;
+  window.positions = rec.positions.middleRows(half + 1 - w, w);
+  window.timestamps.assign(rec.timestamps.begin() + (half + 1 - w), rec.timestamps.begin() + half + 1);
+  const auto expected = b->classify(window).scores;
+  const auto & first = decisions_[before];
+  for (int c = 0; c < 4; ++c) {EXPECT_NEAR(first.scores[static_cast<std::size_t>(c)], expected(c), 1e-9) << c;}
+}
+
+TEST_F(TrackerNodeTest, the_node_loads_a_changed_model_file_and_refuses_one_of_another_layout)
+{
+  const auto dir = std::filesystem::temp_directory_path() / ("fabl_reload_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const auto file = (dir / "model.yaml").string();
+  fabl_core::save_model(*tracker_test::openni_model(), file);
+  std::vector<std::string> log;
+  std::mutex log_mutex;
+  start(InputKind::skeletons);
+  config_.model = file;
+  config_.model_check_period = 0.05;
+  node_.reset();
+  node_ = std::make_unique<fabl_dds_node::RecognizerNode>(config_, tracker_test::openni_model(), options_,
+      [&](const std::string & line) {std::lock_guard<std::mutex> g(log_mutex); log.push_back(line);});
+  const auto tick_until = [&](const std::function<bool()> & done) {
+      const auto deadline = std::chrono::steady_clock::now() + 10s;
+      while (std::chrono::steady_clock::now() < deadline) {
+        node_->tick();
+        if (done()) {return true;}
+        std::this_thread::sleep_for(20ms);
+      }
+      return false;
+    };
+  for (int i = 0; i < 10; ++i) {   // a few periods: the file as first seen
+    node_->tick();
+    std::this_thread::sleep_for(20ms);
+  }
+  // A model of another layout: refused, the running model stays.
+  fabl_core::save_model(fabl_core::testing::synthetic_model(), file);
+  EXPECT_TRUE(tick_until([&] {
+      std::lock_guard<std::mutex> g(log_mutex);
+      return std::any_of(log.begin(), log.end(), [](const std::string & l) {return l.find("was not loaded") != std::string::npos;});
+    }));
+  EXPECT_EQ(node_->counters().model_reloads, 0u);
+  fabl_core::save_model(*tracker_test::openni_model_b(), file);
+  EXPECT_TRUE(tick_until([&] {return node_->counters().model_reloads == 1;}));
+  {
+    std::lock_guard<std::mutex> g(log_mutex);
+    EXPECT_TRUE(std::any_of(log.begin(), log.end(), [](const std::string & l) {
+        return l.find("model reloaded: 4 classes (serve, left_up, rest, raise)") != std::string::npos;}));
+  }
+  node_.reset();
+  std::filesystem::remove_all(dir);
 }

@@ -25,29 +25,41 @@ inline fabl_core::JointLayout layout(const std::string & name)
 }
 
 /// A small openni15 model of three gestures, trained on two synthetic subjects.
+inline fabl_core::FablModel train_openni_model(const std::vector<fabl_core::SyntheticGesture> & gestures,
+  const std::vector<std::string> & names)
+{
+  const auto l = layout("openni15");
+  std::vector<fabl_core::LabeledSequence> seqs;
+  for (std::uint32_t s = 1; s <= 2; ++s) {
+    for (std::size_t c = 0; c < gestures.size(); ++c) {
+      for (std::uint32_t r = 0; r < 2; ++r) {
+        fabl_core::LabeledSequence q;
+        q.skeleton = fabl_core::synthesize_gesture(gestures[c], fabl_core::synthetic_subject(s), r);
+        q.label = static_cast<int>(c);
+        q.subject = static_cast<int>(s);
+        seqs.push_back(q);
+      }
+    }
+  }
+  std::vector<const fabl_core::LabeledSequence *> train;
+  for (const auto & q : seqs) {train.push_back(&q);}
+  return fabl_core::train_model(train, l, names, fabl_core::TrainingOptions{});
+}
+
 inline std::shared_ptr<const fabl_core::FablModel> openni_model()
 {
-  static const auto m = [] {
-      const auto l = layout("openni15");
-      std::vector<fabl_core::LabeledSequence> seqs;
-      const fabl_core::SyntheticGesture g[] = {fabl_core::SyntheticGesture::right_arm_up,
-        fabl_core::SyntheticGesture::left_pour, fabl_core::SyntheticGesture::idle};
-      for (std::uint32_t s = 1; s <= 2; ++s) {
-        for (int c = 0; c < 3; ++c) {
-          for (std::uint32_t r = 0; r < 2; ++r) {
-            fabl_core::LabeledSequence q;
-            q.skeleton = fabl_core::synthesize_gesture(g[c], fabl_core::synthetic_subject(s), r);
-            q.label = c;
-            q.subject = static_cast<int>(s);
-            seqs.push_back(q);
-          }
-        }
-      }
-      std::vector<const fabl_core::LabeledSequence *> train;
-      for (const auto & q : seqs) {train.push_back(&q);}
-      return std::make_shared<const fabl_core::FablModel>(
-        fabl_core::train_model(train, l, {"right_arm_up", "left_pour", "idle"}, fabl_core::TrainingOptions{}));
-    }();
+  static const auto m = std::make_shared<const fabl_core::FablModel>(train_openni_model(
+      {fabl_core::SyntheticGesture::right_arm_up, fabl_core::SyntheticGesture::left_pour, fabl_core::SyntheticGesture::idle},
+      {"right_arm_up", "left_pour", "idle"}));
+  return m;
+}
+
+/// Another model of the same layout (new gestures taught): for the reload.
+inline std::shared_ptr<const fabl_core::FablModel> openni_model_b()
+{
+  static const auto m = std::make_shared<const fabl_core::FablModel>(train_openni_model(
+      {fabl_core::SyntheticGesture::right_serve, fabl_core::SyntheticGesture::left_arm_up, fabl_core::SyntheticGesture::idle,
+       fabl_core::SyntheticGesture::right_arm_up}, {"serve", "left_up", "rest", "raise"}));
   return m;
 }
 
@@ -76,51 +88,26 @@ inline fabl_idl::msg::SkeletonArray as_skeletons(const fabl_core::SkeletonSequen
   return m;
 }
 
-/// Each azure_kinect_32 joint at the openni15 joint that maps from it; the joints that map to nothing at
-/// the torso (they do not reach the model). spine_navel and spine_chest both at the torso, so that their
-/// mean is the torso exactly.
+/// Frame t as the Azure Kinect driver's markers of @p body (tracker_input.hpp's inverse mapping).
 inline visualization_msgs::msg::MarkerArray as_markers(const fabl_core::SkeletonSequence & s, int t, std::uint32_t body)
 {
-  static const auto azure = layout("azure_kinect_32");
-  static const auto openni = layout("openni15");
-  std::vector<int> source(static_cast<std::size_t>(azure.size()), openni.torso);
-  for (const auto & [target, from] : azure.maps_to.at("openni15")) {
-    for (int j : from) {source[static_cast<std::size_t>(j)] = openni.index_of(target);}
-  }
+  static const auto sources = fabl_dds_node::azure_joint_sources(layout("azure_kinect_32"), layout("openni15"));
+  auto k = as_skeletons(s, t, body).skeletons()[0];
+  k.header().frame_id("depth_camera_link");
   visualization_msgs::msg::MarkerArray m;
-  for (int j = 0; j < azure.size(); ++j) {
-    visualization_msgs::msg::Marker k;
-    k.header().stamp(stamp(s.timestamps[static_cast<std::size_t>(t)]));
-    k.header().frame_id("depth_camera_link");
-    k.id(static_cast<std::int32_t>(body * 100 + static_cast<std::uint32_t>(j)));
-    k.type(visualization_msgs::msg::Marker_Constants::SPHERE);
-    k.action(visualization_msgs::msg::Marker_Constants::ADD);
-    k.lifetime().nanosec(250000000);
-    const int o = source[static_cast<std::size_t>(j)];
-    k.pose().position().x(s.positions(t, 3 * o));
-    k.pose().position().y(s.positions(t, 3 * o + 1));
-    k.pose().position().z(s.positions(t, 3 * o + 2));
-    m.markers().push_back(k);
-  }
+  fabl_dds_node::append_as_markers(k, sources, m);
   return m;
 }
 
-/// The 15 frames of one user at frame t, one TFMessage each (as tf2's broadcaster sends them).
+/// The 15 frames of one user at frame t, one TFMessage each (as tf2's broadcaster sends them one by one).
 inline std::vector<tf2_msgs::msg::TFMessage> as_tf(const fabl_core::SkeletonSequence & s, int t, std::uint32_t user)
 {
+  tf2_msgs::msg::TFMessage all;
+  fabl_dds_node::append_as_tf(as_skeletons(s, t, user).skeletons()[0], "openni_depth_frame", all);
   std::vector<tf2_msgs::msg::TFMessage> out;
-  const auto & names = fabl_dds_node::openni_frame_names();
-  for (std::size_t j = 0; j < names.size(); ++j) {
-    geometry_msgs::msg::TransformStamped x;
-    x.header().stamp(stamp(s.timestamps[static_cast<std::size_t>(t)]));
-    x.header().frame_id("openni_depth_frame");
-    x.child_frame_id(std::string(names[j]) + "_" + std::to_string(user));
-    x.transform().translation().x(s.positions(t, static_cast<int>(3 * j)));
-    x.transform().translation().y(s.positions(t, static_cast<int>(3 * j + 1)));
-    x.transform().translation().z(s.positions(t, static_cast<int>(3 * j + 2)));
-    tf2_msgs::msg::TFMessage m;
-    m.transforms().push_back(x);
-    out.push_back(m);
+  for (const auto & x : all.transforms()) {
+    out.emplace_back();
+    out.back().transforms().push_back(x);
   }
   return out;
 }

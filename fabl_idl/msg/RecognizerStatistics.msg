@@ -20,3 +20,4 @@ uint64 dropped_incomplete_skeleton # tracker bodies without all their joints (a 
 uint64 samples_lost                # samples DDS reports lost before the reader got them (not received)
 uint32 persons_tracked             # persons with a window now
 uint64 persons_timed_out           # persons forgotten after person_timeout without frames
+uint64 model_reloads              # models swapped in while running (the model file changed)

@@ -89,7 +89,7 @@ struct StreamingRecognizer::Person
   Eigen::VectorXf decision_features;   // [d] what a decision scores, in the window's own order
   Eigen::VectorXf scores;              // [classes] its product with the weights
   Eigen::VectorXd raw, standardized;
-  /// Otherwise (recompute mode): the window's stamps and positions.
+  /// The window's stamps and raw positions (what recompute mode scores; what replace_model() carries over).
   detail::FrameRing ring;
 
   int frames() const {return histograms ? histograms->size() : pyramid ? pyramid->size() : ring.size();}
@@ -222,6 +222,10 @@ PushOutcome StreamingRecognizer::push(
     contiguous = frame;
     x = contiguous.data();
   }
+  // The raw frames of the window are kept in every mode: recompute mode scores them, and replace_model()
+  // carries them over to another model.
+  p.ring.push(stamp, x);
+  trim(settings_, stamp, p.ring);
   if (p.pyramid) {
     if (!L.gather.empty()) {   // a body-part selection: only the selected joints enter the window
       for (std::size_t k = 0; k < L.gather.size(); ++k) {p.selected[static_cast<Eigen::Index>(k)] = x[L.gather[k]];}
@@ -232,9 +236,6 @@ PushOutcome StreamingRecognizer::push(
   } else if (p.histograms) {
     p.histograms->push(stamp, x);   // a full window of window_frames drops its oldest frame here
     trim(settings_, stamp, *p.histograms);
-  } else {
-    p.ring.push(stamp, x);
-    trim(settings_, stamp, p.ring);
   }
   if (p.frames() >= settings_.min_frames && ++p.since_decision >= settings_.stride) {
     p.since_decision = 0;
@@ -306,6 +307,25 @@ int StreamingRecognizer::window_size(std::uint32_t person) const
 }
 
 SkeletonSequence StreamingRecognizer::window_sequence(const Person & p) const {return p.ring.sequence();}
+
+void StreamingRecognizer::replace_model(std::shared_ptr<const FablModel> model)
+{
+  if (!model) {throw InvalidInput("streaming recogniser: no model");}
+  if (model->layout.size() != model_->layout.size() || model->layout.name != model_->layout.name) {
+    throw InvalidInput("streaming recogniser: the new model's layout " + model->layout.name + " (" +
+            std::to_string(model->layout.size()) + " joints) is not the current " + model_->layout.name + " (" +
+            std::to_string(model_->layout.size()) + ")");
+  }
+  StreamingRecognizer next(std::move(model), settings_);
+  Decision scratch;
+  for (const auto & [id, person] : persons_) {
+    const auto window = window_sequence(*person);
+    for (int t = 0; t < window.frames(); ++t) {
+      next.push(id, window.timestamps[static_cast<std::size_t>(t)], window.positions.row(t).transpose(), scratch);
+    }
+  }
+  *this = std::move(next);
+}
 
 Eigen::VectorXd StreamingRecognizer::window_features(std::uint32_t person) const
 {

@@ -38,6 +38,7 @@ struct InputCounters
   /// Samples Fast DDS reports lost before they reached the reader (a best-effort gap, a full history):
   /// never received, so outside received = accepted + dropped.
   std::uint64_t lost{0};
+  std::uint64_t model_reloads{0};  ///< models swapped in while running (reload_model)
 
   std::uint64_t dropped_total() const;
   /// One line: "received 120, accepted 118, published 60, dropped 2 (non_finite 1, duplicate 1), timed out 0, lost 0".

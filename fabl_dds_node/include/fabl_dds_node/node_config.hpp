@@ -35,6 +35,9 @@ struct NodeConfig
   bool publish_markers{true};
   std::string markers_topic{"/fabl/markers"};
   double marker_lifetime{0.5};                         ///< s a person's markers stay without a new decision
+  /// s between looks at the model file; a changed file (once it has stopped changing) is loaded and swapped
+  /// in without losing tracked persons. 0: never.
+  double model_check_period{1.0};
   std::string behavior_topic{"/fabl/behaviors"};
   std::string statistics_topic{"/fabl/statistics"};
   double statistics_period{1.0};                       ///< s between statistics messages

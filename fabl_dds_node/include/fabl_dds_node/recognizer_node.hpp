@@ -72,6 +72,12 @@ public:
   /// `processing_thread: listener`.
   std::size_t queued() const;
 
+  /// Recognises with @p model from now on, without losing anyone: every tracked person keeps its window and
+  /// the next decision is the new model's (StreamingRecognizer::replace_model). tick() calls it itself
+  /// when the model file changes (model_check_period). @throws fabl_core::ConfigError for a model of
+  /// another layout; the running model stays then.
+  void reload_model(std::shared_ptr<const fabl_core::FablModel> model);
+
 private:
   class SkeletonListener;
   /// What processing one message produced, published and logged after the node's lock is released.
@@ -84,6 +90,7 @@ private:
   };
 
   void take_samples(eprosima::fastdds::dds::DataReader & reader);
+  void check_model_file();
   /// Takes one sample of the input's type and converts it into @p slot (tracker inputs); what could not
   /// become a skeleton goes to input_drops_.
   eprosima::fastrtps::types::ReturnCode_t take_one(eprosima::fastdds::dds::DataReader & reader,
@@ -122,6 +129,17 @@ private:
   };
   std::unordered_map<std::uint32_t, PersonClock> clocks_;
   double next_statistics_{0.0};
+  // The model file as last seen (tick() thread only): its time and size, and whether a change waits to be
+  // seen unchanged once more before it is loaded.
+  struct ModelFileState
+  {
+    std::int64_t time{0};
+    std::uintmax_t size{0};
+    bool operator!=(const ModelFileState & o) const {return time != o.time || size != o.size;}
+  };
+  ModelFileState model_file_;
+  bool model_file_known_{false}, model_file_pending_{false};
+  double next_model_check_{0.0};
   std::chrono::steady_clock::time_point start_{std::chrono::steady_clock::now()};
 
   std::mutex sink_mutex_;

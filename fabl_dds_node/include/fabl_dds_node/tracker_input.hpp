@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "fabl_core/skeleton/joint_layout.hpp"
 #include "fabl_dds_node/input_counters.hpp"
 #include "fabl_idl/msg/SkeletonArray.h"
 #include "tf2_msgs/msg/TFMessage.h"
@@ -82,5 +83,21 @@ private:
   std::size_t max_users_;
   std::map<std::uint32_t, Pending> pending_;
 };
+
+// The other way, for replaying recordings as a tracker would publish them (fabl_replay --as markers|tf).
+
+/// For each azure_kinect_32 joint, the joint of @p recorded whose position it takes: the recorded joint
+/// that maps from it (azure_kinect_32's maps_to entry for @p recorded), else the recorded torso. Mapped
+/// back by the node, a recording in @p recorded comes back exactly.
+/// @throws fabl_core::InvalidInput when azure_kinect_32 has no mapping onto @p recorded.
+std::vector<int> azure_joint_sources(const fabl_core::JointLayout & azure, const fabl_core::JointLayout & recorded);
+
+/// Appends @p s (positions in the recorded layout) to @p out as the driver's 32 joint markers of body
+/// s.person_id(), in s.header()'s frame, with the driver's lifetime (0.25 s).
+void append_as_markers(const fabl_idl::msg::Skeleton & s, const std::vector<int> & sources,
+  visualization_msgs::msg::MarkerArray & out);
+
+/// Appends @p s (openni15) to @p out as the 15 OpenNI frames <joint>_<person id> relative to @p camera_frame.
+void append_as_tf(const fabl_idl::msg::Skeleton & s, const std::string & camera_frame, tf2_msgs::msg::TFMessage & out);
 
 }  // namespace fabl_dds_node

@@ -99,6 +99,12 @@ public:
   /// @p decision (whose storage is reused, so the hot path does not allocate).
   PushOutcome push(std::uint32_t person, double stamp, const Eigen::Ref<const Eigen::VectorXd> & frame, Decision & decision);
 
+  /// Recognises with @p model from now on, keeping every person: each one's window is carried over frame by
+  /// frame (its raw frames), so that the next decision is the new model's over the same window. The model
+  /// must have the same layout (joint count), since the windows hold frames of it.
+  /// @throws InvalidInput for an invalid model or another layout; nothing changes then.
+  void replace_model(std::shared_ptr<const FablModel> model);
+
   /// Forgets every person whose newest frame is older than now - person_timeout; returns them.
   std::vector<std::uint32_t> expire(double now);
   /// Forgets one person (e.g. the tracker lost it).
