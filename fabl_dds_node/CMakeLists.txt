@@ -59,12 +59,18 @@ add_executable(fabl_dds_node src/node_main.cpp)
 target_link_libraries(fabl_dds_node PRIVATE fabl_dds_node_lib CLI11::CLI11)
 add_executable(fabl_replay src/replay_main.cpp)
 # The replay tool reads recordings with fabl_core's data-set readers; the node itself links the library only.
-target_link_libraries(fabl_replay PRIVATE fabl_dds_node_lib fabl_rosbag2 fabl_core::fabl_tools CLI11::CLI11)
+target_link_libraries(fabl_replay PRIVATE fabl_bag_tools fabl_core::fabl_tools CLI11::CLI11)
+# What the bag tools share: a bag's skeleton topic, converted.
+add_library(fabl_bag_tools STATIC src/bag_recorder.cpp src/bag_skeletons.cpp)
+target_link_libraries(fabl_bag_tools PUBLIC fabl_dds_node_lib fabl_rosbag2)
+target_compile_options(fabl_bag_tools PRIVATE -Wall -Wextra -Wpedantic)
+add_executable(fabl_label src/label_main.cpp)
+target_link_libraries(fabl_label PRIVATE fabl_bag_tools CLI11::CLI11)
 add_executable(fabl_record src/record_main.cpp)
-target_link_libraries(fabl_record PRIVATE fabl_dds_node_lib fabl_rosbag2 CLI11::CLI11)
+target_link_libraries(fabl_record PRIVATE fabl_bag_tools CLI11::CLI11)
 
 include(GNUInstallDirs)
-install(TARGETS fabl_dds_node fabl_replay fabl_record RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS fabl_dds_node fabl_replay fabl_record fabl_label RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS fabl_dds_node_lib EXPORT fabl_dds_nodeTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 # So that sibling packages (fabl_baxter_bridge) reuse the participant setup and conversions.
 install(EXPORT fabl_dds_nodeTargets NAMESPACE fabl_dds_node:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fabl_dds_node)
@@ -103,7 +109,7 @@ if(BUILD_TESTING)
   foreach(t test_node_config test_conversions test_recognizer_node test_recognizer_node_faults test_ros_arguments test_participant_setup
       test_security test_rosbag2 test_tracker_input test_tracker_node)
     add_executable(${t} test/${t}.cpp)
-    target_link_libraries(${t} PRIVATE fabl_dds_node_lib fabl_rosbag2 fabl_core::fabl_tools GTest::gtest GTest::gtest_main)
+    target_link_libraries(${t} PRIVATE fabl_dds_node_lib fabl_bag_tools fabl_core::fabl_tools GTest::gtest GTest::gtest_main)
     target_compile_definitions(${t} PRIVATE FABL_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config"
       FABL_FUZZ_FINDINGS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../shared/fuzz_findings"
       FABL_CREATE_KEYSTORE="${CMAKE_CURRENT_SOURCE_DIR}/../scripts/create_keystore.sh"

@@ -38,6 +38,13 @@ if(BUILD_TESTING)
     ENVIRONMENT "FABL_DEMO_NO_BUILD=1;FABL_DEMO_COMPOSED=1;ROS_LOCALHOST_ONLY=1;ROS_DOMAIN_ID=92")
 endif()
 
+# The README's walk-through of teaching new gestures, the block itself: record -> label -> train -> reload ->
+# recognised, with the installed executables.
+if(BUILD_TESTING)
+  add_test(NAME readme_walkthrough COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readme_walkthrough.sh)
+  set_tests_properties(readme_walkthrough PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+endif()
+
 # A user's CMake project (test/consumer) built against the installed packages by find_package alone.
 if(BUILD_TESTING)
   get_filename_component(FABL_INSTALL_ROOT "${fabl_core_DIR}/../../../.." ABSOLUTE)

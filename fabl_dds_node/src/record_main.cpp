@@ -8,10 +8,9 @@
 #include <mutex>
 
 #include <CLI/CLI.hpp>
-#include <fastdds/dds/subscriber/DataReaderListener.hpp>
-#include <fastdds/dds/subscriber/SampleInfo.hpp>
 
 #include "fabl_core/errors.hpp"
+#include "fabl_dds_node/bag_recorder.hpp"
 #include "fabl_dds_node/dds_participant.hpp"
 #include "fabl_dds_node/message_types.hpp"
 #include "fabl_dds_node/participant_setup.hpp"
@@ -24,51 +23,6 @@ namespace bag = fabl_dds_node::rosbag2;
 
 namespace
 {
-
-/// Every sample of one topic into the bag, stamped with its receive time (as ros2 bag record does).
-class TopicRecorder : public fdds::DataReaderListener
-{
-public:
-  TopicRecorder(bag::BagWriter & writer, std::mutex & mutex, std::string topic, fdds::TypeSupport type)
-  : writer_(writer), mutex_(mutex), topic_(std::move(topic)), sample_(std::move(type)) {}
-
-  void on_data_available(fdds::DataReader * reader) override
-  {
-    fdds::SampleInfo info;
-    while (reader->take_next_sample(sample_.get(), &info) == ReturnCode_t::RETCODE_OK) {
-      if (!info.valid_data) {continue;}
-      if (!sample_.serialize(bytes_)) {
-        ++failed;
-        continue;
-      }
-      const auto now = std::chrono::duration_cast<std::chrono::nanoseconds>(
-        std::chrono::system_clock::now().time_since_epoch()).count();
-      std::lock_guard<std::mutex> lock(mutex_);
-      try {
-        writer_.write(topic_, now, bytes_);
-        ++recorded;
-      } catch (const std::exception & e) {
-        ++failed;
-        if (!error.empty()) {continue;}
-        error = e.what();
-      }
-    }
-  }
-  void on_sample_lost(fdds::DataReader *, const fdds::SampleLostStatus & s) override
-  {
-    lost += static_cast<std::uint64_t>(s.total_count_change);
-  }
-
-  std::atomic<std::uint64_t> recorded{0}, failed{0}, lost{0};
-  std::string error;   // under the writer's mutex
-
-private:
-  bag::BagWriter & writer_;
-  std::mutex & mutex_;
-  std::string topic_;
-  fabl_dds_node::Sample sample_;
-  std::vector<std::uint8_t> bytes_;
-};
 
 std::string known_types_text()
 {
@@ -125,44 +79,31 @@ int main(int argc, char ** argv)
       wanted.emplace_back(ros.resolve_topic(t.substr(0, colon)), type);
     }
     bag::BagWriter writer(output, storage == "mcap" ? bag::Storage::mcap : bag::Storage::sqlite3);
-    std::mutex mutex;
-    for (const auto & [name, type] : wanted) {
-      bag::TopicInfo info;
-      info.name = name;
-      info.type = type;
-      writer.add_topic(info);
-    }
     auto options = fabl_dds_node::participant_options_from_environment("fabl_record");
     options.node = ros.node;
     if (!ros.enclave.empty()) {options.enclave = ros.enclave;}
-    std::vector<std::unique_ptr<TopicRecorder>> recorders;
+    std::vector<fabl_dds_node::BagRecorder::TopicCounts> counts;
     {
       fabl_dds_node::DdsParticipant dds(options, "fabl_record");
-      const fabl_dds_node::TopicQos qos{reliability, "volatile", 1000};
-      for (const auto & [name, type] : wanted) {
-        recorders.push_back(std::make_unique<TopicRecorder>(writer, mutex, name, fabl_dds_node::message_type(type)));
-        dds.reader(name, fabl_dds_node::message_type(type), qos, recorders.back().get());
-      }
+      fabl_dds_node::BagRecorder recorder(dds, writer, wanted, {reliability, "volatile", 1000});
       std::fprintf(stderr, "[fabl_record] recording %zu topic(s) into %s (%s)\n", wanted.size(), output.c_str(),
         storage.c_str());
       const auto start = std::chrono::steady_clock::now();
       while (!shutdown.wait(0.1)) {
-        std::uint64_t total = 0;
-        for (const auto & r : recorders) {total += r->recorded;}
-        if (max_messages > 0 && total >= max_messages) {break;}
+        if (max_messages > 0 && recorder.recorded() >= max_messages) {break;}
         if (duration > 0.0 && std::chrono::steady_clock::now() - start >= std::chrono::duration<double>(duration)) {break;}
       }
       dds.delete_readers();   // no callback writes after this
+      counts = recorder.counts();
     }
     writer.close();
     int status = 0;
-    for (std::size_t i = 0; i < wanted.size(); ++i) {
-      const auto & r = *recorders[i];
+    for (const auto & c : counts) {
       std::fprintf(stderr, "[fabl_record] %s: %llu recorded, %llu lost before the reader, %llu not written\n",
-        wanted[i].first.c_str(), static_cast<unsigned long long>(r.recorded.load()),
-        static_cast<unsigned long long>(r.lost.load()), static_cast<unsigned long long>(r.failed.load()));
-      if (!r.error.empty()) {
-        std::fprintf(stderr, "fabl_record: error: %s\n", r.error.c_str());
+        c.topic.c_str(), static_cast<unsigned long long>(c.recorded), static_cast<unsigned long long>(c.lost),
+        static_cast<unsigned long long>(c.failed));
+      if (!c.error.empty()) {
+        std::fprintf(stderr, "fabl_record: error: %s\n", c.error.c_str());
         status = 1;
       }
     }

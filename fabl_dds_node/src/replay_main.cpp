@@ -13,6 +13,7 @@
 #include "fabl_core/datasets/baxter_reader.hpp"
 #include "fabl_core/datasets/msr_reader.hpp"
 #include "fabl_core/errors.hpp"
+#include "fabl_dds_node/bag_skeletons.hpp"
 #include "fabl_dds_node/conversions.hpp"
 #include "fabl_dds_node/dds_participant.hpp"
 #include "fabl_dds_node/message_types.hpp"
@@ -127,37 +128,13 @@ std::size_t play_files(const Options & o, fabl_dds_node::DdsParticipant & dds, c
 std::size_t play_bag(const Options & o, fabl_dds_node::DdsParticipant & dds, const fabl_dds_node::TopicQos & qos,
   const std::function<bool()> & interrupted)
 {
-  const std::vector<std::string> playable = {"fabl_idl/msg/SkeletonArray", "visualization_msgs/msg/MarkerArray",
-    "tf2_msgs/msg/TFMessage"};
-  const fabl_dds_node::rosbag2::TopicInfo * topic = nullptr;
+  const auto & playable = fabl_dds_node::skeleton_topic_types();
+  fabl_dds_node::rosbag2::TopicInfo chosen;
   {
     fabl_dds_node::rosbag2::BagReader probe(o.bag);
-    std::string listing;
-    std::vector<const fabl_dds_node::rosbag2::TopicInfo *> candidates;
-    for (const auto & t : probe.metadata().topics) {
-      listing += "\n  " + t.name + " (" + t.type + ", " + std::to_string(t.message_count) + " messages)";
-      if (std::find(playable.begin(), playable.end(), t.type) != playable.end()) {candidates.push_back(&t);}
-    }
-    if (!o.bag_topic.empty()) {
-      topic = probe.topic(o.bag_topic);
-      if (!topic) {throw FablError(o.bag + ": no topic " + o.bag_topic + "; it has:" + listing);}
-      if (std::find(playable.begin(), playable.end(), topic->type) == playable.end()) {
-        throw FablError(o.bag + ": topic " + o.bag_topic + " is " + topic->type +
-                ", not SkeletonArray, MarkerArray or TFMessage");
-      }
-    } else if (candidates.size() == 1) {
-      topic = candidates.front();
-    } else if (const auto conventional = std::count_if(candidates.begin(), candidates.end(), [](const auto * t) {
-        return t->name == "/fabl/skeletons" || t->name == "/body_tracking_data" || t->name == "/tf";}); conventional == 1)
-    {
-      // Several (a recording of the node's own RViz markers too): the one on a tracker's usual topic.
-      topic = *std::find_if(candidates.begin(), candidates.end(), [](const auto * t) {
-          return t->name == "/fabl/skeletons" || t->name == "/body_tracking_data" || t->name == "/tf";});
-    } else {
-      throw FablError(o.bag + ": " + (candidates.empty() ? "no skeleton topic" : "several skeleton topics") +
-              " (choose one with --bag-topic); it has:" + listing);
-    }
+    chosen = fabl_dds_node::choose_skeleton_topic(probe, o.bag_topic, o.bag);
   }
+  const auto * topic = &chosen;
   fabl_dds_node::rosbag2::BagReader bag(o.bag);
   const auto info = *bag.topic(topic->name);
   const bool skeletons = info.type == playable[0];

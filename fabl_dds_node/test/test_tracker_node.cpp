@@ -14,7 +14,10 @@
 
 #include "fabl_core/model/model_io.hpp"
 #include "fabl_core/testing/synthetic_data.hpp"
+#include "fabl_dds_node/bag_recorder.hpp"
+#include "fabl_dds_node/bag_skeletons.hpp"
 #include "fabl_dds_node/dds_participant.hpp"
+#include "fabl_dds_node/rosbag2/bag_reader.hpp"
 #include "fabl_dds_node/recognizer_node.hpp"
 #include "fabl_dds_node/testing/inbox.hpp"
 #include "fabl_idl/msg/SkeletonArrayPubSubTypes.h"
@@ -308,5 +311,85 @@ TEST_F(TrackerNodeTest, the_node_loads_a_changed_model_file_and_refuses_one_of_a
         return l.find("model reloaded: 4 classes (serve, left_up, rest, raise)") != std::string::npos;}));
   }
   node_.reset();
+  std::filesystem::remove_all(dir);
+}
+
+TEST_F(TrackerNodeTest, a_recorded_bag_replays_to_the_decisions_recorded_with_it)
+{
+  const auto dir = std::filesystem::temp_directory_path() / ("fabl_bag_replay_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  // Record the node's input and output as fabl_record does.
+  const auto recorded = [&] {
+      start(InputKind::skeletons);
+      fabl_dds_node::rosbag2::BagWriter writer(dir, fabl_dds_node::rosbag2::Storage::mcap);
+      auto recorder = std::make_unique<fabl_dds_node::BagRecorder>(*peer_, writer, std::vector<std::pair<std::string, std::string>>{
+          {"/fabl/skeletons", "fabl_idl/msg/SkeletonArray"}, {"/fabl/behaviors", "fabl_idl/msg/Behavior"}},
+          fabl_dds_node::TopicQos{"reliable", "volatile", 1000});
+      const auto deadline0 = std::chrono::steady_clock::now() + 10s;
+      eprosima::fastdds::dds::PublicationMatchedStatus pub;
+      while (writer_->get_publication_matched_status(pub), pub.current_count < 2 && std::chrono::steady_clock::now() < deadline0) {
+        std::this_thread::sleep_for(10ms);
+      }
+      std::this_thread::sleep_for(200ms);   // the node's behaviour writer matches the recorder too
+      const auto rec = tracker_test::recording();
+      for (int t = 0; t < rec.frames(); ++t) {
+        auto m = tracker_test::as_skeletons(rec, t, 5);
+        writer_->write(&m);
+      }
+      const auto deadline = std::chrono::steady_clock::now() + 20s;
+      std::size_t decided = 0;
+      while (std::chrono::steady_clock::now() < deadline) {
+        {
+          std::lock_guard<std::mutex> l(mutex_);
+          decided = decisions_.size();
+        }
+        if (node_->counters().accepted == static_cast<std::uint64_t>(rec.frames()) && decided > 0 &&
+          recorder->recorded() == static_cast<std::uint64_t>(rec.frames()) + decided) {break;}
+        std::this_thread::sleep_for(10ms);
+      }
+      EXPECT_EQ(recorder->recorded(), static_cast<std::uint64_t>(rec.frames()) + decided);
+      peer_->delete_readers();
+      recorder.reset();
+      writer.close();
+      TearDown();
+      std::lock_guard<std::mutex> l(mutex_);
+      auto d = decisions_;
+      decisions_.clear();
+      return d;
+    }();
+  ASSERT_GT(recorded.size(), 50u);
+  // The bag's behaviours are what the node decided.
+  std::vector<Decision> in_bag;
+  {
+    fabl_dds_node::rosbag2::BagReader reader(dir);
+    fabl_dds_node::Sample b(fabl_dds_node::message_type("fabl_idl/msg/Behavior"));
+    fabl_dds_node::rosbag2::BagMessage m;
+    while (reader.next(m)) {
+      if (m.topic != "/fabl/behaviors") {continue;}
+      ASSERT_TRUE(b.deserialize(m.data));
+      const auto & x = *static_cast<fabl_idl::msg::Behavior *>(b.get());
+      in_bag.push_back({x.person_id(), x.header().stamp().sec(), x.header().stamp().nanosec(), x.label(),
+          std::vector<double>(x.scores().begin(), x.scores().end())});
+    }
+  }
+  EXPECT_TRUE(in_bag == recorded);
+  // Replayed from the bag into a fresh node, the skeletons give those decisions again.
+  start(InputKind::skeletons);
+  fabl_dds_node::rosbag2::BagReader reader(dir);
+  const auto topic = fabl_dds_node::choose_skeleton_topic(reader, "", dir.string());
+  EXPECT_EQ(topic.name, "/fabl/skeletons");
+  std::size_t undecodable = 0, dropped = 0, frames = 0;
+  fabl_dds_node::for_each_skeleton_frame(reader, topic, [&](std::int64_t, const fabl_idl::msg::SkeletonArray & f) {
+      writer_->write(const_cast<fabl_idl::msg::SkeletonArray *>(&f));
+      ++frames;
+    }, undecodable, dropped);
+  EXPECT_EQ(undecodable + dropped, 0u);
+  const auto deadline = std::chrono::steady_clock::now() + 20s;
+  while (node_->counters().accepted < frames && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(10ms);
+  }
+  node_->stop();
+  std::lock_guard<std::mutex> l(mutex_);
+  EXPECT_TRUE(decisions_ == recorded) << decisions_.size() << " vs " << recorded.size();
   std::filesystem::remove_all(dir);
 }
