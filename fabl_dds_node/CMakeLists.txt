@@ -41,6 +41,7 @@ add_library(fabl_dds_node_lib
   src/recognizer_node.cpp
   src/ros_arguments.cpp
   src/ros_graph.cpp
+  src/markers_svg.cpp
   src/message_types.cpp
   src/replay_output.cpp
   src/rviz_markers.cpp
@@ -66,11 +67,13 @@ target_link_libraries(fabl_bag_tools PUBLIC fabl_dds_node_lib fabl_rosbag2)
 target_compile_options(fabl_bag_tools PRIVATE -Wall -Wextra -Wpedantic)
 add_executable(fabl_label src/label_main.cpp)
 target_link_libraries(fabl_label PRIVATE fabl_bag_tools CLI11::CLI11)
+add_executable(fabl_render_markers src/render_markers_main.cpp)
+target_link_libraries(fabl_render_markers PRIVATE fabl_bag_tools CLI11::CLI11)
 add_executable(fabl_record src/record_main.cpp)
 target_link_libraries(fabl_record PRIVATE fabl_bag_tools CLI11::CLI11)
 
 include(GNUInstallDirs)
-install(TARGETS fabl_dds_node fabl_replay fabl_record fabl_label RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS fabl_dds_node fabl_replay fabl_record fabl_label fabl_render_markers RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS fabl_dds_node_lib EXPORT fabl_dds_nodeTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 # So that sibling packages (fabl_baxter_bridge) reuse the participant setup and conversions.
 install(EXPORT fabl_dds_nodeTargets NAMESPACE fabl_dds_node:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fabl_dds_node)

@@ -3,9 +3,15 @@
 fabl_dds_node:
   ros__parameters:
     model: ""                       # model file written by `fabl train` (required; relative to this file)
+    input: skeletons                # skeletons (fabl_idl/SkeletonArray) | azure_kinect_markers | openni_tf
+    input_topic: ""                 # "": skeleton_topic, /body_tracking_data or /tf by input
     skeleton_topic: /fabl/skeletons # fabl_idl/msg/SkeletonArray in
     behavior_topic: /fabl/behaviors # fabl_idl/msg/Behavior out
     statistics_topic: /fabl/statistics
+    publish_markers: true           # RViz markers (visualization_msgs/MarkerArray) of every decision
+    markers_topic: /fabl/markers
+    marker_lifetime: 0.5            # s the markers stay without a new decision (they vanish with the person)
+    model_check_period: 1.0         # s between looks at the model file: a new model is swapped in; 0: never
     statistics_period: 1.0          # s
     warning_period: 5.0             # s between repeated warnings about bad input
     publish_rejected: true          # publish decisions below the thresholds as label none
