@@ -219,11 +219,11 @@ TEST_F(RosGraph, each_executable_announces_its_node_and_exactly_its_endpoints)
   start({FABL_INSTALL_ROOT "/fabl_dds_node/bin/fabl_replay", "--loops", "0", "--wait-for-subscribers", "0",
          "--topic", "/camera/skeletons", dir_ + "/s1_a1_e1.txt"});
   start({FABL_INSTALL_ROOT "/fabl_baxter_bridge/bin/fabl_baxter_bridge", "--task", FABL_TASK_FILE});
-  // fabl_dds_node: skeletons in; behaviours and statistics out. fabl_replay: skeletons out.
+  // fabl_dds_node: skeletons in; behaviours, statistics and RViz markers out. fabl_replay: skeletons out.
   // fabl_baxter_bridge: behaviours, commands and the robot's joint states in; 4 Baxter command topics and its
   // status out.
   const auto done = [](const std::map<Gid, Participant> & g) {
-      return complete(g, "/perception", "recognizer", 1, 2) && complete(g, "/", "fabl_replay", 0, 1) &&
+      return complete(g, "/perception", "recognizer", 1, 3) && complete(g, "/", "fabl_replay", 0, 1) &&
              complete(g, "/", "fabl_baxter_bridge", 3, 5);
     };
   const auto graph = watch(done);
@@ -233,7 +233,7 @@ TEST_F(RosGraph, each_executable_announces_its_node_and_exactly_its_endpoints)
       p.node_namespace.c_str(), p.node_name.c_str(), p.announced_readers.size(), p.readers.size(),
       p.announced_writers.size(), p.writers.size());
   }
-  EXPECT_TRUE(complete(graph, "/perception", "recognizer", 1, 2)) << "fabl_dds_node, renamed by --ros-args";
+  EXPECT_TRUE(complete(graph, "/perception", "recognizer", 1, 3)) << "fabl_dds_node, renamed by --ros-args";
   EXPECT_TRUE(complete(graph, "/", "fabl_replay", 0, 1)) << "fabl_replay";
   EXPECT_TRUE(complete(graph, "/", "fabl_baxter_bridge", 3, 5)) << "fabl_baxter_bridge";
 }
