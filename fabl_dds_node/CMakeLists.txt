@@ -102,7 +102,8 @@ endif()
 # libFuzzer targets of the parsers of outside input (fuzz/; clang only): scripts/fuzz.sh builds and runs them.
 option(FABL_FUZZ "Build the libFuzzer targets (clang)" OFF)
 if(FABL_FUZZ)
-  fabl_fuzz_targets(fabl_dds_node_lib node_params skeleton_message)   # from fabl_core's package
+  fabl_fuzz_targets(fabl_dds_node_lib node_params skeleton_message tracker_messages)   # from fabl_core's package
+  fabl_fuzz_targets(fabl_rosbag2 mcap_file)
 endif()
 
 if(BUILD_TESTING)

@@ -13,13 +13,15 @@
 # Governance: no unauthenticated participant may join; discovery, liveliness and every topic's data and
 # metadata encrypted; read and write access controlled on every topic. Permissions (default DENY), in DDS
 # topic names (ROS topic /x is rt/x; ros_discovery_info is ROS 2's graph topic, for everyone):
-#   /fabl/fabl_dds_node, /fabl/fabl_baxter_bridge_recognizer  skeletons in; behaviours and statistics out
+#   /fabl/fabl_dds_node, /fabl/fabl_baxter_bridge_recognizer  skeletons (or a tracker's /body_tracking_data,
+#                              /tf) in; behaviours, statistics and RViz markers out
 #   /fabl/fabl_baxter_bridge   behaviours, stop/reset commands and joint states in; Baxter's commands and status out
-#   /fabl/fabl_replay, /fabl/tracker   skeletons out: the only senders of skeletons
+#   /fabl/fabl_replay, /fabl/tracker   skeletons (and the trackers' topics) out: the only senders of skeletons
+#   /fabl/fabl_record          reads the skeletons, the trackers' topics and everything the node and bridge publish
 #   /fabl/fabl_baxter_sim      Baxter's commands in; joint states out (the robot's side)
 #   /fabl/operator, /fabl/panel   stop/reset out; status, behaviours and statistics in: the only senders of
 #                              commands (an operator's console; a panel, or a test acting as one)
-#   /fabl/observer             reads behaviours, statistics and status; publishes nothing (displays, tests)
+#   /fabl/observer             reads behaviours, statistics, markers and status; publishes nothing (displays, tests)
 # Usage: scripts/create_keystore.sh DIR [--days N]   (DIR must not exist; N: validity, default 3650)
 set -euo pipefail
 dir=${1:?usage: scripts/create_keystore.sh DIR [--days N]}
@@ -122,15 +124,17 @@ enclave() {   # enclave NAME "PUBLISHED TOPICS" "SUBSCRIBED TOPICS"
 
 commands="rt/robot/limb/left/joint_command rt/robot/limb/right/joint_command"
 commands="$commands rt/robot/end_effector/left_gripper/command rt/robot/end_effector/right_gripper/command"
-recogniser_out="rt/fabl/behaviors rt/fabl/statistics"
-enclave fabl_dds_node "$recogniser_out" "rt/fabl/skeletons"
-enclave fabl_baxter_bridge_recognizer "$recogniser_out" "rt/fabl/skeletons"
+recogniser_out="rt/fabl/behaviors rt/fabl/statistics rt/fabl/markers"
+skeletons="rt/fabl/skeletons rt/body_tracking_data rt/tf"
+enclave fabl_dds_node "$recogniser_out" "$skeletons"
+enclave fabl_baxter_bridge_recognizer "$recogniser_out" "$skeletons"
 enclave fabl_baxter_bridge "$commands rt/fabl/bridge/status" "rt/fabl/behaviors rt/fabl/bridge/command rt/robot/joint_states"
-enclave fabl_replay "rt/fabl/skeletons" ""
-enclave tracker "rt/fabl/skeletons" ""
+enclave fabl_replay "$skeletons" ""
+enclave tracker "$skeletons" ""
+enclave fabl_record "" "$skeletons $recogniser_out rt/fabl/bridge/status"
 enclave fabl_baxter_sim "rt/robot/joint_states" "$commands"
-enclave operator "rt/fabl/bridge/command" "rt/fabl/bridge/status rt/fabl/behaviors rt/fabl/statistics"
-enclave panel "rt/fabl/bridge/command" "rt/fabl/bridge/status rt/fabl/behaviors rt/fabl/statistics"
-enclave observer "" "rt/fabl/behaviors rt/fabl/statistics rt/fabl/bridge/status"
+enclave operator "rt/fabl/bridge/command" "rt/fabl/bridge/status $recogniser_out"
+enclave panel "rt/fabl/bridge/command" "rt/fabl/bridge/status $recogniser_out"
+enclave observer "" "$recogniser_out rt/fabl/bridge/status"
 rm -f "$dir/public/"*.srl
 echo "create_keystore.sh: keystore in $dir, enclaves: $(cd "$dir/enclaves" && find fabl -mindepth 1 -maxdepth 1 -type d | sed 's|^|/|' | sort | tr '\n' ' ')"

@@ -24,12 +24,26 @@ constexpr std::uint64_t kMaxChunkBytes = 1ull << 30;
 std::vector<std::uint8_t> decompress(const std::string & compression, const std::uint8_t * data, std::size_t size,
   std::uint64_t uncompressed_size, const std::string & where)
 {
-  if (uncompressed_size > kMaxChunkBytes) {
-    throw BagError(where + ": a chunk of " + std::to_string(uncompressed_size) + " uncompressed bytes (corrupt?)");
+  if (compression != "" && compression != "zstd" && compression != "lz4") {
+    throw BagError(where + ": chunk compression '" + compression + "' is not supported (zstd, lz4 or none)");
+  }
+  // The claimed size is checked against what the data can hold before anything is allocated for it.
+  // zstd: the frame's own content size must agree, and no chunk is taken to compress better than 4096:1
+  // plus 1 MiB (what rosbag2 writes compresses some 3-10:1), so that a few forged bytes cannot claim a GiB.
+  std::uint64_t bound = size;
+  if (compression == "zstd") {
+    const auto declared = ZSTD_getFrameContentSize(data, size);
+    bound = declared == ZSTD_CONTENTSIZE_ERROR || (declared != ZSTD_CONTENTSIZE_UNKNOWN && declared != uncompressed_size) ?
+      0 : 4096ull * size + (1ull << 20);
+  } else if (compression == "lz4") {
+    bound = 255ull * size + 64;   // LZ4's largest ratio
+  }
+  if (uncompressed_size > std::min<std::uint64_t>(bound, kMaxChunkBytes) || (compression.empty() && size != uncompressed_size)) {
+    throw BagError(where + ": a " + (compression.empty() ? "plain" : compression) + " chunk of " + std::to_string(size) +
+            " bytes cannot hold the " + std::to_string(uncompressed_size) + " it claims (corrupt)");
   }
   std::vector<std::uint8_t> out(static_cast<std::size_t>(uncompressed_size));
   if (compression.empty()) {
-    if (size != uncompressed_size) {throw BagError(where + ": an uncompressed chunk whose sizes disagree");}
     std::copy(data, data + size, out.begin());
   } else if (compression == "zstd") {
     const auto n = ZSTD_decompress(out.data(), out.size(), data, size);
@@ -37,7 +51,7 @@ std::vector<std::uint8_t> decompress(const std::string & compression, const std:
       throw BagError(where + ": the zstd chunk does not decompress" +
               (ZSTD_isError(n) ? std::string(" (") + ZSTD_getErrorName(n) + ")" : " to its stated size"));
     }
-  } else if (compression == "lz4") {
+  } else {
     LZ4F_dctx * ctx = nullptr;
     if (LZ4F_isError(LZ4F_createDecompressionContext(&ctx, LZ4F_VERSION))) {throw BagError(where + ": lz4 context");}
     std::size_t dst = out.size(), src = size;
@@ -46,8 +60,6 @@ std::vector<std::uint8_t> decompress(const std::string & compression, const std:
     if (LZ4F_isError(rc) || rc != 0 || dst != out.size()) {
       throw BagError(where + ": the lz4 chunk does not decompress to its stated size");
     }
-  } else {
-    throw BagError(where + ": chunk compression '" + compression + "' is not supported (zstd, lz4 or none)");
   }
   return out;
 }
