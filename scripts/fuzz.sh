@@ -29,6 +29,8 @@ targets=(
   "generic_manifest|fabl_core|fabl_core/fuzz/corpus/generic_manifest"
   "node_params|fabl_dds_node|fabl_dds_node/fuzz/corpus/node_params fabl_dds_node/config"
   "skeleton_message|fabl_dds_node|fabl_dds_node/fuzz/corpus/skeleton_message"
+  "tracker_messages|fabl_dds_node|fabl_dds_node/fuzz/corpus/tracker_messages"
+  "mcap_file|fabl_dds_node|fabl_dds_node/fuzz/corpus/mcap_file"
   "task_file|fabl_baxter_bridge|fabl_baxter_bridge/fuzz/corpus/task_file fabl_baxter_bridge/config"
 )
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:allocator_may_return_null=1
