@@ -125,8 +125,17 @@ void BridgeNode::deliver(const fabl_idl::msg::Behavior & b)
 {
   std::string why = implausible(b);
   if (why.empty() && b.class_index() >= 0 && b.label() != "none") {
-    // One model's classes: an index keeps its label.
+    // One model's classes: an index keeps its label. Another number of classes is another model (the
+    // recogniser reloaded one, taught new gestures): its labels are learnt afresh.
     std::lock_guard<std::mutex> lock(mutex_);
+    if (!b.scores().empty() && b.scores().size() != class_count_) {
+      if (class_count_ != 0) {
+        log_("[fabl_baxter_bridge] the recogniser's classes changed (" + std::to_string(class_count_) + " -> " +
+          std::to_string(b.scores().size()) + "): a new model");
+      }
+      class_labels_.clear();
+      class_count_ = b.scores().size();
+    }
     const auto [it, fresh] = class_labels_.try_emplace(b.class_index(), b.label());
     if (!fresh && it->second != b.label()) {
       why = "class index " + std::to_string(b.class_index()) + " came before as '" + fabl_dds_node::log_text(it->second) + "'";

@@ -270,4 +270,20 @@ TEST_F(ClosedLoopTest, a_class_index_that_changes_its_label_is_refused)
   EXPECT_EQ(bridge_->behaviors_received(), 1u);
 }
 
+TEST_F(ClosedLoopTest, a_reloaded_model_with_other_classes_has_its_labels_learnt_afresh)
+{
+  make_bridge();
+  ASSERT_TRUE(publish_until_taken(task_.left_home, task_.right_home));
+  bridge_->deliver(behavior("right arm up"));   // two classes: index 0 is "right arm up"
+  auto taught = behavior("left arm up");        // the recogniser's new model: three classes, index 0 another
+  taught.scores({0.9, 0.1, 0.05});
+  bridge_->deliver(taught);
+  EXPECT_EQ(bridge_->behaviors_rejected(), 0u);
+  EXPECT_EQ(bridge_->behaviors_received(), 2u);
+  auto liar = taught;                           // within the new model, an index still keeps its label
+  liar.label("right pour");
+  bridge_->deliver(liar);
+  EXPECT_EQ(bridge_->behaviors_rejected(), 1u);
+}
+
 }  // namespace

@@ -108,6 +108,7 @@ private:
   double last_behavior_{0.0};
   std::uint32_t followed_{0};                      // the person followed now (person_id 0)
   std::map<int, std::string> class_labels_;        // class index -> label, as the recogniser sent them
+  std::size_t class_count_{0};                     // of the model they came from (its number of scores)
   std::uint64_t behaviors_rejected_{0}, joint_states_received_{0};
   std::uint32_t sequence_{0};
   std::uint64_t ticks_{0}, behaviors_received_{0};
