@@ -14,6 +14,8 @@
 #include <regex>
 #include <set>
 
+#include "fabl_core/errors.hpp"
+#include "fabl_dds_node/bag_skeletons.hpp"
 #include "fabl_dds_node/rosbag2/bag_reader.hpp"
 #include "fabl_dds_node/rosbag2/bag_writer.hpp"
 #include "std_msgs/msg/StringPubSubTypes.h"
@@ -380,4 +382,33 @@ TEST_F(Rosbag2Bad, a_truncated_mcap_and_a_damaged_chunk_are_errors_with_the_offs
   // Not MCAP at all.
   std::ofstream(file, std::ios::binary | std::ios::trunc) << "hello";
   EXPECT_NE(error_reading(bag).find("not an MCAP file"), std::string::npos);
+}
+
+TEST_F(Rosbag2Bad, a_topic_of_the_wrong_type_is_named_and_undecodable_messages_are_counted)
+{
+  const auto bag = dir_ / "wrong_types";
+  {
+    BagWriter w(bag, Storage::sqlite3);
+    w.add_topic({"/fabl/behaviors", "fabl_idl/msg/Behavior", "cdr", "", "", 0});
+    w.add_topic({"/fabl/skeletons", "fabl_idl/msg/SkeletonArray", "cdr", "", "", 0});   // but holding Strings
+    for (int i = 0; i < 4; ++i) {w.write("/fabl/skeletons", 100 + i, encode_string("not a skeleton array, far from it " + std::to_string(i)));}
+  }
+  BagReader reader(bag);
+  try {
+    fabl_dds_node::choose_skeleton_topic(reader, "/fabl/behaviors", "wrong_types");
+    FAIL() << "a Behavior topic was taken for skeletons";
+  } catch (const fabl_core::FablError & e) {
+    EXPECT_NE(std::string(e.what()).find("/fabl/behaviors is fabl_idl/msg/Behavior, not SkeletonArray"), std::string::npos) << e.what();
+  }
+  try {
+    fabl_dds_node::choose_skeleton_topic(reader, "/nowhere", "wrong_types");
+    FAIL();
+  } catch (const fabl_core::FablError & e) {
+    EXPECT_NE(std::string(e.what()).find("no topic /nowhere; it has:"), std::string::npos) << e.what();
+  }
+  const auto topic = fabl_dds_node::choose_skeleton_topic(reader, "", "wrong_types");
+  std::size_t undecodable = 0, dropped = 0, frames = 0;
+  fabl_dds_node::for_each_skeleton_frame(reader, topic, [&](std::int64_t, const auto &) {++frames;}, undecodable, dropped);
+  EXPECT_EQ(frames, 0u);
+  EXPECT_EQ(undecodable, 4u);
 }
