@@ -58,9 +58,14 @@ void add_model_options(CLI::App & app, ModelOptions & o)
   app.add_option("--ranges", o.ranges_csv,
     "Histogram ranges from a CSV in the authors' format; default: fitted on the training subjects only")
   ->check(CLI::ExistingFile);
-  app.add_option("--gamma-modality", o.gamma_modality, "Weight of the norm over feature modalities")
+  // The solver minimises 1/2 |X^T W + 1 b^T - Y|^2 + gamma sum |w_g|; the paper writes |.|^2 + lambda sum |w_g|
+  // (its IRLS weights 1/(2|w_g|)): the same solution for lambda = 2 gamma. Said where the option is.
+  app.add_option("--gamma-modality", o.gamma_modality, "Weight of the norm over feature modalities, in this solver's "
+    "convention: the objective is 1/2 |X'W + 1b' - Y|^2 + gamma sum |w_g|, so gamma is HALF the paper's lambda "
+    "(the paper's lambda_view = 2 x this)")
   ->check(CLI::NonNegativeNumber)->capture_default_str();
-  app.add_option("--gamma-joint", o.gamma_joint, "Weight of the norm over body parts (joints)")
+  app.add_option("--gamma-joint", o.gamma_joint, "Weight of the norm over body parts (joints), in the same convention: "
+    "half the paper's lambda_joint")
   ->check(CLI::NonNegativeNumber)->capture_default_str();
   app.add_option("--intercept", o.intercept,
     "'fitted' (centre X, b = mean(Y) - W^T mean(X)) or 'paper' (b = class frequencies, X not centred)")

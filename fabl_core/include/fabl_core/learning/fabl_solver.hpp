@@ -10,6 +10,9 @@
 /// modalities. Each IRLS step solves per class (X X^T + gamma_joint D_joint + gamma_mod D_mod) w_i = X r_i
 /// with D = 1/(|w_g| + epsilon) from the previous iterate; it majorises the objective, which therefore
 /// never increases.
+///
+/// The paper writes the data term without the 1/2 (its IRLS weights are 1/(2|w_g|)): its lambda is 2 gamma
+/// for the same solution. Every gamma of this code (options, model files, the CLI) is this convention's.
 
 #include <string>
 #include <vector>
@@ -44,8 +47,8 @@ constexpr double kMatlabEps = 2.220446049250313e-16;
 
 struct SolverSettings
 {
-  double gamma_modality{1.0};    ///< weight of the norm over feature modalities (the authors' lambda_view)
-  double gamma_joint{0.1};       ///< weight of the norm over body parts (the authors' lambda_joint)
+  double gamma_modality{1.0};    ///< weight of the norm over feature modalities: half the paper's lambda_view
+  double gamma_joint{0.1};       ///< weight of the norm over body parts: half the paper's lambda_joint
   InterceptMode intercept{InterceptMode::fitted};
   int max_iterations{50};
   double tolerance{1e-4};        ///< stop when the objective changes by at most this (absolute) value
