@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <random>
 
 #include <Eigen/Cholesky>
@@ -259,6 +261,130 @@ TEST(FablSolver, one_hot_rejects_labels_out_of_range)
 {
   EXPECT_EQ(fabl_core::one_hot({0, 2, 1}, 3), (Eigen::MatrixXd(3, 3) << 1, 0, 0, 0, 0, 1, 0, 1, 0).finished());
   EXPECT_THROW(fabl_core::one_hot({0, 3}, 3), fabl_core::InvalidInput);
+}
+
+// Written from the definition alone, with loops, to check fabl_objective() and the solver against: the
+// data term 1/2 sum (x_s . w_i + b_i - y_si)^2 and each class's group norms, summed coordinate by coordinate.
+double objective_from_the_definition(const Problem & p, const Eigen::MatrixXd & W, const Eigen::VectorXd & b,
+  double gm, double gj)
+{
+  double data = 0.0;
+  for (Eigen::Index s = 0; s < p.X.cols(); ++s) {
+    for (Eigen::Index i = 0; i < W.cols(); ++i) {
+      double f = b(i);
+      for (Eigen::Index k = 0; k < p.X.rows(); ++k) {f += p.X(k, s) * W(k, i);}
+      data += 0.5 * (f - p.Y(s, i)) * (f - p.Y(s, i));
+    }
+  }
+  double norms = 0.0;
+  for (Eigen::Index i = 0; i < W.cols(); ++i) {
+    std::vector<double> mod(static_cast<std::size_t>(p.groups.modality_count)), joint(static_cast<std::size_t>(p.groups.joint_count));
+    for (int k = 0; k < p.groups.dimension(); ++k) {
+      mod[static_cast<std::size_t>(p.groups.modality_of[k])] += W(k, i) * W(k, i);
+      joint[static_cast<std::size_t>(p.groups.joint_of[k])] += W(k, i) * W(k, i);
+    }
+    for (double m : mod) {norms += gm * std::sqrt(m);}
+    for (double j : joint) {norms += gj * std::sqrt(j);}
+  }
+  return data + norms;
+}
+
+TEST(FablSolver, the_objective_of_every_iterate_matches_the_definition)
+{
+  // The solver is deterministic from W = 0: a run stopped after t iterations returns iterate t, whose
+  // objective, recomputed from the definition, must be what the full run reported for iteration t.
+  for (auto mode : {InterceptMode::fitted, InterceptMode::paper}) {
+    const auto p = random_problem(23, 40);
+    auto s = settings(0.7, 0.3, mode);
+    s.tolerance = 0.0;
+    s.max_iterations = 12;
+    const auto full = fabl_core::fit_fabl(p.X, p.Y, p.groups, s);
+    ASSERT_EQ(full.objective.size(), 12u);
+    for (int t = 1; t <= 12; ++t) {
+      auto st = s;
+      st.max_iterations = t;
+      const auto f = fabl_core::fit_fabl(p.X, p.Y, p.groups, st);
+      const double independent = objective_from_the_definition(p, f.weights, f.bias, 0.7, 0.3);
+      EXPECT_NEAR(independent, full.objective[static_cast<std::size_t>(t - 1)], 1e-9 * independent)
+        << to_string(mode) << ", iterate " << t;
+      EXPECT_NEAR(independent, fabl_core::fabl_objective(p.X, p.Y, f.weights, f.bias, p.groups, s), 1e-9 * independent);
+    }
+  }
+}
+
+TEST(FablSolver, zero_groups_satisfy_the_subgradient_bound_at_the_optimum)
+{
+  // At the optimum, a joint group w_{j,i} = 0 (its modality groups not zero) needs |[X r_i]_j| <= gamma_joint:
+  // 0 must be in the gradient plus gamma_joint times the unit ball. Joint 4 carries noise only.
+  std::mt19937 rng(5);
+  Problem p;
+  p.groups = fabl_core::testing::random_groups(rng, 3, 5, 3);
+  const int d = p.groups.dimension(), n = 150;
+  p.X = fabl_core::testing::random_matrix(rng, d, n);
+  Eigen::MatrixXd W_true = fabl_core::testing::random_matrix(rng, d, 2);
+  for (int k = 0; k < d; ++k) {
+    if (p.groups.joint_of[k] == 4) {W_true.row(k).setZero();}
+  }
+  p.Y = p.X.transpose() * W_true + 0.05 * fabl_core::testing::random_matrix(rng, n, 2);
+  auto s = settings(0.5, 25.0, InterceptMode::fitted);
+  s.tolerance = 0.0;
+  s.max_iterations = 3000;
+  const auto f = fabl_core::fit_fabl(p.X, p.Y, p.groups, s);
+  const Eigen::MatrixXd residual = (p.X.transpose() * f.weights).rowwise() + f.bias.transpose() - p.Y;
+  const Eigen::MatrixXd grad = p.X * residual;
+  const Eigen::MatrixXd jn = fabl_core::joint_norms(f.weights, p.groups);
+  const Eigen::MatrixXd mn = fabl_core::modality_norms(f.weights, p.groups);
+  int zero_groups = 0;
+  for (int i = 0; i < 2; ++i) {
+    for (int j = 0; j < p.groups.joint_count; ++j) {
+      if (jn(j, i) >= kZeroGroup) {continue;}
+      ++zero_groups;
+      double g2 = 0.0;
+      for (int k = 0; k < d; ++k) {
+        if (p.groups.joint_of[k] == j) {g2 += grad(k, i) * grad(k, i);}
+      }
+      EXPECT_GT(mn.col(i).minCoeff(), kZeroGroup);
+      EXPECT_LE(std::sqrt(g2), s.gamma_joint * (1.0 + 1e-3)) << "class " << i << ", joint " << j;
+      // and the bound is not trivially loose: the noise joint's gradient is of the order of gamma
+      EXPECT_GT(std::sqrt(g2), 1e-3 * s.gamma_joint);
+    }
+  }
+  EXPECT_GE(zero_groups, 2) << "the noise joint was not zeroed in both classes:\n" << jn;
+  EXPECT_LT(max_stationarity_violation(p, f, s), 1e-4);
+}
+
+TEST(FablSolver, groups_scattered_through_the_feature_vector_give_the_permuted_solution)
+{
+  // Both partitions in random order over the coordinates: the fit is the fit of the ordered problem with its
+  // rows permuted, so the solver relies on no group being contiguous.
+  const auto p = random_problem(31, 50);
+  std::vector<int> perm(static_cast<std::size_t>(p.groups.dimension()));
+  for (std::size_t k = 0; k < perm.size(); ++k) {perm[k] = static_cast<int>(k);}
+  std::mt19937 rng(99);
+  std::shuffle(perm.begin(), perm.end(), rng);
+  Problem q = p;
+  for (int k = 0; k < p.groups.dimension(); ++k) {
+    const auto from = static_cast<std::size_t>(perm[static_cast<std::size_t>(k)]);
+    q.X.row(k) = p.X.row(static_cast<Eigen::Index>(from));
+    q.groups.modality_of[static_cast<std::size_t>(k)] = p.groups.modality_of[from];
+    q.groups.joint_of[static_cast<std::size_t>(k)] = p.groups.joint_of[from];
+  }
+  int runs = 0;
+  for (std::size_t k = 1; k < perm.size(); ++k) {runs += q.groups.modality_of[k] != q.groups.modality_of[k - 1];}
+  ASSERT_GT(runs, p.groups.modality_count * 3) << "the shuffle left the modalities in blocks";
+  for (auto form : {SolveForm::samples, SolveForm::features}) {
+    auto s = settings(0.4, 0.6, InterceptMode::fitted, form);
+    s.tolerance = 0.0;
+    s.max_iterations = 40;
+    const auto a = fabl_core::fit_fabl(p.X, p.Y, p.groups, s);
+    const auto b = fabl_core::fit_fabl(q.X, q.Y, q.groups, s);
+    for (int k = 0; k < p.groups.dimension(); ++k) {
+      for (Eigen::Index i = 0; i < a.weights.cols(); ++i) {
+        EXPECT_NEAR(b.weights(k, i), a.weights(perm[static_cast<std::size_t>(k)], i), 1e-8) << to_string(form);
+      }
+    }
+    EXPECT_NEAR(a.objective.back(), b.objective.back(), 1e-9 * a.objective.back());
+  }
 }
 
 }  // namespace
