@@ -62,6 +62,7 @@ add_library(fabl_tools
   tools/datasets/dataset.cpp
   tools/datasets/generic_reader.cpp
   tools/datasets/msr_reader.cpp
+  tools/datasets/utkinect_reader.cpp
   tools/evaluation/evaluation.cpp
   tools/reports/report_svg.cpp
   tools/synthetic/synthetic_gestures.cpp
@@ -158,6 +159,7 @@ if(BUILD_TESTING)
     test_untrusted_inputs
     test_pyramid_features
     test_msr_reader
+    test_utkinect_reader
     test_dataset_readers
     test_body_part_selection
   )

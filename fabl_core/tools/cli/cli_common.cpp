@@ -12,6 +12,7 @@
 #include "fabl_core/datasets/cad60_reader.hpp"
 #include "fabl_core/datasets/generic_reader.hpp"
 #include "fabl_core/datasets/msr_reader.hpp"
+#include "fabl_core/datasets/utkinect_reader.hpp"
 #include "fabl_core/errors.hpp"
 
 namespace fabl_cli
@@ -27,18 +28,20 @@ void progress(const std::string & line)
 void add_data_options(CLI::App & app, DataOptions & o)
 {
   app.add_option("--dataset", o.dataset,
-    "Data set format: baxter (FABL robot data), msr (MSR Action3D), cad60 (Cornell CAD-60), generic (manifest CSV)")
-  ->check(CLI::IsMember({"baxter", "msr", "cad60", "generic"}))->capture_default_str();
+    "Data set format: baxter (FABL robot data), msr (MSR Action3D), cad60 (Cornell CAD-60), utkinect "
+    "(UTKinect-Action3D), generic (manifest CSV)")
+  ->check(CLI::IsMember({"baxter", "msr", "cad60", "utkinect", "generic"}))->capture_default_str();
   app.add_option("--subjects", o.subjects,
     "Use only these subjects' recordings, e.g. 1,3,5 (eval: a development protocol on training subjects only)");
   app.add_option("--map-to", o.map_to,
     "Down-sample every sequence onto this layout (e.g. openni15) by the recorded layout's maps_to entry");
   app.add_option("--data", o.data,
     "Recordings (baxter: folder of s{S}_a{A}_e{E}.txt; msr: the msr_action3d folder or its "
-    "MSRAction3DSkeletonReal3D folder; cad60: the folder holding data1..data4; generic: the manifest CSV)")->required();
+    "MSRAction3DSkeletonReal3D folder; cad60: the folder holding data1..data4; utkinect: the folder of joints_sSS_eEE.txt and actionLabel.txt; "
+    "generic: the manifest CSV)")->required();
   app.add_option("--layout", o.layout,
     "Joint layout: a YAML file or a name in config/layouts (default: openni15 for baxter and generic, "
-    "kinect_v1_20 for msr, cad60_15 for cad60)");
+    "kinect_v1_20 for msr, cad60_15 for cad60, kinect_sdk_20 for utkinect)");
   app.add_option("--sequences", o.sequences, "msr: 'all' usable files, or '557' (files_557.txt, the list most papers use)")
   ->check(CLI::IsMember({"all", "557"}))->capture_default_str();
 }
@@ -103,7 +106,8 @@ fabl_core::JointLayout resolve_layout(const std::string & name_or_path)
 fabl_core::Dataset load_dataset(const DataOptions & o)
 {
   const bool msr = o.dataset == "msr";
-  const std::string default_layout = msr ? "kinect_v1_20" : o.dataset == "cad60" ? "cad60_15" : "openni15";
+  const std::string default_layout = msr ? "kinect_v1_20" : o.dataset == "cad60" ? "cad60_15" :
+    o.dataset == "utkinect" ? "kinect_sdk_20" : "openni15";
   const auto layout = resolve_layout(!o.layout.empty() ? o.layout : default_layout);
   progress("reading " + o.dataset + " recordings from " + o.data);
   fabl_core::Dataset ds;
@@ -121,6 +125,10 @@ fabl_core::Dataset load_dataset(const DataOptions & o)
   } else if (o.dataset == "cad60") {
     std::vector<std::string> skipped;
     ds = fabl_core::read_cad60_dataset(o.data, layout, {}, &skipped);
+    for (const auto & s : skipped) {progress("skipped " + s);}
+  } else if (o.dataset == "utkinect") {
+    std::vector<std::string> skipped;
+    ds = fabl_core::read_utkinect_dataset(o.data, layout, "", &skipped);
     for (const auto & s : skipped) {progress("skipped " + s);}
   } else if (o.dataset == "generic") {
     ds = fabl_core::read_generic_dataset(o.data, layout, [](const std::string & name) {return resolve_layout(name);});

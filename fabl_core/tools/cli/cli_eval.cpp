@@ -1,6 +1,9 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -76,9 +79,43 @@ fabl_core::Dataset without(const fabl_core::Dataset & ds, const std::vector<std:
   return subset(ds, keep);
 }
 
-std::vector<Run> runs_of(const fabl_core::Dataset & ds, const std::string & protocol, const std::string & test_subjects)
+/// UTKinect's 10 random half/half subject splits: random_splits_test_subjects.txt in the data folder, one
+/// split per whitespace-separated field, each its test subjects.
+std::vector<Run> random_splits(const fabl_core::Dataset & ds, const std::string & data_dir)
+{
+  const auto path = (std::filesystem::path(data_dir) / "random_splits_test_subjects.txt").string();
+  std::ifstream in(path);
+  if (!in) {throw fabl_core::ConfigError("--protocol random10: cannot open " + path);}
+  std::vector<Run> runs;
+  const auto subjects = ds.subjects();
+  for (std::string field; in >> field; ) {
+    auto test = parse_subject_list(field, path);
+    for (int s : test) {
+      if (std::find(subjects.begin(), subjects.end(), s) == subjects.end()) {
+        throw fabl_core::ConfigError(path + ": split " + std::to_string(runs.size() + 1) + " names subject " +
+                std::to_string(s) + ", which the data set does not have");
+      }
+    }
+    runs.push_back({"split" + std::to_string(runs.size() + 1), ds, {test}});
+  }
+  if (runs.empty()) {throw fabl_core::ConfigError(path + ": no splits");}
+  return runs;
+}
+
+std::vector<Run> runs_of(const fabl_core::Dataset & ds, const std::string & protocol, const std::string & test_subjects,
+  const std::string & data_dir)
 {
   if (protocol == "loso") {return {{"loso", ds, fabl_core::leave_one_subject_out(ds)}};}
+  if (protocol == "loso-seq") {
+    // Leave one sequence out (what UTKinect's papers call LOOCV): every sequence its own "subject".
+    auto each = ds;
+    for (std::size_t i = 0; i < each.sequences.size(); ++i) {each.sequences[i].subject = static_cast<int>(i + 1);}
+    return {{"loso-seq", each, fabl_core::leave_one_subject_out(each)}};
+  }
+  if (protocol == "random10") {
+    if (ds.name != "utkinect") {throw fabl_core::ConfigError("--protocol random10 is for --dataset utkinect");}
+    return random_splits(ds, data_dir);
+  }
   if (protocol == "split") {
     if (test_subjects.empty()) {throw fabl_core::ConfigError("--protocol split needs --test-subjects, e.g. 2,4");}
     return {{"split", ds, {parse_subject_list(test_subjects, "--test-subjects")}}};
@@ -107,6 +144,8 @@ std::string describe(const std::string & protocol, const fabl_core::Dataset & ds
   }
   if (protocol == "loso12") {return "leave one person out, 12 activities (still and random left out)";}
   if (protocol == "split") {return "subject-wise split (test subjects given)";}
+  if (protocol == "loso-seq") {return "leave one sequence out (" + std::to_string(ds.sequences.size()) + " folds)";}
+  if (protocol == "random10") {return "10 random half/half subject splits (random_splits_test_subjects.txt), mean and sd";}
   const std::string split = "train subjects 1,3,5,7,9, test 2,4,6,8,10";
   if (protocol == "cs20") {return "cross-subject, all 20 actions (" + split + ")";}
   if (protocol == "as") {return "cross-subject within AS1, AS2, AS3 and their mean (" + split + ")";}
@@ -128,7 +167,7 @@ void run_eval(const EvalArgs & a)
   const auto options = make_training_options(a.model, ds.layout);
   const std::string protocol = a.protocol.empty() ?
     (ds.name == "msr" ? "cs20" : ds.name == "generic" && !a.test_subjects.empty() ? "split" : "loso") : a.protocol;
-  const auto runs = runs_of(ds, protocol, a.test_subjects);
+  const auto runs = runs_of(ds, protocol, a.test_subjects, a.data.data);
 
   // The paper's ablations: the full model, feature learning only (gamma_joint = 0) and body-part
   // learning only (gamma_modality = 0), with everything else as given.
@@ -147,7 +186,7 @@ void run_eval(const EvalArgs & a)
     o.solver.gamma_modality = v.gm;
     o.solver.gamma_joint = v.gj;
     nlohmann::json per_run;
-    double mean_sum = 0.0, overall_sum = 0.0;
+    double mean_sum = 0.0, overall_sum = 0.0, mean_sq = 0.0, overall_sq = 0.0;
     for (const auto & run : runs) {
       progress(std::string("variant: ") + v.title + ", run " + run.name);
       const auto r = evaluate(run, o, a.select);
@@ -165,6 +204,8 @@ void run_eval(const EvalArgs & a)
       per_run[run.name] = j;
       mean_sum += r.confusion.mean_class_accuracy();
       overall_sum += r.confusion.overall_accuracy();
+      mean_sq += r.confusion.mean_class_accuracy() * r.confusion.mean_class_accuracy();
+      overall_sq += r.confusion.overall_accuracy() * r.confusion.overall_accuracy();
       table += fmt::format("{:<46} {:>8} {:>16.2f} {:>12.2f}\n", v.title, run.name, r.confusion.mean_class_accuracy(),
           r.confusion.overall_accuracy());
       if (!a.ablations && runs.size() == 1 && !a.json && a.report.empty()) {
@@ -183,9 +224,13 @@ void run_eval(const EvalArgs & a)
     if (runs.size() == 1) {
       vj = per_run[runs.front().name];
     } else {
-      vj = {{"runs", per_run}, {"mean_class_accuracy", mean_sum / runs.size()}, {"overall_accuracy", overall_sum / runs.size()}};
-      table += fmt::format("{:<46} {:>8} {:>16.2f} {:>12.2f}\n", v.title, "mean", mean_sum / runs.size(),
-          overall_sum / runs.size());
+      const double n = static_cast<double>(runs.size());
+      // Sample standard deviation over the runs (the splits), as papers report mean ± sd.
+      const auto sd = [n](double sum, double sq) {return std::sqrt(std::max(0.0, (sq - sum * sum / n) / (n - 1.0)));};
+      vj = {{"runs", per_run}, {"mean_class_accuracy", mean_sum / n}, {"overall_accuracy", overall_sum / n},
+        {"mean_class_accuracy_sd", sd(mean_sum, mean_sq)}, {"overall_accuracy_sd", sd(overall_sum, overall_sq)}};
+      table += fmt::format("{:<46} {:>8} {:>16.2f} {:>12.2f}\n", v.title, "mean", mean_sum / n, overall_sum / n);
+      table += fmt::format("{:<46} {:>8} {:>16.2f} {:>12.2f}\n", v.title, "sd", sd(mean_sum, mean_sq), sd(overall_sum, overall_sq));
     }
     out_variants[v.key] = vj;
   }
@@ -214,9 +259,11 @@ void add_eval_command(CLI::App & app)
   add_data_options(*cmd, args->data);
   add_model_options(*cmd, args->model);
   cmd->add_option("--protocol", args->protocol,
-    "loso (leave one subject out; default for baxter and cad60), split (generic: --test-subjects), loso12 "
-    "(cad60 without still and random), or for msr: cs20 (default), as1, as2, as3, as (all three and their mean)")
-  ->check(CLI::IsMember({"loso", "loso12", "split", "cs20", "as1", "as2", "as3", "as"}));
+    "loso (leave one subject out; default for baxter, cad60 and utkinect), split (--test-subjects; utkinect's "
+    "cross-subject split is --test-subjects 2,4,6,8,10), loso-seq (leave one sequence out), random10 (utkinect: its "
+    "10 random subject splits, mean and sd), loso12 (cad60 without still and random), or for msr: cs20 (default), "
+    "as1, as2, as3, as (all three and their mean)")
+  ->check(CLI::IsMember({"loso", "loso12", "loso-seq", "random10", "split", "cs20", "as1", "as2", "as3", "as"}));
   cmd->add_option("--test-subjects", args->test_subjects, "Test subjects of --protocol split, e.g. 2,4");
   cmd->add_option("--report", args->report,
     "Write DIR/summary.md with the accuracy table and SVG pictures: confusion matrices, joint importance on the "
