@@ -119,6 +119,34 @@ TEST_F(DatasetReaders, generic_manifest_and_sequences)
   EXPECT_EQ(ds.sequences[1].subject, 2);
 }
 
+TEST_F(DatasetReaders, generic_manifest_start_end_columns_cut_segments_of_a_long_recording)
+{
+  const auto three = fabl_core::parse_joint_layout(
+    "name: three\ntorso: t\njoints:\n  - {name: t}\n  - {name: a, parent: t}\n  - {name: b, parent: t}\n", "three");
+  auto none = [](const std::string &) -> fabl_core::JointLayout {throw fabl_core::ConfigError("none");};
+  std::string session;
+  for (int t = 0; t < 10; ++t) {session += std::to_string(t * 0.5) + ",0,0,0," + std::to_string(t) + ",0,0,0,1,0\n";}
+  write("session.csv", session);
+  // The columns in another order, start,end on two rows, the whole file on the third (cells left empty).
+  const auto m = write("segments.csv", "label,file,start,end,subject\nwave,session.csv,1.0,2.0,3\nbow,session.csv,3.5,4.5,3\n"
+    "all,session.csv,,,4\n");
+  const auto ds = fabl_core::read_generic_dataset(m, three, none);
+  ASSERT_EQ(ds.sequences.size(), 3u);
+  EXPECT_EQ(ds.sequences[0].skeleton.frames(), 3);   // t = 1.0, 1.5, 2.0
+  EXPECT_DOUBLE_EQ(ds.sequences[0].skeleton.timestamps[0], 1.0);
+  EXPECT_DOUBLE_EQ(ds.sequences[0].skeleton.position(0, 1).x(), 2.0);
+  EXPECT_EQ(ds.sequences[1].skeleton.frames(), 3);
+  EXPECT_EQ(ds.sequences[0].id, "session.csv@1.0-2.0");
+  EXPECT_EQ(ds.sequences[2].skeleton.frames(), 10);
+  EXPECT_EQ(ds.sequences[2].subject, 4);
+  const auto outside = write("outside.csv", "file,label,subject,start,end\nsession.csv,wave,1,20,30\n");
+  expect_parse_error([&] {fabl_core::read_generic_dataset(outside, three, none);}, "outside.csv", 2);
+  const auto reversed = write("reversed.csv", "file,label,subject,start,end\nsession.csv,wave,1,3,2\n");
+  expect_parse_error([&] {fabl_core::read_generic_dataset(reversed, three, none);}, "reversed.csv", 2);
+  const auto half = write("half.csv", "file,label,subject,start\nsession.csv,wave,1,3\n");
+  expect_parse_error([&] {fabl_core::read_generic_dataset(half, three, none);}, "half.csv", 1);
+}
+
 TEST_F(DatasetReaders, generic_malformed_files_name_file_and_line)
 {
   const auto three = fabl_core::parse_joint_layout(

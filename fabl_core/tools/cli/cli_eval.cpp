@@ -118,7 +118,17 @@ std::vector<Run> runs_of(const fabl_core::Dataset & ds, const std::string & prot
   }
   if (protocol == "split") {
     if (test_subjects.empty()) {throw fabl_core::ConfigError("--protocol split needs --test-subjects, e.g. 2,4");}
-    return {{"split", ds, {parse_subject_list(test_subjects, "--test-subjects")}}};
+    const auto test = parse_subject_list(test_subjects, "--test-subjects");
+    const auto subjects = ds.subjects();
+    for (int t : test) {
+      if (std::find(subjects.begin(), subjects.end(), t) == subjects.end()) {
+        std::string have;
+        for (int s : subjects) {have += (have.empty() ? "" : ",") + std::to_string(s);}
+        throw fabl_core::ConfigError("--test-subjects: subject " + std::to_string(t) + " is not in the data (subjects " +
+                have + ")");
+      }
+    }
+    return {{"split", ds, {test}}};
   }
   if (protocol == "loso12") {
     if (ds.name != "cad60") {throw fabl_core::ConfigError("--protocol loso12 is for --dataset cad60");}

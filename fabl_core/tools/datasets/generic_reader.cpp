@@ -1,6 +1,7 @@
 #include "fabl_core/datasets/generic_reader.hpp"
 
 #include <cerrno>
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -95,36 +96,50 @@ Dataset read_generic_dataset(const std::string & manifest, const JointLayout & l
   std::map<std::string, int> classes;
   std::string line;
   std::size_t line_no = 0;
-  bool header = false;
+  // Columns by name from the header: file, label, subject required; layout, and start with end, optional.
+  std::map<std::string, std::size_t> column;
   while (std::getline(in, line)) {
     ++line_no;
     if (line.find_first_not_of(" \t\r") == std::string::npos || line[0] == '#') {continue;}
     const auto f = split_csv(line);
-    if (!header) {
-      if (f.size() < 3 || f[0] != "file" || f[1] != "label" || f[2] != "subject" || (f.size() == 4 && f[3] != "layout") ||
-        f.size() > 4)
-      {
-        throw ParseError(manifest, line_no, "expected the header 'file,label,subject' or 'file,label,subject,layout'");
+    if (column.empty()) {
+      for (std::size_t i = 0; i < f.size(); ++i) {
+        const bool known = f[i] == "file" || f[i] == "label" || f[i] == "subject" || f[i] == "layout" ||
+          f[i] == "start" || f[i] == "end";
+        if (!known || !column.emplace(f[i], i).second) {column.clear(); break;}
       }
-      header = true;
+      if (!column.count("file") || !column.count("label") || !column.count("subject") ||
+        column.count("start") != column.count("end"))
+      {
+        throw ParseError(manifest, line_no, "expected the header 'file,label,subject', optionally with 'layout' and "
+          "'start,end' (seconds: a segment of a longer recording), e.g. 'file,label,subject,layout,start,end'");
+      }
       continue;
     }
-    if (f.size() < 3 || f.size() > 4 || f[0].empty() || f[1].empty()) {
-      throw ParseError(manifest, line_no, "expected file,label,subject[,layout]");
+    const auto cell = [&](const char * name) -> std::string {
+        const auto it = column.find(name);
+        return it == column.end() || it->second >= f.size() ? std::string() : f[it->second];
+      };
+    // Optional columns may be left off the end of a row.
+    if (f.size() > column.size() || f.size() <= std::max({column["file"], column["label"], column["subject"]}) ||
+      cell("file").empty() || cell("label").empty())
+    {
+      throw ParseError(manifest, line_no, "expected the " + std::to_string(column.size()) + " columns the header names");
     }
     double subject = 0;
-    if (!parse_number(f[2], subject) || subject != std::floor(subject) || !(subject >= 0.0) ||
+    if (!parse_number(cell("subject"), subject) || subject != std::floor(subject) || !(subject >= 0.0) ||
       subject > static_cast<double>(detail::kMaxRecordingNumber))
     {
-      throw ParseError(manifest, line_no, "subject '" + f[2] + "' is not a whole number in 0.." +
+      throw ParseError(manifest, line_no, "subject '" + cell("subject") + "' is not a whole number in 0.." +
         std::to_string(detail::kMaxRecordingNumber));
     }
-    const fs::path file = fs::path(f[0]).is_absolute() ? fs::path(f[0]) : base / f[0];
+    const fs::path file = fs::path(cell("file")).is_absolute() ? fs::path(cell("file")) : base / cell("file");
     LabeledSequence seq;
-    if (f.size() == 4 && !f[3].empty() && f[3] != layout.name) {
+    const std::string own_layout = cell("layout");
+    if (!own_layout.empty() && own_layout != layout.name) {
       JointLayout own;
       try {
-        own = resolve(f[3]);
+        own = resolve(own_layout);
       } catch (const FablError & e) {
         throw ParseError(manifest, line_no, e.what());
       }
@@ -136,11 +151,37 @@ Dataset read_generic_dataset(const std::string & manifest, const JointLayout & l
     } else {
       seq.skeleton = read_generic_sequence(file.string(), layout.size());
     }
-    auto [it, fresh] = classes.try_emplace(f[1], static_cast<int>(ds.class_names.size()));
-    if (fresh) {ds.class_names.push_back(f[1]);}
+    if (!cell("start").empty() || !cell("end").empty()) {
+      double start = 0, end = 0;
+      if (!parse_number(cell("start"), start) || !parse_number(cell("end"), end) || !std::isfinite(start) ||
+        !std::isfinite(end) || end < start)
+      {
+        throw ParseError(manifest, line_no, "start '" + cell("start") + "' and end '" + cell("end") +
+          "' must be seconds with start <= end");
+      }
+      std::vector<Eigen::Index> keep;
+      for (std::size_t t = 0; t < seq.skeleton.timestamps.size(); ++t) {
+        if (seq.skeleton.timestamps[t] >= start && seq.skeleton.timestamps[t] <= end) {keep.push_back(static_cast<Eigen::Index>(t));}
+      }
+      if (keep.empty()) {
+        throw ParseError(manifest, line_no, "no frames of " + file.string() + " between " + cell("start") + " and " +
+          cell("end") + " s");
+      }
+      SkeletonSequence cut;
+      cut.joint_count = seq.skeleton.joint_count;
+      cut.positions.resize(static_cast<Eigen::Index>(keep.size()), seq.skeleton.positions.cols());
+      for (std::size_t r = 0; r < keep.size(); ++r) {
+        cut.positions.row(static_cast<Eigen::Index>(r)) = seq.skeleton.positions.row(keep[r]);
+        cut.timestamps.push_back(seq.skeleton.timestamps[static_cast<std::size_t>(keep[r])]);
+      }
+      seq.skeleton = std::move(cut);
+    }
+    const std::vector<std::string> f2 = {cell("file"), cell("label")};
+    auto [it, fresh] = classes.try_emplace(f2[1], static_cast<int>(ds.class_names.size()));
+    if (fresh) {ds.class_names.push_back(f2[1]);}
     seq.label = it->second;
     seq.subject = static_cast<int>(subject);
-    seq.id = f[0];
+    seq.id = f2[0] + (cell("start").empty() ? "" : "@" + cell("start") + "-" + cell("end"));
     ds.sequences.push_back(std::move(seq));
   }
   if (ds.sequences.empty()) {throw ParseError(manifest, 0, "manifest lists no sequences");}

@@ -2,9 +2,12 @@
 /// @file generic_reader.hpp
 /// A plain format for users' own recordings.
 ///
-/// Manifest (CSV, `#` comments, a header line `file,label,subject` with an optional fourth column `layout`):
-///   file,label,subject,layout
+/// Manifest (CSV, `#` comments, a header line naming the columns: `file,label,subject`, optionally `layout`
+/// and `start,end`, in any order):
+///   file,label,subject,layout,start,end
 ///   walk_01.csv,wave,1,kinect_v2_25
+///   session_3.csv,wave,2,,12.5,14.0
+/// `start,end` (seconds, inclusive) make the row a segment of a longer recording; empty: the whole file.
 /// File paths are relative to the manifest. Labels are names; classes are numbered in order of first
 /// appearance. A sequence file (CSV, optional header line): one line per frame,
 ///   t,x_1,y_1,z_1,...,x_J,y_J,z_J
