@@ -253,6 +253,9 @@ TEST_F(FaultTest, a_restarted_bridge_starts_the_task_afresh_and_commands_nothing
   ASSERT_TRUE(wait_status([](const auto & s) {return s.phase() == "waiting";}));
   ASSERT_TRUE(perform_until(kTriggers[0], [&] {return step_done(1);}));
   bridge->kill(SIGKILL);
+  // The person moves on while no bridge runs: the trigger decisions still in flight (the node's queue and
+  // window) are delivered before the new bridge exists, which must not inherit them.
+  perform(SyntheticGesture::idle);
   status_.clear();
   const auto commands_before = joints_.count();
   bridge = start_bridge();
