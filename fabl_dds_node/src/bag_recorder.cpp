@@ -28,8 +28,9 @@ public:
       if (!info.valid_data) {continue;}
       const auto now = std::chrono::duration_cast<std::chrono::nanoseconds>(
         std::chrono::system_clock::now().time_since_epoch()).count();
+      const bool serialized = sample_.serialize(bytes_);   // this listener's own buffers: outside the writer's lock
       std::lock_guard<std::mutex> lock(owner_.mutex_);
-      if (!sample_.serialize(bytes_)) {
+      if (!serialized) {
         ++counts_.failed;
         continue;
       }

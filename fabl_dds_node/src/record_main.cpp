@@ -1,11 +1,8 @@
 // fabl_record: records DDS topics into a rosbag2 bag (MCAP or sqlite3) that ros2 bag info/play accept.
 
-#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
-#include <map>
-#include <mutex>
 
 #include <CLI/CLI.hpp>
 

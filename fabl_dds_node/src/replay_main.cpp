@@ -128,20 +128,13 @@ std::size_t play_files(const Options & o, fabl_dds_node::DdsParticipant & dds, c
 std::size_t play_bag(const Options & o, fabl_dds_node::DdsParticipant & dds, const fabl_dds_node::TopicQos & qos,
   const std::function<bool()> & interrupted)
 {
-  const auto & playable = fabl_dds_node::skeleton_topic_types();
-  fabl_dds_node::rosbag2::TopicInfo chosen;
-  {
-    fabl_dds_node::rosbag2::BagReader probe(o.bag);
-    chosen = fabl_dds_node::choose_skeleton_topic(probe, o.bag_topic, o.bag);
-  }
-  const auto * topic = &chosen;
-  fabl_dds_node::rosbag2::BagReader bag(o.bag);
-  const auto info = *bag.topic(topic->name);
-  const bool skeletons = info.type == playable[0];
-  if (!skeletons && o.form != "skeletons" && fabl_dds_node::conventional_topic(fabl_dds_node::replay_form(o.form)) !=
-    fabl_dds_node::conventional_topic(info.type == playable[1] ? fabl_dds_node::InputKind::azure_kinect_markers :
-    fabl_dds_node::InputKind::openni_tf))
-  {
+  const auto & types = fabl_dds_node::skeleton_topic_types();
+  // One look at the bag before playing: the topic, and for --as markers the recording's layout.
+  fabl_dds_node::rosbag2::BagReader probe(o.bag);
+  const auto info = fabl_dds_node::choose_skeleton_topic(probe, o.bag_topic, o.bag);
+  const bool skeletons = info.type == types[0];
+  const std::string as_is = info.type == types[1] ? "markers" : "tf";
+  if (!skeletons && o.form != "skeletons" && o.form != as_is) {
     throw FablError("--as " + o.form + ": only a SkeletonArray topic can be converted; " + info.name + " is " + info.type);
   }
   const std::string out_topic = o.topic.empty() ? info.name : o.topic;
@@ -149,18 +142,13 @@ std::size_t play_bag(const Options & o, fabl_dds_node::DdsParticipant & dds, con
   fdds::DataWriter * raw = nullptr;
   auto type = fabl_dds_node::message_type(info.type);
   fabl_dds_node::Sample sample(type);
-  fabl_idl::msg::SkeletonArray frame;
   fabl_dds_node::rosbag2::BagMessage m;
   if (skeletons) {
-    // The layout of the recording, for --as markers, from its first skeleton.
     std::string layout_name;
-    {
-      fabl_dds_node::rosbag2::BagReader peek(o.bag);
-      while (layout_name.empty() && peek.next(m)) {
-        if (m.topic == info.name && sample.deserialize(m.data)) {
-          const auto & f = *static_cast<fabl_idl::msg::SkeletonArray *>(sample.get());
-          if (!f.skeletons().empty()) {layout_name = f.skeletons()[0].layout();}
-        }
+    while (layout_name.empty() && probe.next(m)) {
+      if (m.topic == info.name && sample.deserialize(m.data)) {
+        const auto & f = *static_cast<fabl_idl::msg::SkeletonArray *>(sample.get());
+        if (!f.skeletons().empty()) {layout_name = f.skeletons()[0].layout();}
       }
     }
     const auto layout = o.form == "skeletons" || layout_name.empty() ? fabl_core::JointLayout{layout_name} :

@@ -1,8 +1,6 @@
 // rosbag2's metadata.yaml: the key rosbag2_bagfile_information and its fields, as rosbag2 writes them
 // (versions 4 to 9 share the fields read here; `files` and `custom_data` came with later versions).
 
-#include <fstream>
-#include <sstream>
 
 #include <yaml-cpp/yaml.h>
 
