@@ -412,3 +412,83 @@ TEST_F(Rosbag2Bad, a_topic_of_the_wrong_type_is_named_and_undecodable_messages_a
   EXPECT_EQ(frames, 0u);
   EXPECT_EQ(undecodable, 4u);
 }
+
+namespace
+{
+
+// MCAP's bytes by hand (mcap.dev/spec): little-endian integers, uint32-prefixed strings, records as
+// <opcode u8><length u64><content>.
+struct McapBytes
+{
+  std::string out{"\x89MCAP0\r\n", 8};
+  template<typename T>
+  static void put(std::string & s, T v) {s.append(reinterpret_cast<const char *>(&v), sizeof(v));}
+  static void put_string(std::string & s, const std::string & v) {put(s, static_cast<std::uint32_t>(v.size())); s += v;}
+  void record(std::uint8_t op, const std::string & content)
+  {
+    out += static_cast<char>(op);
+    put(out, static_cast<std::uint64_t>(content.size()));
+    out += content;
+  }
+  void channel(std::uint16_t id, const std::string & topic)
+  {
+    std::string c;
+    put(c, id);
+    put(c, std::uint16_t{1});   // schema
+    put_string(c, topic);
+    put_string(c, "cdr");
+    put(c, std::uint32_t{0});   // no metadata
+    record(0x04, c);
+  }
+  void message(std::uint16_t channel, std::uint64_t time)
+  {
+    std::string c;
+    put(c, channel);
+    put(c, std::uint32_t{0});
+    put(c, time);
+    put(c, time);
+    c += "payload";
+    record(0x05, c);
+  }
+};
+
+}  // namespace
+
+// Found by fuzzing: a file without its DataEnd record, whose summary (read as data) gave channel 1 a second
+// topic, read a message under a topic that was not in the bag's list.
+TEST_F(Rosbag2Bad, an_mcap_channel_redefined_as_another_topic_is_an_error)
+{
+  McapBytes b;
+  std::string header;
+  McapBytes::put_string(header, "ros2");
+  McapBytes::put_string(header, "test");
+  b.record(0x01, header);
+  std::string schema;
+  McapBytes::put(schema, std::uint16_t{1});
+  McapBytes::put_string(schema, "std_msgs/msg/String");
+  McapBytes::put_string(schema, "ros2msg");
+  McapBytes::put_string(schema, "");
+  b.record(0x03, schema);
+  b.channel(1, "/tf");
+  b.message(1, 1000);
+  b.channel(1, "/tf");   // a repeat, as writers do: fine
+  b.message(1, 1001);
+  std::string data_end;
+  McapBytes::put(data_end, std::uint32_t{0});
+  const auto file = dir_ / "redefined.mcap";
+  {
+    McapBytes ok = b;
+    ok.record(0x0F, data_end);
+    std::ofstream(file, std::ios::binary | std::ios::trunc) << ok.out;
+    BagReader reader(file);
+    EXPECT_EQ(count_messages(reader).at("/tf"), 2u);
+    EXPECT_EQ(reader.metadata().message_count, 2u);
+  }
+  b.channel(1, "/ft");
+  b.message(1, 1002);
+  b.record(0x0F, data_end);
+  std::ofstream(file, std::ios::binary | std::ios::trunc) << b.out;
+  const auto e = error_reading(file);
+  EXPECT_NE(e.find("redefined.mcap"), std::string::npos) << e;
+  EXPECT_NE(e.find("channel 1 is redefined as /ft"), std::string::npos) << e;
+}

@@ -137,7 +137,13 @@ private:
         }
       case mcap::schema: {
           const auto id = c.integer<std::uint16_t>();
-          schemas_[id] = c.string();   // the type's name; its encoding and definition are not needed
+          auto name = c.string();   // the type's name; its encoding and definition are not needed
+          const auto [s, added] = schemas_.emplace(id, name);
+          // A writer may repeat a record (in chunks, in the summary), never give its id a second meaning.
+          if (!added && s->second != name) {
+            throw BagError(c.where() + ": schema " + std::to_string(id) + " is redefined as '" + name +
+                    "' (it was '" + s->second + "')");
+          }
           break;
         }
       case mcap::channel: {
@@ -159,7 +165,11 @@ private:
                       std::to_string(schema) + ", which comes nowhere before it");}
             ch.topic.type = s->second;
           }
-          channels_[id] = std::move(ch);
+          const auto [existing, added] = channels_.emplace(id, ch);
+          if (!added && (existing->second.topic.name != ch.topic.name || existing->second.topic.type != ch.topic.type)) {
+            throw BagError(c.where() + ": channel " + std::to_string(id) + " is redefined as " + ch.topic.name + " (" +
+                    ch.topic.type + "); it was " + existing->second.topic.name + " (" + existing->second.topic.type + ")");
+          }
           break;
         }
       case mcap::message: {
