@@ -155,9 +155,9 @@ TEST_F(DatasetReaders, generic_malformed_files_name_file_and_line)
   write("short.csv", "0,0,0,0,1,0,0,0,1,0\n0.1,0,0,0,1,0,0,0,1\n");
   write("nan.csv", "0,0,0,0,1,0,0,0,1,0\n0.1,0,0,nan,1,0,0,0,1,0\n");
   write("back.csv", "1,0,0,0,1,0,0,0,1,0\n0.5,0,0,0,1,0,0,0,1,0\n");
-  expect_parse_error([&] {fabl_core::read_generic_sequence((dir_ / "short.csv").string(), 3);}, "short.csv", 2);
-  expect_parse_error([&] {fabl_core::read_generic_sequence((dir_ / "nan.csv").string(), 3);}, "nan.csv", 2);
-  expect_parse_error([&] {fabl_core::read_generic_sequence((dir_ / "back.csv").string(), 3);}, "back.csv", 2);
+  expect_parse_error([&] {fabl_core::read_generic_sequence((dir_ / "short.csv").string(), three);}, "short.csv", 2);
+  expect_parse_error([&] {fabl_core::read_generic_sequence((dir_ / "nan.csv").string(), three);}, "nan.csv", 2);
+  expect_parse_error([&] {fabl_core::read_generic_sequence((dir_ / "back.csv").string(), three);}, "back.csv", 2);
   const auto bad_header = write("m1.csv", "path,label,subject\n");
   expect_parse_error([&] {fabl_core::read_generic_dataset(bad_header, three, none);}, "m1.csv", 1);
   const auto bad_subject = write("m2.csv", "file,label,subject\nshort.csv,wave,one\n");
@@ -166,6 +166,87 @@ TEST_F(DatasetReaders, generic_malformed_files_name_file_and_line)
   expect_parse_error([&] {fabl_core::read_generic_dataset(missing, three, none);}, "absent.csv", 0);
   const auto unknown_layout = write("m4.csv", "file,label,subject,layout\nshort.csv,wave,1,kinect_v9\n");
   expect_parse_error([&] {fabl_core::read_generic_dataset(unknown_layout, three, none);}, "m4.csv", 2);
+}
+
+TEST_F(DatasetReaders, a_generic_header_is_checked_against_the_layouts_joint_names)
+{
+  const auto three = fabl_core::parse_joint_layout(
+    "name: three\ntorso: Torso\njoints:\n  - {name: Torso}\n  - {name: hand, parent: Torso}\n"
+    "  - {name: foot, parent: Torso}\n", "three");
+  const std::string frame = "0,0,0,0,1,0,0,0,1,0\n";
+  // Joint names (any case, _ or .), positional names, and no header at all are all read.
+  for (const char * header : {"t,torso_x,torso_y,torso_z,hand_x,hand_y,hand_z,foot_x,foot_y,foot_z\n",
+      "time,Torso.X,Torso.Y,Torso.Z,HAND.x,hand.y,hand.z,foot_x,foot_y,foot_z\n", "t,x1,y1,z1,x2,y2,z2,x3,y3,z3\n", ""})
+  {
+    write("ok.csv", header + frame);
+    EXPECT_EQ(fabl_core::read_generic_sequence((dir_ / "ok.csv").string(), three).frames(), 1) << header;
+  }
+  // Joints in another order: the error names the column, what it expected and the layout.
+  write("swapped.csv", "t,torso_x,torso_y,torso_z,foot_x,foot_y,foot_z,hand_x,hand_y,hand_z\n" + frame);
+  try {
+    fabl_core::read_generic_sequence((dir_ / "swapped.csv").string(), three);
+    FAIL() << "a header in another joint order was read";
+  } catch (const fabl_core::ParseError & e) {
+    EXPECT_EQ(e.line(), 1u);
+    EXPECT_NE(std::string(e.what()).find("column 5 'foot_x': expected 'hand_x' (joint 2 of layout three"),
+      std::string::npos) << e.what();
+  }
+  write("four.csv", "t,torso_x,torso_y,torso_z,hand_x,hand_y,hand_z\n0,0,0,0,1,0,0\n");
+  expect_parse_error([&] {fabl_core::read_generic_sequence((dir_ / "four.csv").string(), three);}, "four.csv", 1);
+  write("notime.csv", "frame,x1,y1,z1,x2,y2,z2,x3,y3,z3\n" + frame);
+  expect_parse_error([&] {fabl_core::read_generic_sequence((dir_ / "notime.csv").string(), three);}, "notime.csv", 1);
+}
+
+TEST_F(DatasetReaders, generic_nan_frames_are_refused_or_dropped_and_counted)
+{
+  const auto three = fabl_core::parse_joint_layout(
+    "name: three\ntorso: t\njoints:\n  - {name: t}\n  - {name: a, parent: t}\n  - {name: b, parent: t}\n", "three");
+  write("lost.csv", "0,0,0,0,1,0,0,0,1,0\n0.1,nan,nan,nan,1,0,0,0,1,0\n0.2,0,0,0,1,inf,0,0,1,0\n0.3,0,0,0,2,0,0,0,1,0\n");
+  const auto file = (dir_ / "lost.csv").string();
+  expect_parse_error([&] {fabl_core::read_generic_sequence(file, three);}, "lost.csv", 2);
+  fabl_core::GenericReadOptions drop;
+  drop.drop_nan_frames = true;
+  std::size_t dropped = 0;
+  const auto s = fabl_core::read_generic_sequence(file, three, drop, &dropped);
+  EXPECT_EQ(dropped, 2u);
+  ASSERT_EQ(s.frames(), 2);
+  EXPECT_DOUBLE_EQ(s.timestamps[1], 0.3);
+  EXPECT_DOUBLE_EQ(s.position(1, 1).x(), 2.0);
+  // A NaN time is an error either way; a file of NaN frames only has no frames.
+  write("nan_time.csv", "0,0,0,0,1,0,0,0,1,0\nnan,0,0,0,1,0,0,0,1,0\n");
+  expect_parse_error([&] {fabl_core::read_generic_sequence((dir_ / "nan_time.csv").string(), three, drop);}, "nan_time.csv", 2);
+  write("all_nan.csv", "0,nan,0,0,1,0,0,0,1,0\n");
+  expect_parse_error([&] {fabl_core::read_generic_sequence((dir_ / "all_nan.csv").string(), three, drop);}, "all_nan.csv", 0);
+  // Through the manifest, the drop is reported per file.
+  const auto m = write("m.csv", "file,label,subject\nlost.csv,wave,1\n");
+  std::vector<std::string> notes;
+  const auto ds = fabl_core::read_generic_dataset(m, three, nullptr, drop, &notes);
+  ASSERT_EQ(notes.size(), 1u);
+  EXPECT_NE(notes[0].find("lost.csv: dropped 2 frames with NaN"), std::string::npos) << notes[0];
+  EXPECT_TRUE(ds.mappings.empty());
+}
+
+TEST_F(DatasetReaders, the_generic_manifest_names_its_layout_and_mappings_are_recorded)
+{
+  const auto three = fabl_core::parse_joint_layout(
+    "name: three\ntorso: t\njoints:\n  - {name: t}\n  - {name: a, parent: t}\n  - {name: b, parent: t}\n", "three");
+  const auto two = fabl_core::parse_joint_layout(
+    "name: two\ntorso: t\njoints:\n  - {name: t}\n  - {name: a, parent: t}\nmaps_to:\n  three: {t: [t], a: [a], b: [a]}\n",
+    "two");
+  write("s3.csv", "0,0,0,0,1,0,0,0,1,0\n");
+  write("s2.csv", "0,0,0,0,1,0,0\n");
+  const auto m = write("m.csv", "file,label,subject,layout\ns3.csv,wave,1,\ns3.csv,wave,2,three\ns2.csv,bow,1,two\n"
+    "s2.csv,bow,2,two\n");
+  EXPECT_EQ(fabl_core::generic_manifest_layout(m), "three");
+  EXPECT_EQ(fabl_core::generic_manifest_layout(write("n.csv", "file,label,subject\ns3.csv,wave,1\n")), "");
+  const auto ds = fabl_core::read_generic_dataset(m, three, [&](const std::string & name) {
+        if (name == "two") {return two;}
+        throw fabl_core::ConfigError("unknown " + name);
+      });
+  ASSERT_EQ(ds.mappings.size(), 1u);
+  EXPECT_EQ(ds.mappings[0].from, "two");
+  EXPECT_EQ(ds.mappings[0].to, "three");
+  EXPECT_EQ(ds.mappings[0].sequences, 2);
 }
 
 TEST(LayoutMapping, every_shipped_layout_maps_onto_the_15_openni_parts)

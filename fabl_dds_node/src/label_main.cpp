@@ -14,7 +14,9 @@
 
 #include "fabl_core/errors.hpp"
 #include "fabl_dds_node/bag_skeletons.hpp"
+#include "fabl_core/skeleton/joint_layout.hpp"
 #include "fabl_dds_node/conversions.hpp"
+#include "fabl_dds_node/tracker_input.hpp"
 
 namespace fs = std::filesystem;
 using fabl_core::FablError;
@@ -34,6 +36,25 @@ std::string trim(std::string s)
   const auto a = s.find_first_not_of(" \t\r");
   const auto b = s.find_last_not_of(" \t\r");
   return a == std::string::npos ? "" : s.substr(a, b - a + 1);
+}
+
+/// The header of an example's CSV: t, then <joint>_x,_y,_z by the layout's joint names (which the reader
+/// checks), or positional x1,y1,z1... when the layout cannot be found here.
+std::string csv_header(const std::string & layout_name, std::size_t joints)
+{
+  std::string h = "t";
+  try {
+    const auto layout = fabl_core::find_joint_layout(layout_name, fabl_dds_node::tracker_layout_dirs());
+    if (layout.joints.size() == joints) {
+      for (const auto & j : layout.joints) {h += "," + j.name + "_x," + j.name + "_y," + j.name + "_z";}
+      return h;
+    }
+  } catch (const FablError &) {
+  }
+  for (std::size_t j = 1; j <= joints; ++j) {
+    h += ",x" + std::to_string(j) + ",y" + std::to_string(j) + ",z" + std::to_string(j);
+  }
+  return h;
 }
 
 /// label,start,end per line (seconds from the recording's first skeleton message); '#' comments; an
@@ -174,7 +195,7 @@ int main(int argc, char ** argv)
       const auto file = prefix + "_" + file_name(seg.label) + "_" + std::to_string(++count[seg.label]) + "_l" +
         std::to_string(seg.line) + ".csv";
       std::ofstream csv(dir / file);
-      csv << std::setprecision(9);
+      csv << csv_header(layout, frames.front().positions.size() / 3) << '\n' << std::setprecision(9);
       for (const auto * f : cut) {
         csv << f->stamp - cut.front()->stamp;
         for (double v : f->positions) {csv << ',' << v;}

@@ -40,8 +40,12 @@ void add_data_options(CLI::App & app, DataOptions & o)
     "MSRAction3DSkeletonReal3D folder; cad60: the folder holding data1..data4; utkinect: the folder of joints_sSS_eEE.txt and actionLabel.txt; "
     "generic: the manifest CSV)")->required();
   app.add_option("--layout", o.layout,
-    "Joint layout: a YAML file or a name in config/layouts (default: openni15 for baxter and generic, "
-    "kinect_v1_20 for msr, cad60_15 for cad60, kinect_sdk_20 for utkinect)");
+    "Joint layout: a YAML file or a name in config/layouts (default: openni15 for baxter, kinect_v1_20 for msr, "
+    "cad60_15 for cad60, kinect_sdk_20 for utkinect; generic: the layout of the manifest's first row that names one, "
+    "else openni15)");
+  app.add_flag("--drop-nan-frames", o.drop_nan_frames,
+    "generic: drop frames with a NaN or infinite coordinate (a tracker that lost the body), counted per file, "
+    "instead of refusing the file (MSR's all-zero frames are always dropped)");
   app.add_option("--sequences", o.sequences, "msr: 'all' usable files, or '557' (files_557.txt, the list most papers use)")
   ->check(CLI::IsMember({"all", "557"}))->capture_default_str();
 }
@@ -106,8 +110,12 @@ fabl_core::JointLayout resolve_layout(const std::string & name_or_path)
 fabl_core::Dataset load_dataset(const DataOptions & o)
 {
   const bool msr = o.dataset == "msr";
-  const std::string default_layout = msr ? "kinect_v1_20" : o.dataset == "cad60" ? "cad60_15" :
+  std::string default_layout = msr ? "kinect_v1_20" : o.dataset == "cad60" ? "cad60_15" :
     o.dataset == "utkinect" ? "kinect_sdk_20" : "openni15";
+  if (o.dataset == "generic" && o.layout.empty()) {
+    const auto named = fabl_core::generic_manifest_layout(o.data);
+    if (!named.empty()) {default_layout = named;}
+  }
   const auto layout = resolve_layout(!o.layout.empty() ? o.layout : default_layout);
   progress("reading " + o.dataset + " recordings from " + o.data);
   fabl_core::Dataset ds;
@@ -131,7 +139,12 @@ fabl_core::Dataset load_dataset(const DataOptions & o)
     ds = fabl_core::read_utkinect_dataset(o.data, layout, "", &skipped);
     for (const auto & s : skipped) {progress("skipped " + s);}
   } else if (o.dataset == "generic") {
-    ds = fabl_core::read_generic_dataset(o.data, layout, [](const std::string & name) {return resolve_layout(name);});
+    fabl_core::GenericReadOptions read;
+    read.drop_nan_frames = o.drop_nan_frames;
+    std::vector<std::string> notes;
+    ds = fabl_core::read_generic_dataset(o.data, layout, [](const std::string & name) {return resolve_layout(name);},
+        read, &notes);
+    for (const auto & n : notes) {progress(n);}
   } else {
     ds = fabl_core::read_baxter_dataset(o.data, layout);
   }
@@ -143,9 +156,19 @@ fabl_core::Dataset load_dataset(const DataOptions & o)
   }
   if (!o.map_to.empty()) {
     const auto target = resolve_layout(o.map_to);
-    for (auto & s : ds.sequences) {s.skeleton = fabl_core::map_to_layout(s.skeleton, ds.layout, target);}
+    for (auto & s : ds.sequences) {
+      s.skeleton = fabl_core::map_to_layout(s.skeleton, ds.layout, target);
+      ds.note_mapping(ds.layout.name, target.name);
+    }
     progress("mapped " + std::to_string(ds.sequences.size()) + " sequences from " + ds.layout.name + " onto " + target.name);
     ds.layout = target;
+  }
+  for (const auto & s : ds.sequences) {
+    // Velocities and the temporal pyramid of one frame are degenerate: legal, but rarely what was meant.
+    if (s.skeleton.frames() == 1) {progress("warning: " + s.id + " has one frame only");}
+  }
+  for (const auto & m : ds.mappings) {
+    progress("layout: " + std::to_string(m.sequences) + " sequences recorded in " + m.from + ", mapped onto " + m.to);
   }
   progress("read " + std::to_string(ds.sequences.size()) + " sequences of " +
     std::to_string(ds.subjects().size()) + " subjects");

@@ -21,6 +21,7 @@ struct DataOptions
   std::string sequences{"all"};   // msr: all, or 557 (the list most papers use)
   std::string map_to;             // empty: keep the recorded layout
   std::string subjects;           // empty: all; else keep only these subjects
+  bool drop_nan_frames{false};    // generic: drop frames with NaN coordinates instead of refusing the file
 };
 
 /// How a model is trained; the defaults are the project's own: fitted ranges and intercept, and the gammas

@@ -251,6 +251,10 @@ void run_eval(const EvalArgs & a)
   if (a.json) {
     nlohmann::json j = a.ablations ? nlohmann::json{{"variants", out_variants}} : out_variants["fabl"];
     j["dataset"] = ds.name;
+    j["layout"] = ds.layout.name;
+    nlohmann::json mappings = nlohmann::json::array();
+    for (const auto & m : ds.mappings) {mappings.push_back({{"from", m.from}, {"to", m.to}, {"sequences", m.sequences}});}
+    j["layout_mappings"] = mappings;
     j["protocol"] = protocol;
     j["protocol_description"] = describe(protocol, ds);
     std::cout << j.dump(2) << std::endl;

@@ -34,7 +34,7 @@ void run_predict(const PredictArgs & a)
   for (const auto & path : a.inputs) {
     const auto seq = a.format == "msr" ? fabl_core::read_msr_sequence(path) :
       a.format == "cad60" ? fabl_core::read_cad60_sequence(path) :
-      a.format == "generic" ? fabl_core::read_generic_sequence(path, model.layout.size()) :
+      a.format == "generic" ? fabl_core::read_generic_sequence(path, model.layout) :
       fabl_core::read_baxter_sequence(path, model.layout.size());
     const auto c = model.classify(seq);
     const auto & label = model.class_names[static_cast<std::size_t>(c.label)];

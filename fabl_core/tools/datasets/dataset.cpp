@@ -12,4 +12,15 @@ std::vector<int> Dataset::subjects() const
   return {s.begin(), s.end()};
 }
 
+void Dataset::note_mapping(const std::string & from, const std::string & to)
+{
+  for (auto & m : mappings) {
+    if (m.from == from && m.to == to) {
+      ++m.sequences;
+      return;
+    }
+  }
+  mappings.push_back({from, to, 1});
+}
+
 }  // namespace fabl_core

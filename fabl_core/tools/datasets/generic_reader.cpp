@@ -1,5 +1,6 @@
 #include "fabl_core/datasets/generic_reader.hpp"
 
+#include <cctype>
 #include <cerrno>
 #include <algorithm>
 #include <cmath>
@@ -39,23 +40,107 @@ bool parse_number(const std::string & s, double & v)
   return end != s.c_str() && *end == '\0' && errno != ERANGE;
 }
 
+/// The manifest's columns by name, from its header line.
+std::map<std::string, std::size_t> manifest_columns(const std::vector<std::string> & f, const std::string & manifest,
+  std::size_t line_no)
+{
+  std::map<std::string, std::size_t> column;
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    const bool known = f[i] == "file" || f[i] == "label" || f[i] == "subject" || f[i] == "layout" ||
+      f[i] == "start" || f[i] == "end";
+    if (!known || !column.emplace(f[i], i).second) {column.clear(); break;}
+  }
+  if (!column.count("file") || !column.count("label") || !column.count("subject") ||
+    column.count("start") != column.count("end"))
+  {
+    throw ParseError(manifest, line_no, "expected the header 'file,label,subject', optionally with 'layout' and "
+      "'start,end' (seconds: a segment of a longer recording), e.g. 'file,label,subject,layout,start,end'");
+  }
+  return column;
+}
+
+bool is_content(const std::string & line)
+{
+  return line.find_first_not_of(" \t\r") != std::string::npos && line[0] != '#';
+}
+
+std::string lower(std::string s)
+{
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) {return static_cast<char>(std::tolower(c));});
+  return s;
+}
+
+/// A header names the time column (t, time, stamp or timestamp) and each joint's three coordinates in the
+/// layout's order: <joint>_x (or <joint>.x), or positionally x1,y1,z1,x2... Case does not matter.
+void check_header(const std::vector<std::string> & f, const JointLayout & layout, const std::string & path,
+  std::size_t line_no)
+{
+  const std::size_t columns = 1 + 3 * layout.joints.size();
+  if (f.size() != columns) {
+    throw ParseError(path, line_no, "the header has " + std::to_string(f.size()) + " columns; layout " + layout.name +
+            " needs " + std::to_string(columns) + " (t and x y z of " + std::to_string(layout.joints.size()) + " joints)");
+  }
+  const auto t = lower(f[0]);
+  if (t != "t" && t != "time" && t != "stamp" && t != "timestamp") {
+    throw ParseError(path, line_no, "header column 1 '" + f[0] + "': expected the time, 't'");
+  }
+  const char axes[3] = {'x', 'y', 'z'};
+  for (std::size_t j = 0; j < layout.joints.size(); ++j) {
+    const auto name = lower(layout.joints[j].name);
+    for (std::size_t a = 0; a < 3; ++a) {
+      const auto & got = f[1 + 3 * j + a];
+      const auto c = lower(got);
+      const std::string axis(1, axes[a]);
+      if (c == name + "_" + axis || c == name + "." + axis || c == axis + std::to_string(j + 1)) {continue;}
+      throw ParseError(path, line_no, "header column " + std::to_string(2 + 3 * j + a) + " '" + got + "': expected '" +
+              layout.joints[j].name + "_" + axis + "' (joint " + std::to_string(j + 1) + " of layout " + layout.name +
+              ", or '" + axis + std::to_string(j + 1) + "'); the file's joints are not in the layout's order");
+    }
+  }
+}
+
 }  // namespace
 
-SkeletonSequence read_generic_sequence(const std::string & path, int joint_count)
+std::string generic_manifest_layout(const std::string & manifest)
+{
+  std::ifstream in(manifest);
+  if (!in) {throw ParseError(manifest, 0, "cannot open manifest");}
+  std::map<std::string, std::size_t> column;
+  std::string line;
+  std::size_t line_no = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (!is_content(line)) {continue;}
+    const auto f = split_csv(line);
+    if (column.empty()) {
+      column = manifest_columns(f, manifest, line_no);
+      if (!column.count("layout")) {return "";}
+      continue;
+    }
+    const auto at = column["layout"];
+    if (at < f.size() && !f[at].empty()) {return f[at];}
+  }
+  return "";
+}
+
+SkeletonSequence read_generic_sequence(const std::string & path, const JointLayout & layout,
+  const GenericReadOptions & options, std::size_t * dropped_frames)
 {
   std::ifstream in(path);
   if (!in) {throw ParseError(path, 0, "cannot open sequence file");}
+  const int joint_count = layout.size();
   const std::size_t columns = 1 + 3 * static_cast<std::size_t>(joint_count);
-  std::vector<double> coords, stamps;
+  std::vector<double> coords, stamps, frame(columns);
   std::string line;
-  std::size_t line_no = 0;
+  std::size_t line_no = 0, dropped = 0;
   bool first_content = true;
   while (std::getline(in, line)) {
     ++line_no;
-    if (line.find_first_not_of(" \t\r") == std::string::npos || line[0] == '#') {continue;}
+    if (!is_content(line)) {continue;}
     const auto f = split_csv(line);
     double probe = 0;
     if (first_content && !parse_number(f[0], probe)) {   // a header line
+      check_header(f, layout, path, line_no);
       first_content = false;
       continue;
     }
@@ -64,19 +149,32 @@ SkeletonSequence read_generic_sequence(const std::string & path, int joint_count
       throw ParseError(path, line_no, "expected " + std::to_string(columns) + " columns (t and x y z of " +
               std::to_string(joint_count) + " joints), found " + std::to_string(f.size()));
     }
+    bool finite = true;
     for (std::size_t i = 0; i < f.size(); ++i) {
-      double v = 0;
-      if (!parse_number(f[i], v)) {throw ParseError(path, line_no, "column " + std::to_string(i + 1) + " '" + f[i] + "' is not a number");}
-      if (!std::isfinite(v)) {throw ParseError(path, line_no, "column " + std::to_string(i + 1) + " is not finite");}
-      if (i == 0) {
-        if (!stamps.empty() && v < stamps.back()) {throw ParseError(path, line_no, "timestamp goes backwards");}
-        stamps.push_back(v);
-      } else {
-        coords.push_back(v);
+      if (!parse_number(f[i], frame[i])) {
+        throw ParseError(path, line_no, "column " + std::to_string(i + 1) + " '" + f[i] + "' is not a number");
+      }
+      if (!std::isfinite(frame[i])) {
+        if (i == 0 || !options.drop_nan_frames) {
+          throw ParseError(path, line_no, "column " + std::to_string(i + 1) + " is not finite" +
+                  (i == 0 ? "" : " (--drop-nan-frames drops such frames)"));
+        }
+        finite = false;
       }
     }
+    if (!stamps.empty() && frame[0] < stamps.back()) {throw ParseError(path, line_no, "timestamp goes backwards");}
+    if (!finite) {
+      ++dropped;
+      continue;
+    }
+    stamps.push_back(frame[0]);
+    coords.insert(coords.end(), frame.begin() + 1, frame.end());
   }
-  if (stamps.empty()) {throw ParseError(path, 0, "sequence has no frames");}
+  if (dropped_frames) {*dropped_frames = dropped;}
+  if (stamps.empty()) {
+    throw ParseError(path, 0, dropped > 0 ? "sequence has no frames without NaN (" + std::to_string(dropped) + " dropped)" :
+            "sequence has no frames");
+  }
   SkeletonSequence s;
   s.joint_count = joint_count;
   s.positions = Eigen::Map<const FrameMatrix>(coords.data(), static_cast<Eigen::Index>(stamps.size()), 3 * joint_count);
@@ -84,7 +182,8 @@ SkeletonSequence read_generic_sequence(const std::string & path, int joint_count
   return s;
 }
 
-Dataset read_generic_dataset(const std::string & manifest, const JointLayout & layout, const LayoutResolver & resolve)
+Dataset read_generic_dataset(const std::string & manifest, const JointLayout & layout, const LayoutResolver & resolve,
+  const GenericReadOptions & options, std::vector<std::string> * notes)
 {
   namespace fs = std::filesystem;
   std::ifstream in(manifest);
@@ -100,20 +199,10 @@ Dataset read_generic_dataset(const std::string & manifest, const JointLayout & l
   std::map<std::string, std::size_t> column;
   while (std::getline(in, line)) {
     ++line_no;
-    if (line.find_first_not_of(" \t\r") == std::string::npos || line[0] == '#') {continue;}
+    if (!is_content(line)) {continue;}
     const auto f = split_csv(line);
     if (column.empty()) {
-      for (std::size_t i = 0; i < f.size(); ++i) {
-        const bool known = f[i] == "file" || f[i] == "label" || f[i] == "subject" || f[i] == "layout" ||
-          f[i] == "start" || f[i] == "end";
-        if (!known || !column.emplace(f[i], i).second) {column.clear(); break;}
-      }
-      if (!column.count("file") || !column.count("label") || !column.count("subject") ||
-        column.count("start") != column.count("end"))
-      {
-        throw ParseError(manifest, line_no, "expected the header 'file,label,subject', optionally with 'layout' and "
-          "'start,end' (seconds: a segment of a longer recording), e.g. 'file,label,subject,layout,start,end'");
-      }
+      column = manifest_columns(f, manifest, line_no);
       continue;
     }
     const auto cell = [&](const char * name) -> std::string {
@@ -135,6 +224,7 @@ Dataset read_generic_dataset(const std::string & manifest, const JointLayout & l
     }
     const fs::path file = fs::path(cell("file")).is_absolute() ? fs::path(cell("file")) : base / cell("file");
     LabeledSequence seq;
+    std::size_t dropped = 0;
     const std::string own_layout = cell("layout");
     if (!own_layout.empty() && own_layout != layout.name) {
       JointLayout own;
@@ -144,12 +234,16 @@ Dataset read_generic_dataset(const std::string & manifest, const JointLayout & l
         throw ParseError(manifest, line_no, e.what());
       }
       try {
-        seq.skeleton = map_to_layout(read_generic_sequence(file.string(), own.size()), own, layout);
+        seq.skeleton = map_to_layout(read_generic_sequence(file.string(), own, options, &dropped), own, layout);
       } catch (const InvalidInput & e) {
         throw ParseError(manifest, line_no, e.what());
       }
+      ds.note_mapping(own.name, layout.name);
     } else {
-      seq.skeleton = read_generic_sequence(file.string(), layout.size());
+      seq.skeleton = read_generic_sequence(file.string(), layout, options, &dropped);
+    }
+    if (dropped > 0 && notes) {
+      notes->push_back(file.string() + ": dropped " + std::to_string(dropped) + " frames with NaN or infinite coordinates");
     }
     if (!cell("start").empty() || !cell("end").empty()) {
       double start = 0, end = 0;
