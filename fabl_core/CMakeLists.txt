@@ -25,6 +25,7 @@ endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
+find_package(Threads REQUIRED)   # the solver's threads over classes
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
@@ -37,6 +38,7 @@ add_library(fabl_core
   src/features/histogram_features.cpp
   src/features/pyramid_features.cpp
   src/learning/fabl_solver.cpp
+  src/learning/irls_forms.cpp
   src/learning/training.cpp
   src/model/fabl_model.cpp
   src/model/model_io.cpp
@@ -80,7 +82,7 @@ endforeach()
 # Internal headers: src/<concern>/*.hpp of the library, tools/<concern>/*.hpp of the tools.
 target_include_directories(fabl_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_include_directories(fabl_tools PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tools)
-target_link_libraries(fabl_core PUBLIC Eigen3::Eigen PRIVATE yaml-cpp)
+target_link_libraries(fabl_core PUBLIC Eigen3::Eigen PRIVATE yaml-cpp Threads::Threads)
 target_link_libraries(fabl_tools PUBLIC fabl_core)
 
 if(FABL_SANITIZE)
@@ -179,5 +181,7 @@ if(FABL_BUILD_BENCHMARKS)
   target_link_libraries(bench_fabl PRIVATE fabl_tools benchmark::benchmark)
   target_compile_definitions(bench_fabl PRIVATE
     FABL_DATASETS_DIR="${FABL_DATASETS_DIR}" FABL_CONFIG_SOURCE_DIR="${FABL_CONFIG_SOURCE_DIR}")
-  install(TARGETS bench_fabl RUNTIME DESTINATION ${CMAKE_INSTALL_LIBDIR}/fabl_core)
+  add_executable(bench_training_scale bench/bench_training_scale.cpp)
+  target_link_libraries(bench_training_scale PRIVATE fabl_core)
+  install(TARGETS bench_fabl bench_training_scale RUNTIME DESTINATION ${CMAKE_INSTALL_LIBDIR}/fabl_core)
 endif()

@@ -149,6 +149,50 @@ TEST(FablSolver, automatic_form_picks_the_smaller_system)
   EXPECT_EQ(fabl_core::fit_fabl(tall.X, tall.Y, tall.groups, settings(1, 1, InterceptMode::fitted)).form, SolveForm::features);
 }
 
+TEST(FablSolver, the_thread_count_leaves_the_fit_unchanged_in_both_forms)
+{
+  // Enough samples for several column blocks of the d x d form's accumulation, classes not a multiple of
+  // the threads.
+  const auto p = random_problem(11, 1300, 5);
+  for (auto form : {SolveForm::samples, SolveForm::features}) {
+    auto s = settings(1.0, 0.1, InterceptMode::fitted, form);
+    s.threads = 1;
+    const auto one = fabl_core::fit_fabl(p.X, p.Y, p.groups, s);
+    s.threads = 3;
+    const auto three = fabl_core::fit_fabl(p.X, p.Y, p.groups, s);
+    EXPECT_EQ(one.iterations, three.iterations) << fabl_core::to_string(form);
+    EXPECT_LT((one.weights - three.weights).norm(), 1e-10 * (1.0 + one.weights.norm())) << fabl_core::to_string(form);
+    EXPECT_LT((one.bias - three.bias).norm(), 1e-10) << fabl_core::to_string(form);
+    ASSERT_EQ(one.objective.size(), three.objective.size());
+    for (std::size_t k = 0; k < one.objective.size(); ++k) {
+      EXPECT_NEAR(one.objective[k], three.objective[k], 1e-9 * one.objective[k]) << fabl_core::to_string(form);
+    }
+  }
+}
+
+TEST(FablSolver, the_automatic_form_weighs_cost_and_memory)
+{
+  using fabl_core::choose_solve_form;
+  using fabl_core::solve_form_cost;
+  const double plenty = 1e12;
+  // Few samples: the n x n form; many: the d x d form.
+  EXPECT_EQ(choose_solve_form(160, 2800, 100, 60, 2, plenty), SolveForm::samples);
+  EXPECT_EQ(choose_solve_form(50000, 2800, 100, 60, 2, plenty), SolveForm::features);
+  // The n x n form's packed Gram matrices grow as n^2: at n = d it needs gigabytes, the d x d form d^2.
+  const auto s = solve_form_cost(SolveForm::samples, 2800, 2800, 100, 60, 2);
+  const auto f = solve_form_cost(SolveForm::features, 2800, 2800, 100, 60, 2);
+  EXPECT_GT(s.bytes, 5e9);
+  EXPECT_LT(f.bytes, 3e8);
+  EXPECT_NEAR(f.bytes, 8.0 * (3.0 * 2800.0 * 2800.0 + 2 * 2800.0 * 512 + 2 * 2800.0 * 60), 1.0);
+  // A budget the cheaper form does not fit in moves the choice to the other.
+  const auto small = solve_form_cost(SolveForm::samples, 1000, 2800, 100, 60, 2);
+  EXPECT_EQ(choose_solve_form(1000, 2800, 100, 60, 2, plenty), SolveForm::samples);
+  EXPECT_EQ(choose_solve_form(1000, 2800, 100, 60, 2, 0.5 * small.bytes), SolveForm::features);
+  // Neither fits: the one that needs less.
+  EXPECT_EQ(choose_solve_form(1000, 2800, 100, 60, 2, 1e6), SolveForm::features);
+  EXPECT_EQ(choose_solve_form(10, 2800, 100, 60, 2, 1e3), SolveForm::samples);
+}
+
 TEST(FablSolver, vanishing_gammas_give_least_squares)
 {
   const auto p = random_problem(5, 150);   // n > d: least squares has a unique solution

@@ -1,12 +1,13 @@
 #include "fabl_core/learning/fabl_solver.hpp"
 
+#include <unistd.h>
+
 #include <cmath>
-#include <map>
 #include <string>
 
-#include <Eigen/Cholesky>
-
+#include "common/parallel_for.hpp"
 #include "fabl_core/errors.hpp"
+#include "irls_forms.hpp"
 
 namespace fabl_core
 {
@@ -34,11 +35,44 @@ void SolverSettings::validate() const
   check(std::isfinite(tolerance) && tolerance >= 0, "tolerance", tolerance, "a finite value >= 0");
   check(std::isfinite(epsilon) && epsilon > 0, "epsilon", epsilon, "a finite value > 0");
   check(std::isfinite(ridge) && ridge >= 0, "ridge", ridge, "a finite value >= 0");
+  check(threads >= 0, "threads", threads, "an integer >= 0 (0: every core)");
+  check(std::isfinite(memory_budget) && memory_budget >= 0, "memory_budget", memory_budget, "bytes >= 0 (0: half the memory)");
 }
 
 double SolverSettings::effective_ridge() const
 {
   return (ridge == 0.0 && gamma_modality == 0.0 && gamma_joint == 0.0) ? kAblationRidge : ridge;
+}
+
+SolveFormCost solve_form_cost(SolveForm form, Eigen::Index n, Eigen::Index d, int cells, int classes, int threads)
+{
+  const double N = static_cast<double>(n), D = static_cast<double>(d), C = classes, T = std::max(1, threads);
+  SolveFormCost cost;
+  if (form == SolveForm::samples) {
+    const double packed = N * (N + 1) / 2;
+    // The packed Gram matrices and M of every class, X in cell order, one n x n matrix per thread.
+    cost.bytes = 8.0 * (packed * (cells + C) + D * N + T * N * N);
+    cost.setup = packed * D;
+    cost.per_iteration = packed * cells * C + C * (N * N * N / 6 + N * N) + D * N * C;
+  } else {
+    // X X^T, one d x d matrix per thread (an accumulator, then the Cholesky factor), a column block of X per
+    // thread, X R and W.
+    cost.bytes = 8.0 * (D * D * (1 + T) + T * D * 512 + 2 * D * C);
+    cost.setup = N * D * D / 2 + N * D * C;
+    cost.per_iteration = C * (D * D * D / 6 + 2 * D * D);
+  }
+  return cost;
+}
+
+SolveForm choose_solve_form(Eigen::Index n, Eigen::Index d, int cells, int classes, int threads, double memory_budget)
+{
+  const auto s = solve_form_cost(SolveForm::samples, n, d, cells, classes, threads);
+  const auto f = solve_form_cost(SolveForm::features, n, d, cells, classes, threads);
+  const bool s_fits = s.bytes <= memory_budget, f_fits = f.bytes <= memory_budget;
+  if (s_fits != f_fits) {return s_fits ? SolveForm::samples : SolveForm::features;}
+  if (!s_fits) {return s.bytes <= f.bytes ? SolveForm::samples : SolveForm::features;}
+  const auto work = [](const SolveFormCost & k) {return k.setup + kTypicalIterations * k.per_iteration;};
+  return work(s) <= work(f) ? SolveForm::samples : SolveForm::features;
 }
 
 Eigen::MatrixXd one_hot(const std::vector<int> & labels, int classes)
@@ -81,189 +115,9 @@ double fabl_objective(
 namespace
 {
 
-/// Coordinates that share both a modality and a joint share one IRLS weight, so the regulariser A is
-/// constant on each such cell. Sorting the coordinates by cell lets the n x n system be assembled from
-/// one precomputed Gram matrix per cell instead of a fresh d-long product every iteration.
-struct Cells
-{
-  std::vector<int> order;      ///< order[p] = original coordinate at permuted position p
-  std::vector<int> start;      ///< cell c spans permuted positions [start[c], start[c+1])
-  std::vector<int> modality;   ///< per cell
-  std::vector<int> joint;      ///< per cell
-  int count() const {return static_cast<int>(modality.size());}
-  int length(int c) const {return start[static_cast<std::size_t>(c) + 1] - start[static_cast<std::size_t>(c)];}
-};
-
-Cells make_cells(const GroupStructure & g)
-{
-  std::map<std::pair<int, int>, std::vector<int>> members;
-  for (int k = 0; k < g.dimension(); ++k) {
-    members[{g.modality_of[static_cast<std::size_t>(k)], g.joint_of[static_cast<std::size_t>(k)]}].push_back(k);
-  }
-  Cells cells;
-  cells.start.push_back(0);
-  for (const auto & [key, ks] : members) {
-    cells.modality.push_back(key.first);
-    cells.joint.push_back(key.second);
-    cells.order.insert(cells.order.end(), ks.begin(), ks.end());
-    cells.start.push_back(static_cast<int>(cells.order.size()));
-  }
-  return cells;
-}
-
-/// The IRLS weights 1/(|w_g| + eps) of every group and class, and the penalty of the current iterate.
-class GroupWeights
-{
-public:
-  GroupWeights(const Cells & cells, const GroupStructure & g, const SolverSettings & s, int classes)
-  : cells_(cells), s_(s), ridge_(s.effective_ridge()),
-    joint_(Eigen::MatrixXd::Ones(g.joint_count, classes)),          // W = 0 starts with unit weights
-    modality_(Eigen::MatrixXd::Ones(g.modality_count, classes)),
-    joint_sq_(g.joint_count), modality_sq_(g.modality_count)
-  {}
-
-  /// Diagonal of A on cell c for class i.
-  double coefficient(int c, int i) const
-  {
-    return s_.gamma_joint * joint_(cells_.joint[static_cast<std::size_t>(c)], i) +
-           s_.gamma_modality * modality_(cells_.modality[static_cast<std::size_t>(c)], i) + ridge_;
-  }
-
-  /// Takes class i's new weights (in cell order) and returns their penalty.
-  double update(int i, const Eigen::Ref<const Eigen::VectorXd> & w)
-  {
-    joint_sq_.setZero();
-    modality_sq_.setZero();
-    for (int c = 0; c < cells_.count(); ++c) {
-      const double sq = w.segment(cells_.start[static_cast<std::size_t>(c)], cells_.length(c)).squaredNorm();
-      joint_sq_(cells_.joint[static_cast<std::size_t>(c)]) += sq;
-      modality_sq_(cells_.modality[static_cast<std::size_t>(c)]) += sq;
-    }
-    const Eigen::ArrayXd jn = joint_sq_.cwiseSqrt();
-    const Eigen::ArrayXd mn = modality_sq_.cwiseSqrt();
-    joint_.col(i) = (jn + s_.epsilon).inverse().matrix();
-    modality_.col(i) = (mn + s_.epsilon).inverse().matrix();
-    return s_.gamma_joint * jn.sum() + s_.gamma_modality * mn.sum() + 0.5 * ridge_ * w.squaredNorm();
-  }
-
-private:
-  const Cells & cells_;
-  const SolverSettings & s_;
-  double ridge_;
-  Eigen::MatrixXd joint_;
-  Eigen::MatrixXd modality_;
-  Eigen::ArrayXd joint_sq_;
-  Eigen::ArrayXd modality_sq_;
-};
-
-/// One IRLS pass over all classes in the n x n form. Returns the objective of the new iterate.
-///
-/// M_i = I + X^T A_i^-1 X = I + sum_c s_ci G_c, with G_c = X_c^T X_c the Gram matrix of cell c and
-/// s_ci = 1 / A_i on that cell. The lower triangles of all G_c are packed as the columns of one
-/// matrix, so that assembling every class's M is a single [tri x cells] x [cells x classes] product
-/// that streams the Gram matrices once per iteration instead of once per class.
-/// The residual of class i is X^T w_i - r_i = -z_i (from M z = r), so the data term costs nothing extra.
-class SamplesFormSolver
-{
-public:
-  SamplesFormSolver(const Eigen::MatrixXd & Xp, const Cells & cells)
-  : Xp_(Xp), cells_(cells), n_(Xp.cols()), packed_grams_(n_ * (n_ + 1) / 2, cells.count())
-  {
-    Eigen::MatrixXd G(n_, n_);
-    for (int c = 0; c < cells.count(); ++c) {
-      G.setZero();
-      G.selfadjointView<Eigen::Lower>().rankUpdate(
-        Xp.middleRows(cells.start[static_cast<std::size_t>(c)], cells.length(c)).transpose());
-      Eigen::Index p = 0;
-      for (Eigen::Index col = 0; col < n_; ++col) {
-        packed_grams_.col(c).segment(p, n_ - col) = G.col(col).tail(n_ - col);
-        p += n_ - col;
-      }
-    }
-    M_.resize(n_, n_);
-  }
-
-  double iterate(const Eigen::MatrixXd & R, GroupWeights & weights, Eigen::MatrixXd & Wp)
-  {
-    const Eigen::Index classes = R.cols();
-    S_.resize(cells_.count(), classes);
-    for (Eigen::Index i = 0; i < classes; ++i) {
-      for (int c = 0; c < cells_.count(); ++c) {S_(c, i) = 1.0 / weights.coefficient(c, static_cast<int>(i));}
-    }
-    packed_M_.noalias() = packed_grams_ * S_;
-    Z_.resize(n_, classes);
-    for (Eigen::Index i = 0; i < classes; ++i) {
-      Eigen::Index p = 0;
-      for (Eigen::Index col = 0; col < n_; ++col) {
-        M_.col(col).tail(n_ - col) = packed_M_.col(i).segment(p, n_ - col);
-        p += n_ - col;
-      }
-      M_.diagonal().array() += 1.0;
-      llt_.compute(M_);
-      Z_.col(i) = llt_.solve(R.col(i));
-    }
-    Wp.noalias() = Xp_ * Z_;
-    double objective = 0.5 * Z_.squaredNorm();
-    for (Eigen::Index i = 0; i < classes; ++i) {
-      for (int c = 0; c < cells_.count(); ++c) {
-        Wp.col(i).segment(cells_.start[static_cast<std::size_t>(c)], cells_.length(c)) *= S_(c, i);
-      }
-      objective += weights.update(static_cast<int>(i), Wp.col(i));
-    }
-    return objective;
-  }
-
-private:
-  const Eigen::MatrixXd & Xp_;
-  const Cells & cells_;
-  Eigen::Index n_;
-  Eigen::MatrixXd packed_grams_;   // [n(n+1)/2 x cells], lower triangles, column by column
-  Eigen::MatrixXd S_;              // [cells x classes]
-  Eigen::MatrixXd packed_M_;       // [n(n+1)/2 x classes]
-  Eigen::MatrixXd M_;
-  Eigen::MatrixXd Z_;              // [n x classes]
-  Eigen::LLT<Eigen::MatrixXd, Eigen::Lower> llt_;
-};
-
-/// One IRLS pass over all classes in the d x d form.
-class FeaturesFormSolver
-{
-public:
-  FeaturesFormSolver(const Eigen::MatrixXd & Xp, const Eigen::MatrixXd & R, const Cells & cells)
-  : Xp_(Xp), cells_(cells), XR_(Xp * R)
-  {
-    XXt_.setZero(Xp.rows(), Xp.rows());
-    XXt_.selfadjointView<Eigen::Lower>().rankUpdate(Xp);
-  }
-
-  double iterate(const Eigen::MatrixXd & R, GroupWeights & weights, Eigen::MatrixXd & Wp)
-  {
-    double objective = 0.0;
-    for (int i = 0; i < R.cols(); ++i) {
-      H_ = XXt_;
-      for (int c = 0; c < cells_.count(); ++c) {
-        H_.diagonal().segment(cells_.start[static_cast<std::size_t>(c)], cells_.length(c)).array() +=
-          weights.coefficient(c, i);
-      }
-      llt_.compute(H_);
-      Wp.col(i) = llt_.solve(XR_.col(i));
-      objective += 0.5 * (Xp_.transpose() * Wp.col(i) - R.col(i)).squaredNorm() + weights.update(i, Wp.col(i));
-    }
-    return objective;
-  }
-
-private:
-  const Eigen::MatrixXd & Xp_;
-  const Cells & cells_;
-  Eigen::MatrixXd XR_;    // [d x c]
-  Eigen::MatrixXd XXt_;   // [d x d], lower triangle
-  Eigen::MatrixXd H_;
-  Eigen::LLT<Eigen::MatrixXd, Eigen::Lower> llt_;
-};
-
 template<typename Solver>
 void run_irls(
-  Solver & solver, const Eigen::MatrixXd & R, GroupWeights & weights, const SolverSettings & s,
+  Solver & solver, const Eigen::MatrixXd & R, detail::GroupWeights & weights, const SolverSettings & s,
   Eigen::MatrixXd & Wp, FablFit & fit)
 {
   for (int it = 0; it < s.max_iterations; ++it) {
@@ -276,6 +130,14 @@ void run_irls(
     }
   }
 }
+
+/// Half the machine's memory, when the settings give no budget.
+double default_memory_budget()
+{
+  const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGESIZE);
+  return pages > 0 && page > 0 ? 0.5 * static_cast<double>(pages) * static_cast<double>(page) : 4.0 * (1ull << 30);
+}
+
 
 }  // namespace
 
@@ -297,27 +159,32 @@ FablFit fit_fabl(
   }
   if (!X.allFinite() || !Y.allFinite()) {throw InvalidInput("fit_fabl: X or Y contains NaN or infinite values");}
 
-  const Cells cells = make_cells(groups);
+  const detail::Cells cells = detail::make_cells(groups);
+  const int threads = detail::resolve_threads(settings.threads);
   FablFit fit;
-  fit.form = settings.form == SolveForm::automatic ? (n < d ? SolveForm::samples : SolveForm::features) : settings.form;
+  fit.form = settings.form != SolveForm::automatic ? settings.form :
+    choose_solve_form(n, d, cells.count(), static_cast<int>(c), threads,
+      settings.memory_budget > 0 ? settings.memory_budget : default_memory_budget());
 
   // Centre (fitted intercept) or fix b to the class frequencies (the authors' choice).
   const Eigen::VectorXd x_mean = X.rowwise().mean();
   const Eigen::VectorXd y_mean = Y.colwise().mean().transpose();
-  Eigen::MatrixXd Xp(d, n);
-  for (Eigen::Index p = 0; p < d; ++p) {Xp.row(p) = X.row(cells.order[static_cast<std::size_t>(p)]);}
-  Eigen::MatrixXd R = Y.rowwise() - y_mean.transpose();
-  if (settings.intercept == InterceptMode::fitted) {
-    for (Eigen::Index p = 0; p < d; ++p) {Xp.row(p).array() -= x_mean(cells.order[static_cast<std::size_t>(p)]);}
-  }
+  const bool centred = settings.intercept == InterceptMode::fitted;
+  const Eigen::MatrixXd R = Y.rowwise() - y_mean.transpose();
 
-  GroupWeights weights(cells, groups, settings, static_cast<int>(c));
+  detail::GroupWeights weights(cells, groups, settings, static_cast<int>(c));
   Eigen::MatrixXd Wp = Eigen::MatrixXd::Zero(d, c);
   if (fit.form == SolveForm::samples) {
-    SamplesFormSolver solver(Xp, cells);
+    Eigen::MatrixXd Xp(d, n);
+    for (Eigen::Index p = 0; p < d; ++p) {
+      const auto k = cells.order[static_cast<std::size_t>(p)];
+      Xp.row(p) = X.row(k);
+      if (centred) {Xp.row(p).array() -= x_mean(k);}
+    }
+    detail::SamplesFormSolver solver(Xp, cells, threads);
     run_irls(solver, R, weights, settings, Wp, fit);
   } else {
-    FeaturesFormSolver solver(Xp, R, cells);
+    detail::FeaturesFormSolver solver(X, centred ? &x_mean : nullptr, R, cells, threads);
     run_irls(solver, R, weights, settings, Wp, fit);
   }
 

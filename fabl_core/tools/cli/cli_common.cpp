@@ -82,8 +82,12 @@ void add_model_options(CLI::App & app, ModelOptions & o)
   app.add_option("--tolerance", o.tolerance, "Stop when the objective changes by at most this")
   ->check(CLI::NonNegativeNumber)->capture_default_str();
   app.add_option("--solve-form", o.form,
-    "Linear systems: 'samples' (n x n), 'features' (d x d) or 'automatic' (the smaller)")
+    "Linear systems: 'samples' (n x n), 'features' (d x d) or 'automatic' (the cheaper of the two that fits in "
+    "half the machine's memory); all give the same model")
   ->check(CLI::IsMember({"automatic", "samples", "features"}))->capture_default_str();
+  app.add_option("--threads", o.threads,
+    "Solver threads (over classes and blocks of samples); 0: every core. The model does not depend on it")
+  ->check(CLI::NonNegativeNumber)->capture_default_str();
 }
 
 std::vector<std::string> layout_search_dirs()
@@ -193,6 +197,7 @@ fabl_core::TrainingOptions make_training_options(const ModelOptions & o, const f
   t.solver.tolerance = o.tolerance;
   t.solver.form = o.form == "samples" ? fabl_core::SolveForm::samples :
     o.form == "features" ? fabl_core::SolveForm::features : fabl_core::SolveForm::automatic;
+  t.solver.threads = o.threads;
   if (!o.ranges_csv.empty()) {
     t.fixed_ranges = fabl_core::load_histogram_ranges_csv(o.ranges_csv, layout.size());
   }

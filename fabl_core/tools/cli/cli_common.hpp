@@ -38,6 +38,7 @@ struct ModelOptions
   int max_iterations{50};
   double tolerance{1e-4};
   std::string form{"automatic"};
+  int threads{0};   // 0: every core
 };
 
 void add_data_options(CLI::App & app, DataOptions & o);

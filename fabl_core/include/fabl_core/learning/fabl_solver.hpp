@@ -34,7 +34,7 @@ enum class InterceptMode
 /// Which linear system each IRLS step solves; both give the same W.
 enum class SolveForm
 {
-  automatic,  ///< samples when n < d, features otherwise
+  automatic,  ///< the cheaper of the two that fits in memory (choose_solve_form)
   samples,    ///< n x n by the push-through (Woodbury) identity: w = A^-1 X (I + X^T A^-1 X)^-1 r
   features,   ///< d x d by Cholesky: (X X^T + A) w = X r
 };
@@ -55,6 +55,8 @@ struct SolverSettings
   double epsilon{kMatlabEps};    ///< added to group norms before inverting them
   double ridge{0.0};             ///< extra ridge; kAblationRidge is used when this and both gammas are 0
   SolveForm form{SolveForm::automatic};
+  int threads{0};                ///< threads over classes and data blocks; 0: every core. W does not depend on it
+  double memory_budget{0.0};     ///< bytes the automatic form may use; 0: half the machine's memory
 
   /// @throws ConfigError naming the setting and its value.
   void validate() const;
@@ -71,6 +73,26 @@ struct FablFit
   bool converged{false};           ///< false when max_iterations ended it
   SolveForm form{SolveForm::samples};  ///< the form that was used
 };
+
+/// What a form needs for n samples, d features, `cells` (modality, joint) cells and `classes` classes on
+/// `threads` threads: bytes held at once (besides X and Y), and multiply-adds to set it up and per IRLS
+/// iteration. samples: n(n+1)/2 x (cells + classes) packed matrices, setup n^2 d / 2, per iteration
+/// n^2 cells classes / 2 + classes n^3 / 6. features: (1 + threads) d^2, setup n d^2 / 2, per iteration
+/// classes d^3 / 6.
+struct SolveFormCost
+{
+  double bytes{0.0};
+  double setup{0.0};
+  double per_iteration{0.0};
+};
+SolveFormCost solve_form_cost(SolveForm form, Eigen::Index n, Eigen::Index d, int cells, int classes, int threads);
+
+/// Iterations the automatic choice assumes a fit takes (IRLS here typically stops after 10 to 50).
+constexpr double kTypicalIterations = 20.0;
+
+/// SolveForm::automatic: of the forms that fit in @p memory_budget bytes, the one with the least
+/// setup + kTypicalIterations iterations; if neither fits, the one that needs less memory.
+SolveForm choose_solve_form(Eigen::Index n, Eigen::Index d, int cells, int classes, int threads, double memory_budget);
 
 /// Fits W and b. X is [d x n], Y [n x c] (one-hot rows, or any real targets).
 /// @throws InvalidInput on shape mismatch, non-finite input or an invalid group structure;
