@@ -66,6 +66,7 @@ add_library(fabl_tools
   tools/datasets/msr_reader.cpp
   tools/datasets/utkinect_reader.cpp
   tools/evaluation/evaluation.cpp
+  tools/evaluation/selection.cpp
   tools/reports/report_svg.cpp
   tools/synthetic/synthetic_gestures.cpp
 )
@@ -79,9 +80,10 @@ foreach(lib fabl_core fabl_tools)
   target_compile_options(${lib} PRIVATE -Wall -Wextra -Wpedantic)
   set_target_properties(${lib} PROPERTIES POSITION_INDEPENDENT_CODE ON)
 endforeach()
-# Internal headers: src/<concern>/*.hpp of the library, tools/<concern>/*.hpp of the tools.
+# Internal headers: src/<concern>/*.hpp of the library, tools/<concern>/*.hpp of the tools (which also use
+# the library's header-only helpers, such as src/common/parallel_for.hpp).
 target_include_directories(fabl_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_include_directories(fabl_tools PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tools)
+target_include_directories(fabl_tools PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tools ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(fabl_core PUBLIC Eigen3::Eigen PRIVATE yaml-cpp Threads::Threads)
 target_link_libraries(fabl_tools PUBLIC fabl_core)
 

@@ -156,4 +156,70 @@ TEST(HyperparameterSelection, picks_a_grid_point_from_the_training_data_only)
   EXPECT_EQ(sel.candidates, 8);
 }
 
+TEST(HyperparameterSelection, the_inner_accuracy_is_that_of_models_trained_the_ordinary_way)
+{
+  // The selection reuses features across folds and gammas; its figure must be what train_model and
+  // classify give on the same inner folds.
+  const auto ds = fabl_core::testing::synthetic_dataset(3, 3);
+  std::vector<const fabl_core::LabeledSequence *> train;
+  for (const auto & s : ds.sequences) {if (s.subject != 3) {train.push_back(&s);}}
+  fabl_core::TrainingOptions o;
+  o.kind = fabl_core::FeatureKind::pyramid;
+  o.standardize = true;
+  fabl_core::HyperparameterGrid grid;
+  grid.keep_joints = {};   // no body-part stage: the figure is the gamma stage's
+  grid.gamma_modality = {0.3};
+  grid.gamma_joint = {0.05};
+  grid.levels = {2};
+  const auto sel = fabl_core::select_hyperparameters(train, ds.layout, ds.class_names, o, grid);
+  fabl_core::ConfusionMatrix expected(static_cast<int>(ds.class_names.size()));
+  auto direct = o;
+  direct.pyramid.levels = 2;
+  direct.solver.gamma_modality = 0.3;
+  direct.solver.gamma_joint = 0.05;
+  for (int held_out : {1, 2}) {
+    std::vector<const fabl_core::LabeledSequence *> inner;
+    for (const auto * s : train) {if (s->subject != held_out) {inner.push_back(s);}}
+    const auto m = fabl_core::train_model(inner, ds.layout, ds.class_names, direct);
+    for (const auto * s : train) {if (s->subject == held_out) {expected.add(s->label, m.classify(s->skeleton).label);}}
+  }
+  EXPECT_DOUBLE_EQ(sel.inner_accuracy, expected.mean_class_accuracy());
+  EXPECT_EQ(sel.levels, 2);
+}
+
+TEST(HyperparameterSelection, ties_go_to_the_simplest_model_and_threads_change_nothing)
+{
+  // Clean synthetic gestures: every candidate classifies the inner folds perfectly, so all tie.
+  const auto ds = fabl_core::testing::synthetic_dataset(3, 3);
+  std::vector<const fabl_core::LabeledSequence *> train;
+  for (const auto & s : ds.sequences) {if (s.subject != 3) {train.push_back(&s);}}
+  fabl_core::TrainingOptions o;
+  o.kind = fabl_core::FeatureKind::pyramid;
+  o.standardize = true;
+  fabl_core::HyperparameterGrid grid;
+  grid.keep_joints = {};
+  grid.gamma_modality = {0.01, 0.1};
+  grid.gamma_joint = {0.01, 0.1};
+  grid.levels = {1, 2};
+  o.solver.threads = 1;
+  const auto simple = fabl_core::select_hyperparameters(train, ds.layout, ds.class_names, o, grid);
+  ASSERT_DOUBLE_EQ(simple.inner_accuracy, 100.0) << "the data no longer make every candidate tie";
+  EXPECT_EQ(simple.levels, 1);
+  EXPECT_EQ(simple.gamma_joint, 0.1);
+  EXPECT_EQ(simple.gamma_modality, 0.1);
+  // Without the rule, a tie goes to the last candidate tried: the deepest pyramid, the larger gammas.
+  grid.one_standard_error = false;
+  const auto last = fabl_core::select_hyperparameters(train, ds.layout, ds.class_names, o, grid);
+  EXPECT_EQ(last.levels, 2);
+  EXPECT_EQ(last.gamma_joint, 0.1);
+  // The same choice on three threads.
+  grid.one_standard_error = true;
+  o.solver.threads = 3;
+  const auto threaded = fabl_core::select_hyperparameters(train, ds.layout, ds.class_names, o, grid);
+  EXPECT_EQ(threaded.levels, simple.levels);
+  EXPECT_EQ(threaded.gamma_joint, simple.gamma_joint);
+  EXPECT_EQ(threaded.gamma_modality, simple.gamma_modality);
+  EXPECT_DOUBLE_EQ(threaded.inner_accuracy, simple.inner_accuracy);
+}
+
 }  // namespace

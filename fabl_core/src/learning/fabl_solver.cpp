@@ -141,9 +141,12 @@ double default_memory_budget()
 
 }  // namespace
 
-FablFit fit_fabl(
+namespace
+{
+
+FablFit fit_from(
   const Eigen::Ref<const Eigen::MatrixXd> & X, const Eigen::Ref<const Eigen::MatrixXd> & Y,
-  const GroupStructure & groups, const SolverSettings & settings)
+  const GroupStructure & groups, const SolverSettings & settings, const Eigen::MatrixXd * start)
 {
   settings.validate();
   groups.validate();
@@ -174,6 +177,15 @@ FablFit fit_fabl(
 
   detail::GroupWeights weights(cells, groups, settings, static_cast<int>(c));
   Eigen::MatrixXd Wp = Eigen::MatrixXd::Zero(d, c);
+  if (start) {
+    if (start->rows() != d || start->cols() != c || !start->allFinite()) {
+      throw InvalidInput("fit_fabl: the start weights must be finite and [" + std::to_string(d) + " x " +
+              std::to_string(c) + "], not [" + std::to_string(start->rows()) + " x " + std::to_string(start->cols()) + "]");
+    }
+    for (Eigen::Index p = 0; p < d; ++p) {Wp.row(p) = start->row(cells.order[static_cast<std::size_t>(p)]);}
+    for (Eigen::Index i = 0; i < c; ++i) {weights.update(static_cast<int>(i), Wp.col(i));}
+    weights.mark_updated();
+  }
   if (fit.form == SolveForm::samples) {
     Eigen::MatrixXd Xp(d, n);
     for (Eigen::Index p = 0; p < d; ++p) {
@@ -193,6 +205,23 @@ FablFit fit_fabl(
   fit.bias = settings.intercept == InterceptMode::fitted ?
     Eigen::VectorXd(y_mean - fit.weights.transpose() * x_mean) : y_mean;
   return fit;
+}
+
+}  // namespace
+
+FablFit fit_fabl(
+  const Eigen::Ref<const Eigen::MatrixXd> & X, const Eigen::Ref<const Eigen::MatrixXd> & Y,
+  const GroupStructure & groups, const SolverSettings & settings)
+{
+  return fit_from(X, Y, groups, settings, nullptr);
+}
+
+FablFit fit_fabl(
+  const Eigen::Ref<const Eigen::MatrixXd> & X, const Eigen::Ref<const Eigen::MatrixXd> & Y,
+  const GroupStructure & groups, const SolverSettings & settings, const Eigen::Ref<const Eigen::MatrixXd> & start)
+{
+  const Eigen::MatrixXd s = start;
+  return fit_from(X, Y, groups, settings, &s);
 }
 
 }  // namespace fabl_core

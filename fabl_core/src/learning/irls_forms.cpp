@@ -1,5 +1,6 @@
 #include "irls_forms.hpp"
 
+#include <algorithm>
 #include <map>
 
 #include <Eigen/Cholesky>
@@ -116,9 +117,14 @@ double SamplesFormSolver::iterate(const Eigen::MatrixXd & R, GroupWeights & weig
         Z_.col(i) = llt.solve(R.col(i));
       }
     });
+  // W = A^-1 X Z: one product per run of classes (a matrix product, not one per class).
+  const int runs = static_cast<int>(std::min<Eigen::Index>(threads_, classes));
+  parallel_for(runs, runs, [&](int k, int) {
+      const auto [a, b] = run_of(classes, runs, k);
+      Wp.middleCols(a, b - a).noalias() = Xp_ * Z_.middleCols(a, b - a);
+    });
   std::vector<double> objective(static_cast<std::size_t>(classes));
   parallel_for(static_cast<int>(classes), threads_, [&](int i, int) {
-      Wp.col(i).noalias() = Xp_ * Z_.col(i);
       for (int c = 0; c < cells_.count(); ++c) {
         Wp.col(i).segment(cells_.start[static_cast<std::size_t>(c)], cells_.length(c)) *= S_(c, i);
       }

@@ -44,23 +44,11 @@ std::vector<int> most_important_joints(const FablModel & model, int count)
   return keep;
 }
 
-FablModel train_model(
+FablModel untrained_model(
   const std::vector<const LabeledSequence *> & training, const JointLayout & layout,
-  const std::vector<std::string> & class_names, const TrainingOptions & options, FablFit * fit_out)
+  const std::vector<std::string> & class_names, const TrainingOptions & options)
 {
   if (training.empty()) {throw InvalidInput("no training sequences");}
-  if (options.keep_joints < 0) {throw InvalidInput("keep_joints must be >= 0 (0: all joints)");}
-  if (options.keep_joints > 0 && options.keep_joints < layout.size()) {
-    if (options.kind != FeatureKind::pyramid) {throw InvalidInput("a body-part selection (keep_joints) needs the pyramid recipe");}
-    // FABL's joint norms of the model on all joints rank the body parts; the selected ones are trained
-    // on again alone, so that their weights (and standardisation) are fitted without the others.
-    TrainingOptions all = options;
-    all.keep_joints = 0;
-    const FablModel full = train_model(training, layout, class_names, all);
-    TrainingOptions selected = all;
-    selected.selected_joints = most_important_joints(full, options.keep_joints);
-    return train_model(training, layout, class_names, selected, fit_out);
-  }
   options.recipe.validate();
   options.pyramid.validate();
   options.solver.validate();
@@ -89,9 +77,13 @@ FablModel train_model(
             " joints, layout '" + layout.name + "' has " + std::to_string(layout.size()));
   }
 
-  std::vector<int> labels;
-  for (const auto * s : training) {labels.push_back(s->label);}
-  Eigen::MatrixXd X = feature_matrix(model, training);
+  return model;
+}
+
+void fit_on_features(FablModel & model, Eigen::MatrixXd X, const std::vector<int> & labels,
+  const TrainingOptions & options, FablFit * fit_out, const Eigen::MatrixXd * start_weights)
+{
+  model.solver = options.solver;
   if (options.standardize) {
     // Fitted on the training sequences only; a constant feature keeps scale 1 (it is centred to 0).
     model.feature_mean = X.rowwise().mean();
@@ -102,11 +94,35 @@ FablModel train_model(
     }
     X.array().colwise() /= model.feature_scale.array();
   }
-  const Eigen::MatrixXd Y = one_hot(labels, static_cast<int>(class_names.size()));
-  FablFit fit = fit_fabl(X, Y, model.feature_groups(), options.solver);
+  const Eigen::MatrixXd Y = one_hot(labels, model.class_count());
+  FablFit fit = start_weights ? fit_fabl(X, Y, model.feature_groups(), options.solver, *start_weights) :
+    fit_fabl(X, Y, model.feature_groups(), options.solver);
   model.weights = std::move(fit.weights);
   model.bias = std::move(fit.bias);
   if (fit_out) {*fit_out = std::move(fit);}
+}
+
+FablModel train_model(
+  const std::vector<const LabeledSequence *> & training, const JointLayout & layout,
+  const std::vector<std::string> & class_names, const TrainingOptions & options, FablFit * fit_out)
+{
+  if (training.empty()) {throw InvalidInput("no training sequences");}
+  if (options.keep_joints < 0) {throw InvalidInput("keep_joints must be >= 0 (0: all joints)");}
+  if (options.keep_joints > 0 && options.keep_joints < layout.size()) {
+    if (options.kind != FeatureKind::pyramid) {throw InvalidInput("a body-part selection (keep_joints) needs the pyramid recipe");}
+    // FABL's joint norms of the model on all joints rank the body parts; the selected ones are trained
+    // on again alone, so that their weights (and standardisation) are fitted without the others.
+    TrainingOptions all = options;
+    all.keep_joints = 0;
+    const FablModel full = train_model(training, layout, class_names, all);
+    TrainingOptions selected = all;
+    selected.selected_joints = most_important_joints(full, options.keep_joints);
+    return train_model(training, layout, class_names, selected, fit_out);
+  }
+  FablModel model = untrained_model(training, layout, class_names, options);
+  std::vector<int> labels;
+  for (const auto * s : training) {labels.push_back(s->label);}
+  fit_on_features(model, feature_matrix(model, training), labels, options, fit_out);
   return model;
 }
 

@@ -124,8 +124,13 @@ Eigen::VectorXd FablModel::features(const SkeletonSequence & sequence) const
     (feature_joints.empty() ? pyramid_features(sequence, layout.torso, pyramid) :
     pyramid_features(feature_sequence(sequence), feature_torso(), pyramid)) :
     histogram_features(sequence, layout.torso, recipe, ranges);
-  if (feature_mean.size() > 0) {x = ((x - feature_mean).array() / feature_scale.array()).matrix();}
-  return x;
+  return feature_mean.size() > 0 ? standardized(x) : x;
+}
+
+Eigen::VectorXd FablModel::standardized(const Eigen::Ref<const Eigen::VectorXd> & raw) const
+{
+  if (feature_mean.size() == 0) {return raw;}
+  return ((raw - feature_mean).array() / feature_scale.array()).matrix();
 }
 
 }  // namespace fabl_core

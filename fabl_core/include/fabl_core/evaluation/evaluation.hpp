@@ -43,6 +43,20 @@ struct HyperparameterGrid
   std::vector<int> keep_joints{0, 12, 10, 8};
   /// Inner folds when the training data hold a single subject (then split by sequence).
   int single_subject_folds{4};
+  /// At most this many inner folds by subject: with more training subjects, several share a fold (dealt
+  /// round-robin in ascending order). Each fold costs a fit of every candidate.
+  int max_inner_folds{5};
+  /// Of the candidates within one standard error (over the inner folds) of the best inner accuracy, take
+  /// the simplest: the shallowest pyramid, then the largest gamma_joint, then gamma_modality. Off: the best
+  /// (on a tie the deepest pyramid, then the larger gammas).
+  bool one_standard_error{true};
+  /// Fit the gammas of one depth and inner fold as a path, each from the previous fit's weights.
+  bool warm_start{true};
+  /// IRLS iteration limit of the inner fits (at most the options' own). They only rank candidates, and
+  /// the last iterations of the sparse ones shrink groups already on their way to zero (MSR Action3D
+  /// cs20: the same choice and accuracy with 20 as with 50, in half the time); the final model is fitted
+  /// with the options' limit.
+  int inner_max_iterations{20};
 };
 
 /// What the inner cross-validation chose for one outer fold.

@@ -101,6 +101,14 @@ FablFit fit_fabl(
   const Eigen::Ref<const Eigen::MatrixXd> & X, const Eigen::Ref<const Eigen::MatrixXd> & Y,
   const GroupStructure & groups, const SolverSettings & settings);
 
+/// As above, the IRLS starting from @p start [d x c] (e.g. the fit of the same X and Y with neighbouring
+/// gammas) instead of W = 0: fewer iterations along a path of gammas towards the same optimum (the
+/// problem is convex; the result agrees with a cold start to within the tolerance).
+/// @throws InvalidInput also when @p start is not [d x c] or not finite.
+FablFit fit_fabl(
+  const Eigen::Ref<const Eigen::MatrixXd> & X, const Eigen::Ref<const Eigen::MatrixXd> & Y,
+  const GroupStructure & groups, const SolverSettings & settings, const Eigen::Ref<const Eigen::MatrixXd> & start);
+
 /// The objective above at (W, b), with X and Y as given (not centred).
 double fabl_objective(
   const Eigen::Ref<const Eigen::MatrixXd> & X, const Eigen::Ref<const Eigen::MatrixXd> & Y,

@@ -43,6 +43,20 @@ std::vector<int> most_important_joints(const FablModel & model, int count);
 /// Feature matrix [d x n] of @p sequences, one column each.
 Eigen::MatrixXd feature_matrix(const FablModel & model, const std::vector<const LabeledSequence *> & sequences);
 
+/// The steps of train_model, for callers that reuse features (hyperparameter selection): a model with
+/// everything but its weights and standardisation (histogram ranges fitted on @p training unless fixed),
+/// whose features() are the raw features. No body-part selection (keep_joints) here.
+/// @throws InvalidInput as train_model.
+FablModel untrained_model(
+  const std::vector<const LabeledSequence *> & training, const JointLayout & layout,
+  const std::vector<std::string> & class_names, const TrainingOptions & options);
+
+/// Fits @p model (from untrained_model) on its raw features @p X [d x n] of sequences labelled
+/// @p labels: the standardisation (when options.standardize) and the solver, with options.solver, from
+/// @p start_weights when given (fit_fabl's warm start: a model fitted on the same X with other gammas).
+void fit_on_features(FablModel & model, Eigen::MatrixXd X, const std::vector<int> & labels,
+  const TrainingOptions & options, FablFit * fit = nullptr, const Eigen::MatrixXd * start_weights = nullptr);
+
 /// Trains a model on @p training. @p fit, when given, receives the solver's report.
 /// @throws InvalidInput for no sequences, labels outside class_names, sequences that do not fit the layout.
 FablModel train_model(

@@ -74,6 +74,8 @@ struct FablModel
   /// The feature vector of @p sequence, [feature_dimension()].
   /// @throws InvalidInput when the sequence does not fit the layout or is empty.
   Eigen::VectorXd features(const SkeletonSequence & sequence) const;
+  /// @p raw features scaled as features() scales them (by feature_mean and feature_scale, when set).
+  Eigen::VectorXd standardized(const Eigen::Ref<const Eigen::VectorXd> & raw) const;
 
   /// Scores of a feature vector. No checks: this is the hot path; the caller guarantees the size.
   Classification classify_features(const Eigen::Ref<const Eigen::VectorXd> & x) const;
