@@ -99,9 +99,10 @@ void check_header(const std::vector<std::string> & f, const JointLayout & layout
   }
 }
 
-}  // namespace
-
-std::string generic_manifest_layout(const std::string & manifest)
+/// Calls row(columns, fields, line number) for each row of the manifest after its header line (columns
+/// by name: file, label, subject required; layout, and start with end, optional), until it returns false.
+template<typename Row>
+void for_each_manifest_row(const std::string & manifest, Row && row)
 {
   std::ifstream in(manifest);
   if (!in) {throw ParseError(manifest, 0, "cannot open manifest");}
@@ -114,13 +115,23 @@ std::string generic_manifest_layout(const std::string & manifest)
     const auto f = split_csv(line);
     if (column.empty()) {
       column = manifest_columns(f, manifest, line_no);
-      if (!column.count("layout")) {return "";}
-      continue;
+    } else if (!row(column, f, line_no)) {
+      return;
     }
-    const auto at = column["layout"];
-    if (at < f.size() && !f[at].empty()) {return f[at];}
   }
-  return "";
+}
+
+}  // namespace
+
+std::string generic_manifest_layout(const std::string & manifest)
+{
+  std::string layout;
+  for_each_manifest_row(manifest, [&](auto & column, const std::vector<std::string> & f, std::size_t) {
+      const auto it = column.find("layout");
+      if (it != column.end() && it->second < f.size()) {layout = f[it->second];}
+      return layout.empty() && it != column.end();
+    });
+  return layout;
 }
 
 SkeletonSequence read_generic_sequence(const std::string & path, const JointLayout & layout,
@@ -186,25 +197,13 @@ Dataset read_generic_dataset(const std::string & manifest, const JointLayout & l
   const GenericReadOptions & options, std::vector<std::string> * notes)
 {
   namespace fs = std::filesystem;
-  std::ifstream in(manifest);
-  if (!in) {throw ParseError(manifest, 0, "cannot open manifest");}
   const fs::path base = fs::path(manifest).parent_path();
   Dataset ds;
   ds.name = "generic";
   ds.layout = layout;
   std::map<std::string, int> classes;
-  std::string line;
-  std::size_t line_no = 0;
-  // Columns by name from the header: file, label, subject required; layout, and start with end, optional.
-  std::map<std::string, std::size_t> column;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (!is_content(line)) {continue;}
-    const auto f = split_csv(line);
-    if (column.empty()) {
-      column = manifest_columns(f, manifest, line_no);
-      continue;
-    }
+  for_each_manifest_row(manifest, [&](std::map<std::string, std::size_t> & column, const std::vector<std::string> & f,
+    std::size_t line_no) {
     const auto cell = [&](const char * name) -> std::string {
         const auto it = column.find(name);
         return it == column.end() || it->second >= f.size() ? std::string() : f[it->second];
@@ -277,7 +276,8 @@ Dataset read_generic_dataset(const std::string & manifest, const JointLayout & l
     seq.subject = static_cast<int>(subject);
     seq.id = f2[0] + (cell("start").empty() ? "" : "@" + cell("start") + "-" + cell("end"));
     ds.sequences.push_back(std::move(seq));
-  }
+    return true;
+  });
   if (ds.sequences.empty()) {throw ParseError(manifest, 0, "manifest lists no sequences");}
   return ds;
 }
