@@ -132,7 +132,7 @@ if(BUILD_TESTING)
   fabl_idl_cyclone_types(cyclone_sources ${cyclone_gen} builtin_interfaces/msg/Time std_msgs/msg/Header
     fabl_idl/msg/Skeleton fabl_idl/msg/SkeletonArray fabl_idl/msg/Behavior)
   add_executable(test_cyclone_interop test/test_cyclone_interop.cpp ${cyclone_sources})
-  target_include_directories(test_cyclone_interop PRIVATE ${cyclone_gen})
+  target_include_directories(test_cyclone_interop PRIVATE ${cyclone_gen} ${CMAKE_CURRENT_SOURCE_DIR}/include)   # testing/test_domain.hpp
   target_link_libraries(test_cyclone_interop PRIVATE fabl_core::fabl_tools CycloneDDS::ddsc GTest::gtest GTest::gtest_main)
   target_compile_definitions(test_cyclone_interop PRIVATE FABL_DDS_NODE_EXECUTABLE="$<TARGET_FILE:fabl_dds_node>")
   add_dependencies(test_cyclone_interop fabl_dds_node)

@@ -71,7 +71,9 @@ if(BUILD_TESTING)
     rmw_dds_common/msg/Gid rmw_dds_common/msg/NodeEntitiesInfo rmw_dds_common/msg/ParticipantEntitiesInfo)
   add_executable(test_ros_graph test_ros_graph.cpp ${cyclone_sources})
   target_compile_features(test_ros_graph PRIVATE cxx_std_17)
-  target_include_directories(test_ros_graph PRIVATE ${cyclone_gen})
+  # The header-only fabl_dds_node/testing/test_domain.hpp only: this test links none of the project's code.
+  target_include_directories(test_ros_graph PRIVATE ${cyclone_gen}
+    $<TARGET_PROPERTY:fabl_dds_node::fabl_dds_node_lib,INTERFACE_INCLUDE_DIRECTORIES>)
   target_link_libraries(test_ros_graph PRIVATE CycloneDDS::ddsc GTest::gtest GTest::gtest_main)
   target_compile_definitions(test_ros_graph PRIVATE
     FABL_INSTALL_ROOT="${FABL_INSTALL_ROOT}" FABL_TASK_FILE="${FABL_INSTALL_ROOT}/fabl_baxter_bridge/share/fabl_baxter_bridge/config/serving_drinks.yaml"

@@ -37,6 +37,7 @@
 #include "fabl_idl/msg/BridgeStatusPubSubTypes.h"
 #include "fabl_idl/msg/RecognizerStatisticsPubSubTypes.h"
 #include "fabl_idl/msg/SkeletonArrayPubSubTypes.h"
+#include "fabl_dds_node/testing/test_domain.hpp"
 
 
 namespace
@@ -101,8 +102,7 @@ protected:
 
   void SetUp() override
   {
-    static int domain = 200 + static_cast<int>(::getpid() % 30);   // apart from the other tests' domains
-    ::setenv("ROS_DOMAIN_ID", std::to_string(domain++).c_str(), 1);
+    ::setenv("ROS_DOMAIN_ID", std::to_string(fabl_dds_node::testing::reserve_test_domain()).c_str(), 1);
     ::setenv("ROS_LOCALHOST_ONLY", "1", 1);
     using fabl_dds_node::type_support;
     auto options = fabl_dds_node::participant_options_from_environment("fault_test");

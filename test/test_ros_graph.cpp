@@ -24,6 +24,7 @@
 #include <dds/dds.h>
 
 #include "rmw_dds_common/msg/ParticipantEntitiesInfo.h"   // Cyclone's C types (idlc)
+#include "fabl_dds_node/testing/test_domain.hpp"
 
 extern char ** environ;
 
@@ -64,7 +65,7 @@ class RosGraph : public ::testing::Test
 protected:
   void SetUp() override
   {
-    domain_ = 100 + static_cast<int>(::getpid() % 40);
+    domain_ = fabl_dds_node::testing::reserve_test_domain();
     setenv("CYCLONEDDS_URI",
       "<CycloneDDS><Domain id=\"any\"><General><Interfaces><NetworkInterface address=\"127.0.0.1\"/></Interfaces>"
       "<AllowMulticast>false</AllowMulticast></General><Discovery><ParticipantIndex>auto</ParticipantIndex>"

@@ -26,6 +26,7 @@
 #include "fabl_idl/msg/BridgeCommandPubSubTypes.h"
 #include "fabl_idl/msg/BridgeStatusPubSubTypes.h"
 #include "fabl_idl/msg/SkeletonArrayPubSubTypes.h"
+#include "fabl_dds_node/testing/test_domain.hpp"
 
 namespace
 {
@@ -48,7 +49,7 @@ protected:
     ASSERT_EQ(std::system(("bash " FABL_CREATE_KEYSTORE " " + d + "/keystore > /dev/null").c_str()), 0);
     ASSERT_EQ(std::system((fabl + " -q synth --out " + d + "/train --subjects 1,2,3,4 --repetitions 10 --idle-class").c_str()), 0);
     ASSERT_EQ(std::system((fabl + " -q train --data " + d + "/train -o " + d + "/model.yaml > /dev/null").c_str()), 0);
-    domain_ = 230 - static_cast<int>(::getpid() % 3);
+    domain_ = fabl_dds_node::testing::reserve_test_domain();
     ::setenv("ROS_DOMAIN_ID", std::to_string(domain_).c_str(), 1);
     ::setenv("ROS_LOCALHOST_ONLY", "1", 1);
     ::setenv("ROS_SECURITY_ENABLE", "true", 1);

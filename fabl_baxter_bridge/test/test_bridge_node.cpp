@@ -24,6 +24,7 @@
 #include "fabl_dds_node/testing/inbox.hpp"
 #include "fabl_idl/msg/BehaviorPubSubTypes.h"
 #include "fabl_idl/msg/BridgeCommandPubSubTypes.h"
+#include "fabl_dds_node/testing/test_domain.hpp"
 
 namespace
 {
@@ -40,7 +41,7 @@ class BridgeNodeTest : public ::testing::Test
 protected:
   void SetUp() override
   {
-    options_.domain_id = 60 + static_cast<int>(::getpid() % 50);
+    options_.domain_id = fabl_dds_node::testing::reserve_test_domain();
     options_.localhost_only = true;
     auto task = load_task(std::string(FABL_CONFIG_DIR) + "/serving_drinks.yaml");
     task.settings.speed_fraction = 1.0;   // short motions for the test

@@ -18,6 +18,7 @@
 #include "fabl_baxter_bridge/simulated_arm.hpp"
 #include "fabl_dds_node/testing/inbox.hpp"
 #include "sensor_msgs/msg/JointStatePubSubTypes.h"
+#include "fabl_dds_node/testing/test_domain.hpp"
 
 namespace
 {
@@ -31,7 +32,7 @@ class ClosedLoopTest : public ::testing::Test
 protected:
   void SetUp() override
   {
-    options_.domain_id = 170 + static_cast<int>(::getpid() % 28);
+    options_.domain_id = fabl_dds_node::testing::reserve_test_domain();
     options_.localhost_only = true;
     task_ = load_task(std::string(FABL_CONFIG_DIR) + "/serving_drinks.yaml");
     peer_ = std::make_unique<fabl_dds_node::DdsParticipant>(options_, "robot", fabl_dds_node::DdsParticipant::Graph::hidden);

@@ -28,6 +28,7 @@
 #include "fabl_idl/msg/BehaviorPubSubTypes.h"
 #include "fabl_idl/msg/RecognizerStatisticsPubSubTypes.h"
 #include "fabl_idl/msg/SkeletonArrayPubSubTypes.h"
+#include "fabl_dds_node/testing/test_domain.hpp"
 
 namespace recognizer_node_test
 {
@@ -46,8 +47,7 @@ inline std::shared_ptr<const fabl_core::FablModel> model()
 
 inline int next_domain()
 {
-  static std::atomic<int> d{120 + static_cast<int>(::getpid() % 50)};
-  return d++;
+  return fabl_dds_node::testing::reserve_test_domain();
 }
 
 template<typename Msg>

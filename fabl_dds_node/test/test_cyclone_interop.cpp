@@ -21,6 +21,7 @@
 #include "fabl_core/learning/training.hpp"
 #include "fabl_idl/msg/Behavior.h"        // Cyclone's C types (idlc), not Fast DDS's
 #include "fabl_idl/msg/SkeletonArray.h"
+#include "fabl_dds_node/testing/test_domain.hpp"
 
 extern char ** environ;
 
@@ -45,7 +46,7 @@ class CycloneInterop : public ::testing::Test
 protected:
   void SetUp() override
   {
-    domain_ = 180 + static_cast<int>(::getpid() % 40);
+    domain_ = fabl_dds_node::testing::reserve_test_domain();
     // Loopback only, no multicast; Fast DDS participants sit at the well-known unicast ports.
     setenv("CYCLONEDDS_URI",
       "<CycloneDDS><Domain id=\"any\"><General><Interfaces><NetworkInterface address=\"127.0.0.1\"/></Interfaces>"

@@ -24,6 +24,7 @@
 #include "tf2_msgs/msg/TFMessagePubSubTypes.h"
 #include "tracker_recordings.hpp"
 #include "visualization_msgs/msg/MarkerArrayPubSubTypes.h"
+#include "fabl_dds_node/testing/test_domain.hpp"
 
 namespace
 {
@@ -33,8 +34,7 @@ using fabl_dds_node::InputKind;
 
 int next_domain()
 {
-  static std::atomic<int> d{170 + static_cast<int>(::getpid() % 40)};
-  return d++;
+  return fabl_dds_node::testing::reserve_test_domain();
 }
 
 struct Decision
