@@ -16,6 +16,13 @@ namespace
 namespace fs = std::filesystem;
 const std::string kLayouts = std::string(FABL_CONFIG_SOURCE_DIR) + "/layouts/";
 
+/// The generic-format tests' layout: a torso and two joints.
+fabl_core::JointLayout three_joints()
+{
+  return fabl_core::parse_joint_layout(
+    "name: three\ntorso: t\njoints:\n  - {name: t}\n  - {name: a, parent: t}\n  - {name: b, parent: t}\n", "three");
+}
+
 /// One CAD-60 line: frame, 11 x (9 orientation, conf, x y z mm, conf), 4 x (x y z mm, conf), trailing comma.
 std::string cad60_line(int frame, double offset_mm)
 {
@@ -104,8 +111,7 @@ TEST_F(DatasetReaders, cad60_dataset_reports_missing_and_unlabelled_sequences)
 
 TEST_F(DatasetReaders, generic_manifest_and_sequences)
 {
-  const auto three = fabl_core::parse_joint_layout(
-    "name: three\ntorso: t\njoints:\n  - {name: t}\n  - {name: a, parent: t}\n  - {name: b, parent: t}\n", "three");
+  const auto three = three_joints();
   write("seq1.csv", "t,x1,y1,z1,x2,y2,z2,x3,y3,z3\n0,0,0,0,1,0,0,0,1,0\n0.033,0,0,0,1,0.1,0,0,1,0\n");
   write("seq2.csv", "0,0,0,0,1,0,0,0,1,0\n");
   const auto m = write("manifest.csv", "# my recordings\nfile,label,subject\nseq1.csv,wave,1\nseq2.csv,bow,2\n");
@@ -121,8 +127,7 @@ TEST_F(DatasetReaders, generic_manifest_and_sequences)
 
 TEST_F(DatasetReaders, generic_manifest_start_end_columns_cut_segments_of_a_long_recording)
 {
-  const auto three = fabl_core::parse_joint_layout(
-    "name: three\ntorso: t\njoints:\n  - {name: t}\n  - {name: a, parent: t}\n  - {name: b, parent: t}\n", "three");
+  const auto three = three_joints();
   auto none = [](const std::string &) -> fabl_core::JointLayout {throw fabl_core::ConfigError("none");};
   std::string session;
   for (int t = 0; t < 10; ++t) {session += std::to_string(t * 0.5) + ",0,0,0," + std::to_string(t) + ",0,0,0,1,0\n";}
@@ -149,8 +154,7 @@ TEST_F(DatasetReaders, generic_manifest_start_end_columns_cut_segments_of_a_long
 
 TEST_F(DatasetReaders, generic_malformed_files_name_file_and_line)
 {
-  const auto three = fabl_core::parse_joint_layout(
-    "name: three\ntorso: t\njoints:\n  - {name: t}\n  - {name: a, parent: t}\n  - {name: b, parent: t}\n", "three");
+  const auto three = three_joints();
   auto none = [](const std::string &) -> fabl_core::JointLayout {throw fabl_core::ConfigError("none");};
   write("short.csv", "0,0,0,0,1,0,0,0,1,0\n0.1,0,0,0,1,0,0,0,1\n");
   write("nan.csv", "0,0,0,0,1,0,0,0,1,0\n0.1,0,0,nan,1,0,0,0,1,0\n");
@@ -199,8 +203,7 @@ TEST_F(DatasetReaders, a_generic_header_is_checked_against_the_layouts_joint_nam
 
 TEST_F(DatasetReaders, generic_nan_frames_are_refused_or_dropped_and_counted)
 {
-  const auto three = fabl_core::parse_joint_layout(
-    "name: three\ntorso: t\njoints:\n  - {name: t}\n  - {name: a, parent: t}\n  - {name: b, parent: t}\n", "three");
+  const auto three = three_joints();
   write("lost.csv", "0,0,0,0,1,0,0,0,1,0\n0.1,nan,nan,nan,1,0,0,0,1,0\n0.2,0,0,0,1,inf,0,0,1,0\n0.3,0,0,0,2,0,0,0,1,0\n");
   const auto file = (dir_ / "lost.csv").string();
   expect_parse_error([&] {fabl_core::read_generic_sequence(file, three);}, "lost.csv", 2);
@@ -228,8 +231,7 @@ TEST_F(DatasetReaders, generic_nan_frames_are_refused_or_dropped_and_counted)
 
 TEST_F(DatasetReaders, the_generic_manifest_names_its_layout_and_mappings_are_recorded)
 {
-  const auto three = fabl_core::parse_joint_layout(
-    "name: three\ntorso: t\njoints:\n  - {name: t}\n  - {name: a, parent: t}\n  - {name: b, parent: t}\n", "three");
+  const auto three = three_joints();
   const auto two = fabl_core::parse_joint_layout(
     "name: two\ntorso: t\njoints:\n  - {name: t}\n  - {name: a, parent: t}\nmaps_to:\n  three: {t: [t], a: [a], b: [a]}\n",
     "two");

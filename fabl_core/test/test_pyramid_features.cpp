@@ -156,16 +156,28 @@ TEST(HyperparameterSelection, picks_a_grid_point_from_the_training_data_only)
   EXPECT_EQ(sel.candidates, 8);
 }
 
+std::vector<const fabl_core::LabeledSequence *> sequences_except_subject(const fabl_core::Dataset & ds, int subject)
+{
+  std::vector<const fabl_core::LabeledSequence *> out;
+  for (const auto & s : ds.sequences) {if (s.subject != subject) {out.push_back(&s);}}
+  return out;
+}
+
+fabl_core::TrainingOptions standardised_pyramid()
+{
+  fabl_core::TrainingOptions o;
+  o.kind = fabl_core::FeatureKind::pyramid;
+  o.standardize = true;
+  return o;
+}
+
 TEST(HyperparameterSelection, the_inner_accuracy_is_that_of_models_trained_the_ordinary_way)
 {
   // The selection reuses features across folds and gammas; its figure must be what train_model and
   // classify give on the same inner folds.
   const auto ds = fabl_core::testing::synthetic_dataset(3, 3);
-  std::vector<const fabl_core::LabeledSequence *> train;
-  for (const auto & s : ds.sequences) {if (s.subject != 3) {train.push_back(&s);}}
-  fabl_core::TrainingOptions o;
-  o.kind = fabl_core::FeatureKind::pyramid;
-  o.standardize = true;
+  const auto train = sequences_except_subject(ds, 3);
+  auto o = standardised_pyramid();
   fabl_core::HyperparameterGrid grid;
   grid.keep_joints = {};   // no body-part stage: the figure is the gamma stage's
   grid.gamma_modality = {0.3};
@@ -191,11 +203,8 @@ TEST(HyperparameterSelection, ties_go_to_the_simplest_model_and_threads_change_n
 {
   // Clean synthetic gestures: every candidate classifies the inner folds perfectly, so all tie.
   const auto ds = fabl_core::testing::synthetic_dataset(3, 3);
-  std::vector<const fabl_core::LabeledSequence *> train;
-  for (const auto & s : ds.sequences) {if (s.subject != 3) {train.push_back(&s);}}
-  fabl_core::TrainingOptions o;
-  o.kind = fabl_core::FeatureKind::pyramid;
-  o.standardize = true;
+  const auto train = sequences_except_subject(ds, 3);
+  auto o = standardised_pyramid();
   fabl_core::HyperparameterGrid grid;
   grid.keep_joints = {};
   grid.gamma_modality = {0.01, 0.1};
