@@ -6,6 +6,7 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
 #include "fabl_core/errors.hpp"
+#include "fabl_idl/message_definitions.hpp"
 
 namespace fabl_dds_node
 {
@@ -67,6 +68,7 @@ BagRecorder::BagRecorder(DdsParticipant & dds, rosbag2::BagWriter & writer,
     rosbag2::TopicInfo info;
     info.name = name;
     info.type = type;
+    info.message_definition = fabl_idl::ros2msg_definition(type);
     writer_.add_topic(info);
     listeners_.push_back(std::make_unique<TopicListener>(*this, name, support));
   }

@@ -113,6 +113,12 @@ TEST(Rosbag2Read, the_talker_bags_hold_hello_world_in_order_in_both_storages)
     EXPECT_EQ(topic->type, "std_msgs/msg/String");
     EXPECT_EQ(topic->serialization_format, "cdr");
     EXPECT_NE(topic->offered_qos_profiles.find("durability: 2"), std::string::npos);
+    // The definitions ROS 2 stored with the types (MCAP schemas, sqlite3's message_definitions).
+    EXPECT_NE(topic->message_definition.find("string data"), std::string::npos) << topic->message_definition;
+    if (std::string(folder) == "mcap_talker") {
+      EXPECT_NE(reader.topic("/rosout")->message_definition.find(std::string(80, '=') + "\nMSG: builtin_interfaces/Time\n"),
+        std::string::npos);
+    }
     std::vector<BagMessage> all;
     count_messages(reader, &all);
     int next = 0;
@@ -171,10 +177,10 @@ protected:
   {
     const auto bag = dir_ / name;
     BagWriter w(bag, GetParam());
-    TopicInfo a{"/fabl/skeletons", "std_msgs/msg/String", "cdr", "- history: 1\n  depth: 10", "", 0};
-    TopicInfo b{"/fabl/behaviors", "std_msgs/msg/String", "cdr", "", "", 0};
-    w.add_topic(a, "string data\n");
-    w.add_topic(b, "string data\n");
+    TopicInfo a{"/fabl/skeletons", "std_msgs/msg/String", "cdr", "- history: 1\n  depth: 10", "", 0, "string data\n"};
+    TopicInfo b{"/fabl/behaviors", "std_msgs/msg/String", "cdr", "", "", 0, "string data\n"};
+    w.add_topic(a);
+    w.add_topic(b);
     for (int i = 0; i < messages; ++i) {
       w.write(a.name, 1'000'000'000LL + i * 33'000'000LL, encode_string("skeleton " + std::to_string(i) + std::string(2000, 'x')));
       if (i % 3 == 0) {w.write(b.name, 1'000'000'000LL + i * 33'000'000LL + 1, encode_string("behavior " + std::to_string(i)));}
@@ -210,6 +216,7 @@ TEST_P(Rosbag2Write, a_written_bag_reads_back_message_for_message)
     }
   }
   EXPECT_EQ(reader.topic("/fabl/skeletons")->offered_qos_profiles, "- history: 1\n  depth: 10");
+  EXPECT_EQ(reader.topic("/fabl/skeletons")->message_definition, "string data\n");
   // The storage file alone reads the same (its own tables or channels).
   BagReader lone(bag / (std::string("recording_0") + ext));
   EXPECT_EQ(lone.metadata().message_count, reader.metadata().message_count);

@@ -14,6 +14,7 @@
 
 #include "fabl_core/model/model_io.hpp"
 #include "fabl_core/testing/synthetic_data.hpp"
+#include "fabl_idl/message_definitions.hpp"
 #include "fabl_dds_node/bag_recorder.hpp"
 #include "fabl_dds_node/bag_skeletons.hpp"
 #include "fabl_dds_node/dds_participant.hpp"
@@ -362,6 +363,9 @@ TEST_F(TrackerNodeTest, a_recorded_bag_replays_to_the_decisions_recorded_with_it
   std::vector<Decision> in_bag;
   {
     fabl_dds_node::rosbag2::BagReader reader(dir);
+    // Each topic carries its type's definition, as ROS 2's recorder stores it.
+    EXPECT_EQ(reader.topic("/fabl/skeletons")->message_definition, fabl_idl::ros2msg_definition("fabl_idl/msg/SkeletonArray"));
+    EXPECT_NE(reader.topic("/fabl/behaviors")->message_definition.find("\nMSG: std_msgs/Header\n"), std::string::npos);
     fabl_dds_node::Sample b(fabl_dds_node::message_type("fabl_idl/msg/Behavior"));
     fabl_dds_node::rosbag2::BagMessage m;
     while (reader.next(m)) {

@@ -40,6 +40,12 @@ BagReader::BagReader(const std::filesystem::path & bag)
             "' (whole-file compression) is not supported; decompress the bag first (ros2 bag convert)");
   }
   open_file(0);
+  // metadata.yaml has no definitions; the storage file has them.
+  for (const auto & stored : storage_->topics()) {
+    for (auto & t : metadata_.topics) {
+      if (t.name == stored.name && t.type == stored.type) {t.message_definition = stored.message_definition;}
+    }
+  }
 }
 
 BagReader::~BagReader() = default;

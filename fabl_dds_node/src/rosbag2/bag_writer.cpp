@@ -34,13 +34,13 @@ BagWriter::~BagWriter()
   }
 }
 
-void BagWriter::add_topic(const TopicInfo & topic, const std::string & message_definition)
+void BagWriter::add_topic(const TopicInfo & topic)
 {
   if (closed_) {throw BagError(folder_.string() + ": the bag is closed");}
   if (topic_index_.count(topic.name)) {throw BagError(folder_.string() + ": topic " + topic.name + " added twice");}
   TopicInfo t = topic;
   t.message_count = 0;
-  storage_->add_topic(t, message_definition);
+  storage_->add_topic(t, t.message_definition);
   topic_index_[t.name] = metadata_.topics.size();
   metadata_.topics.push_back(std::move(t));
 }

@@ -137,12 +137,16 @@ private:
         }
       case mcap::schema: {
           const auto id = c.integer<std::uint16_t>();
-          auto name = c.string();   // the type's name; its encoding and definition are not needed
-          const auto [s, added] = schemas_.emplace(id, name);
+          Schema schema;
+          schema.name = c.string();
+          const auto encoding = c.string();
+          schema.definition = c.string();
+          if (encoding != "ros2msg") {schema.definition.clear();}   // ros2idl or none: not a .msg text
+          const auto [s, added] = schemas_.emplace(id, schema);
           // A writer may repeat a record (in chunks, in the summary), never give its id a second meaning.
-          if (!added && s->second != name) {
-            throw BagError(c.where() + ": schema " + std::to_string(id) + " is redefined as '" + name +
-                    "' (it was '" + s->second + "')");
+          if (!added && s->second.name != schema.name) {
+            throw BagError(c.where() + ": schema " + std::to_string(id) + " is redefined as '" + schema.name +
+                    "' (it was '" + s->second.name + "')");
           }
           break;
         }
@@ -163,7 +167,8 @@ private:
             const auto s = schemas_.find(schema);
             if (s == schemas_.end()) {throw BagError(c.where() + ": channel " + ch.topic.name + " names schema " +
                       std::to_string(schema) + ", which comes nowhere before it");}
-            ch.topic.type = s->second;
+            ch.topic.type = s->second.name;
+            ch.topic.message_definition = s->second.definition;
           }
           const auto [existing, added] = channels_.emplace(id, ch);
           if (!added && (existing->second.topic.name != ch.topic.name || existing->second.topic.type != ch.topic.type)) {
@@ -216,7 +221,11 @@ private:
   }
 
   std::string file_;
-  std::map<std::uint16_t, std::string> schemas_;
+  struct Schema
+  {
+    std::string name, definition;
+  };
+  std::map<std::uint16_t, Schema> schemas_;
   std::map<std::uint16_t, Channel> channels_;
   std::map<std::uint16_t, std::uint64_t> counts_;
   std::vector<TopicInfo> topics_;

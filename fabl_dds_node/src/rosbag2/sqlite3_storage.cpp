@@ -107,6 +107,16 @@ public:
       topics_.push_back(std::move(topic));
     }
     if (rc != SQLITE_DONE) {db_.fail("reading the topics table");}
+    if (db_.has_column("message_definitions", "encoded_message_definition")) {   // from schema version 4 on
+      Database::Statement d(db_, "SELECT topic_type, encoding, encoded_message_definition FROM message_definitions");
+      while ((rc = sqlite3_step(d.get())) == SQLITE_ROW) {
+        if (text(d.get(), 1) != std::string("ros2msg")) {continue;}
+        for (auto & topic : topics_) {
+          if (topic.type == text(d.get(), 0)) {topic.message_definition = text(d.get(), 2);}
+        }
+      }
+      if (rc != SQLITE_DONE) {db_.fail("reading the message_definitions table");}
+    }
     Database::Statement c(db_, "SELECT topic_id, COUNT(*) FROM messages GROUP BY topic_id");
     while ((rc = sqlite3_step(c.get())) == SQLITE_ROW) {
       const auto it = names_.find(sqlite3_column_int64(c.get(), 0));

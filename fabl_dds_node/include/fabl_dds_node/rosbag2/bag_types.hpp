@@ -32,6 +32,9 @@ struct TopicInfo
   std::string offered_qos_profiles;       ///< rosbag2's YAML list of QoS profiles (may be empty)
   std::string type_description_hash;      ///< RIHS01_… or empty
   std::uint64_t message_count{0};
+  /// The type's definition as the bag stores it (encoding ros2msg: the .msg text and those of the types it
+  /// uses); empty when the bag holds none. Written as the MCAP schema and into sqlite3's message_definitions.
+  std::string message_definition;
 };
 
 struct BagMessage

@@ -24,9 +24,9 @@ public:
   BagWriter(const BagWriter &) = delete;
   BagWriter & operator=(const BagWriter &) = delete;
 
-  /// Declares a topic before its first message. `message_definition` is the type's .msg text (MCAP keeps it
-  /// as the channel's schema, ros2msg encoding, so that tools can decode without the type installed).
-  void add_topic(const TopicInfo & topic, const std::string & message_definition = "");
+  /// Declares a topic before its first message. Its `message_definition` (fabl_idl::ros2msg_definition())
+  /// becomes the type's schema, so that tools can decode the bag without the type installed.
+  void add_topic(const TopicInfo & topic);
   /// Appends one serialized message (CDR with encapsulation) of a declared topic.
   void write(const std::string & topic, std::int64_t timestamp_ns, const std::vector<std::uint8_t> & data);
   /// Finishes the storage file and writes metadata.yaml. Throws BagError; idempotent.
