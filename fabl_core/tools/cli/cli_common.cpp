@@ -8,6 +8,8 @@
 #include <iostream>
 #include <sstream>
 
+#include <fmt/format.h>
+
 #include "fabl_core/datasets/baxter_reader.hpp"
 #include "fabl_core/datasets/cad60_reader.hpp"
 #include "fabl_core/datasets/generic_reader.hpp"
@@ -56,7 +58,8 @@ void add_model_options(CLI::App & app, ModelOptions & o)
     "Feature recipe: 'paper' (the authors' histograms), 'pyramid' (body-size-normalised temporal-pyramid "
     "statistics of the same four modalities, standardised) or 'default' (= pyramid)")
   ->check(CLI::IsMember({"paper", "pyramid", "default"}))->capture_default_str();
-  app.add_option("--levels", o.levels, "Temporal pyramid levels of the pyramid recipe (3: 1 + 2 + 4 segments)")
+  app.add_option("--levels", o.levels, "Temporal pyramid levels of the pyramid recipe (2: the whole and its halves; "
+    "3: and its quarters)")
   ->check(CLI::Range(1, 6))->capture_default_str();
   app.add_option("--keep-joints", o.keep_joints,
     "Body-part selection (pyramid recipe): keep the torso and the K-1 joints FABL's joint norms rank highest, "
@@ -69,11 +72,14 @@ void add_model_options(CLI::App & app, ModelOptions & o)
   // (its IRLS weights 1/(2|w_g|)): the same solution for lambda = 2 gamma. Said where the option is.
   app.add_option("--gamma-modality", o.gamma_modality, "Weight of the norm over feature modalities, in this solver's "
     "convention: the objective is 1/2 |X'W + 1b' - Y|^2 + gamma sum |w_g|, so gamma is HALF the paper's lambda "
-    "(the paper's lambda_view = 2 x this)")
-  ->check(CLI::NonNegativeNumber)->capture_default_str();
+    "(the paper's lambda_view = 2 x this). Default: " + fmt::format("{}", kDefaultRecipeGammaModality) +
+    " for the default recipe (the choice --select makes most often on the four data sets), " +
+    fmt::format("{}", kPaperRecipeGammaModality) + " for the paper recipe (the authors')")
+  ->check(CLI::NonNegativeNumber);
   app.add_option("--gamma-joint", o.gamma_joint, "Weight of the norm over body parts (joints), in the same convention: "
-    "half the paper's lambda_joint")
-  ->check(CLI::NonNegativeNumber)->capture_default_str();
+    "half the paper's lambda_joint. Default: " + fmt::format("{}", kDefaultRecipeGammaJoint) + " for the default "
+    "recipe, " + fmt::format("{}", kPaperRecipeGammaJoint) + " for the paper recipe")
+  ->check(CLI::NonNegativeNumber);
   app.add_option("--intercept", o.intercept,
     "'fitted' (centre X, b = mean(Y) - W^T mean(X)) or 'paper' (b = class frequencies, X not centred)")
   ->check(CLI::IsMember({"fitted", "paper"}))->capture_default_str();
@@ -190,8 +196,9 @@ fabl_core::TrainingOptions make_training_options(const ModelOptions & o, const f
     t.standardize = true;
   }
   t.keep_joints = o.keep_joints;
-  t.solver.gamma_modality = o.gamma_modality;
-  t.solver.gamma_joint = o.gamma_joint;
+  const bool paper = t.recipe.name == "paper";
+  t.solver.gamma_modality = o.gamma_modality.value_or(paper ? kPaperRecipeGammaModality : kDefaultRecipeGammaModality);
+  t.solver.gamma_joint = o.gamma_joint.value_or(paper ? kPaperRecipeGammaJoint : kDefaultRecipeGammaJoint);
   t.solver.intercept = o.intercept == "paper" ? fabl_core::InterceptMode::paper : fabl_core::InterceptMode::fitted;
   t.solver.max_iterations = o.max_iterations;
   t.solver.tolerance = o.tolerance;

@@ -1,6 +1,7 @@
 #pragma once
 // Options and loading shared by the fabl subcommands.
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -24,16 +25,28 @@ struct DataOptions
   bool drop_nan_frames{false};    // generic: drop frames with NaN coordinates instead of refusing the file
 };
 
-/// How a model is trained; the defaults are the project's own: fitted ranges and intercept, and the gammas
-/// of fabl_core::SolverSettings (gamma_mod 1, gamma_joint 0.1, in the solver's convention: fabl_solver.hpp).
+/// The default recipe's settings when none is given. They are what `--select` (training subjects only)
+/// chose most often over the 16 outer folds of the Baxter, MSR Action3D (cs20, AS1-3) and UTKinect (leave one
+/// subject out) evaluations: 2 levels in all 16, gamma_modality 10 in 12; gamma_joint 10 and 1 six times
+/// each as a pair, and of those the one-standard-error rule's simpler, the larger. In the solver's
+/// convention (fabl_solver.hpp), half the paper's lambdas.
+constexpr int kDefaultRecipeLevels = 2;
+constexpr double kDefaultRecipeGammaModality = 10.0;
+constexpr double kDefaultRecipeGammaJoint = 10.0;
+/// The paper recipe's, the authors' settings of the Baxter reproduction.
+constexpr double kPaperRecipeGammaModality = 1.0;
+constexpr double kPaperRecipeGammaJoint = 0.1;
+
+/// How a model is trained; the defaults are the project's own: fitted ranges and intercept, and the
+/// recipe's gammas (above) unless given.
 struct ModelOptions
 {
   std::string recipe{"default"};
-  int levels{3};
+  int levels{kDefaultRecipeLevels};
   int keep_joints{0};
   std::string ranges_csv;
-  double gamma_modality{1.0};
-  double gamma_joint{0.1};
+  std::optional<double> gamma_modality;   // unset: the recipe's
+  std::optional<double> gamma_joint;
   std::string intercept{"fitted"};
   int max_iterations{50};
   double tolerance{1e-4};

@@ -285,7 +285,9 @@ void add_eval_command(CLI::App & app)
   cmd->add_flag("--json", args->json, "Print one JSON object (accuracies in percent, confusion, per-fold figures)");
   cmd->add_flag("--select", args->select,
     "Choose gamma_modality, gamma_joint (0.01, 0.1, 1, 10) and the pyramid levels (2, 3, 4) per fold by "
-    "cross-validation inside its training subjects (one subject: by sequence); the test subjects are never used");
+    "cross-validation inside its training subjects (at most 5 inner folds by subject; one subject: by sequence); "
+    "of the candidates within one standard error of the best inner accuracy, the simplest wins (fewest levels, "
+    "then the largest gamma_joint, then gamma_modality). The test subjects are never used");
   cmd->add_flag("--ablations", args->ablations,
     "Also run feature learning only (gamma_joint = 0) and body-part learning only (gamma_modality = 0)");
   cmd->callback([args]() {run_eval(*args);});

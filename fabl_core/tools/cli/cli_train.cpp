@@ -64,7 +64,8 @@ void add_train_command(CLI::App & app)
   cmd->add_option("-o,--output", args->output, "Model file to write")->required();
   cmd->add_flag("--select", args->select,
     "Choose gamma_modality, gamma_joint, the pyramid levels and the body-part selection by cross-validation on "
-    "these sequences (leave one subject out; one subject: 4 folds of its sequences), as eval --select does per fold");
+    "these sequences (by subject, at most 5 folds; one subject: 4 folds of its sequences), the simplest candidate "
+    "within one standard error of the best, as eval --select does per fold");
   cmd->callback([args]() {run_train(*args);});
 }
 

@@ -35,6 +35,10 @@ nlohmann::json evaluation_to_json(const fabl_core::EvaluationResult & r, const f
     {"max_iterations", o.solver.max_iterations},
     {"tolerance", o.solver.tolerance},
   };
+  if (o.kind == fabl_core::FeatureKind::pyramid) {
+    j["settings"]["levels"] = o.pyramid.levels;
+    j["settings"]["keep_joints"] = o.keep_joints;
+  }
   nlohmann::json folds = nlohmann::json::array();
   for (const auto & f : r.folds) {
     nlohmann::json sel = nullptr;
