@@ -174,29 +174,78 @@ fabl_core::TrainingOptions standardised_pyramid()
 TEST(HyperparameterSelection, the_inner_accuracy_is_that_of_models_trained_the_ordinary_way)
 {
   // The selection reuses features across folds and gammas; its figure must be what train_model and
-  // classify give on the same inner folds.
+  // classify give on the same inner folds. Inner fits train on whole sequences even when the final model
+  // is to train with temporal crops (they would triple the selection's cost).
   const auto ds = fabl_core::testing::synthetic_dataset(3, 3);
   const auto train = sequences_except_subject(ds, 3);
-  auto o = standardised_pyramid();
-  fabl_core::HyperparameterGrid grid;
-  grid.keep_joints = {};   // no body-part stage: the figure is the gamma stage's
-  grid.gamma_modality = {0.3};
-  grid.gamma_joint = {0.05};
-  grid.levels = {2};
-  const auto sel = fabl_core::select_hyperparameters(train, ds.layout, ds.class_names, o, grid);
-  fabl_core::ConfusionMatrix expected(static_cast<int>(ds.class_names.size()));
-  auto direct = o;
-  direct.pyramid.levels = 2;
-  direct.solver.gamma_modality = 0.3;
-  direct.solver.gamma_joint = 0.05;
-  for (int held_out : {1, 2}) {
-    std::vector<const fabl_core::LabeledSequence *> inner;
-    for (const auto * s : train) {if (s->subject != held_out) {inner.push_back(s);}}
-    const auto m = fabl_core::train_model(inner, ds.layout, ds.class_names, direct);
-    for (const auto * s : train) {if (s->subject == held_out) {expected.add(s->label, m.classify(s->skeleton).label);}}
+  for (const double crop : {0.0, 0.2}) {
+    SCOPED_TRACE("temporal_crop " + std::to_string(crop));
+    auto o = standardised_pyramid();
+    o.temporal_crop = crop;
+    fabl_core::HyperparameterGrid grid;
+    grid.keep_joints = {};   // no body-part stage: the figure is the gamma stage's
+    grid.gamma_modality = {0.3};
+    grid.gamma_joint = {0.05};
+    grid.levels = {2};
+    const auto sel = fabl_core::select_hyperparameters(train, ds.layout, ds.class_names, o, grid);
+    fabl_core::ConfusionMatrix expected(static_cast<int>(ds.class_names.size()));
+    auto direct = o;
+    direct.temporal_crop = 0.0;
+    direct.pyramid.levels = 2;
+    direct.solver.gamma_modality = 0.3;
+    direct.solver.gamma_joint = 0.05;
+    for (int held_out : {1, 2}) {
+      std::vector<const fabl_core::LabeledSequence *> inner;
+      for (const auto * s : train) {if (s->subject != held_out) {inner.push_back(s);}}
+      const auto m = fabl_core::train_model(inner, ds.layout, ds.class_names, direct);
+      for (const auto * s : train) {if (s->subject == held_out) {expected.add(s->label, m.classify(s->skeleton).label);}}
+    }
+    EXPECT_DOUBLE_EQ(sel.inner_accuracy, expected.mean_class_accuracy());
+    EXPECT_EQ(sel.levels, 2);
   }
-  EXPECT_DOUBLE_EQ(sel.inner_accuracy, expected.mean_class_accuracy());
-  EXPECT_EQ(sel.levels, 2);
+}
+
+TEST(TemporalCrops, each_sequence_loses_its_start_or_its_end_and_the_model_learns_from_both)
+{
+  const auto ds = fabl_core::testing::synthetic_dataset(2, 2);
+  const auto & s = ds.sequences.front();
+  const int T = s.skeleton.frames();
+  ASSERT_GE(T, 20);
+  const auto crops = fabl_core::temporal_crops(s, 0.1);
+  const int cut = static_cast<int>(0.1 * T);
+  ASSERT_EQ(crops.size(), 2u);
+  for (std::size_t k = 0; k < 2; ++k) {
+    const int first = k == 0 ? cut : 0;
+    EXPECT_EQ(crops[k].skeleton.frames(), T - cut);
+    EXPECT_EQ(crops[k].label, s.label);
+    EXPECT_EQ(crops[k].subject, s.subject);
+    EXPECT_TRUE(crops[k].skeleton.positions == s.skeleton.positions.middleRows(first, T - cut));
+    EXPECT_EQ(crops[k].skeleton.timestamps.front(), s.skeleton.timestamps[static_cast<std::size_t>(first)]);
+    EXPECT_EQ(crops[k].skeleton.timestamps.size(), static_cast<std::size_t>(T - cut));
+  }
+  EXPECT_TRUE(fabl_core::temporal_crops(s, 0.0).empty());
+  EXPECT_TRUE(fabl_core::temporal_crops(s, 0.5 / T).empty()) << "less than one frame to cut";
+  EXPECT_THROW(fabl_core::temporal_crops(s, 0.5), fabl_core::InvalidInput);
+  EXPECT_THROW(fabl_core::temporal_crops(s, -0.1), fabl_core::InvalidInput);
+
+  // Training with crops is training on the crops as sequences of their own, beside the whole ones.
+  std::vector<const fabl_core::LabeledSequence *> train;
+  for (const auto & x : ds.sequences) {train.push_back(&x);}
+  auto o = standardised_pyramid();
+  o.temporal_crop = 0.1;
+  const auto with = fabl_core::train_model(train, ds.layout, ds.class_names, o);
+  std::vector<fabl_core::LabeledSequence> all;
+  for (const auto * x : train) {all.push_back(*x);}
+  for (const auto * x : train) {for (auto & c : fabl_core::temporal_crops(*x, 0.1)) {all.push_back(std::move(c));}}
+  std::vector<const fabl_core::LabeledSequence *> expanded;
+  for (const auto & x : all) {expanded.push_back(&x);}
+  auto plain = o;
+  plain.temporal_crop = 0.0;
+  const auto by_hand = fabl_core::train_model(expanded, ds.layout, ds.class_names, plain);
+  EXPECT_TRUE(with.weights == by_hand.weights);
+  EXPECT_FALSE(with.weights.isApprox(fabl_core::train_model(train, ds.layout, ds.class_names, plain).weights, 1e-6));
+  o.temporal_crop = 0.6;
+  EXPECT_THROW(fabl_core::train_model(train, ds.layout, ds.class_names, o), fabl_core::InvalidInput);
 }
 
 TEST(HyperparameterSelection, ties_go_to_the_simplest_model_and_threads_change_nothing)

@@ -44,6 +44,26 @@ std::vector<int> most_important_joints(const FablModel & model, int count)
   return keep;
 }
 
+std::vector<LabeledSequence> temporal_crops(const LabeledSequence & sequence, double fraction)
+{
+  if (!(fraction >= 0.0 && fraction < 0.5)) {
+    throw InvalidInput("temporal_crop = " + std::to_string(fraction) + ", expected a fraction in [0, 0.5)");
+  }
+  const int T = sequence.skeleton.frames();
+  const int cut = static_cast<int>(fraction * T);
+  if (cut < 1 || T - cut < 2) {return {};}
+  std::vector<LabeledSequence> out;
+  for (const int first : {cut, 0}) {
+    LabeledSequence c = sequence;
+    c.skeleton.positions = sequence.skeleton.positions.middleRows(first, T - cut);
+    const auto begin = sequence.skeleton.timestamps.begin() + first;
+    c.skeleton.timestamps.assign(begin, begin + (T - cut));
+    c.id += first > 0 ? "/crop_start" : "/crop_end";
+    out.push_back(std::move(c));
+  }
+  return out;
+}
+
 FablModel untrained_model(
   const std::vector<const LabeledSequence *> & training, const JointLayout & layout,
   const std::vector<std::string> & class_names, const TrainingOptions & options)
@@ -53,6 +73,9 @@ FablModel untrained_model(
   options.pyramid.validate();
   options.solver.validate();
   layout.validate();
+  if (!(options.temporal_crop >= 0.0 && options.temporal_crop < 0.5)) {
+    throw InvalidInput("temporal_crop = " + std::to_string(options.temporal_crop) + ", expected a fraction in [0, 0.5)");
+  }
 
   FablModel model;
   model.layout = layout;
@@ -120,9 +143,16 @@ FablModel train_model(
     return train_model(training, layout, class_names, selected, fit_out);
   }
   FablModel model = untrained_model(training, layout, class_names, options);
+  // The sequences as they are, then the crops of each in turn (the order select_hyperparameters keeps).
+  std::vector<LabeledSequence> crops;
+  for (const auto * s : training) {
+    for (auto & c : temporal_crops(*s, options.temporal_crop)) {crops.push_back(std::move(c));}
+  }
+  std::vector<const LabeledSequence *> fitted = training;
+  for (const auto & c : crops) {fitted.push_back(&c);}
   std::vector<int> labels;
-  for (const auto * s : training) {labels.push_back(s->label);}
-  fit_on_features(model, feature_matrix(model, training), labels, options, fit_out);
+  for (const auto * s : fitted) {labels.push_back(s->label);}
+  fit_on_features(model, feature_matrix(model, fitted), labels, options, fit_out);
   return model;
 }
 

@@ -80,6 +80,11 @@ void add_model_options(CLI::App & app, ModelOptions & o)
     "half the paper's lambda_joint. Default: " + fmt::format("{}", kDefaultRecipeGammaJoint) + " for the default "
     "recipe, " + fmt::format("{}", kPaperRecipeGammaJoint) + " for the paper recipe")
   ->check(CLI::NonNegativeNumber);
+  app.add_option("--temporal-crop", o.temporal_crop, "Training augmentation: each training sequence also trains "
+    "without its first and, again, without its last F of frames (0 <= F < 0.5; 0: whole sequences only), so that "
+    "a gesture framed a little differently, as a streaming window frames it, is still the same gesture. Default: " +
+    fmt::format("{}", kDefaultRecipeTemporalCrop) + " for the default recipe, 0 for the paper recipe")
+  ->check(CLI::Range(0.0, 0.4999));
   app.add_option("--intercept", o.intercept,
     "'fitted' (centre X, b = mean(Y) - W^T mean(X)) or 'paper' (b = class frequencies, X not centred)")
   ->check(CLI::IsMember({"fitted", "paper"}))->capture_default_str();
@@ -199,6 +204,7 @@ fabl_core::TrainingOptions make_training_options(const ModelOptions & o, const f
   const bool paper = t.recipe.name == "paper";
   t.solver.gamma_modality = o.gamma_modality.value_or(paper ? kPaperRecipeGammaModality : kDefaultRecipeGammaModality);
   t.solver.gamma_joint = o.gamma_joint.value_or(paper ? kPaperRecipeGammaJoint : kDefaultRecipeGammaJoint);
+  t.temporal_crop = o.temporal_crop.value_or(paper ? 0.0 : kDefaultRecipeTemporalCrop);
   t.solver.intercept = o.intercept == "paper" ? fabl_core::InterceptMode::paper : fabl_core::InterceptMode::fitted;
   t.solver.max_iterations = o.max_iterations;
   t.solver.tolerance = o.tolerance;

@@ -33,6 +33,9 @@ struct DataOptions
 constexpr int kDefaultRecipeLevels = 2;
 constexpr double kDefaultRecipeGammaModality = 10.0;
 constexpr double kDefaultRecipeGammaJoint = 10.0;
+/// The default recipe's temporal crops (TrainingOptions::temporal_crop): 10 % off either end, the first
+/// and only size tried; the paper recipe trains on whole sequences, as the authors did.
+constexpr double kDefaultRecipeTemporalCrop = 0.1;
 /// The paper recipe's, the authors' settings of the Baxter reproduction.
 constexpr double kPaperRecipeGammaModality = 1.0;
 constexpr double kPaperRecipeGammaJoint = 0.1;
@@ -47,6 +50,7 @@ struct ModelOptions
   std::string ranges_csv;
   std::optional<double> gamma_modality;   // unset: the recipe's
   std::optional<double> gamma_joint;
+  std::optional<double> temporal_crop;    // unset: the recipe's
   std::string intercept{"fitted"};
   int max_iterations{50};
   double tolerance{1e-4};

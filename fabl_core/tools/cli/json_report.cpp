@@ -34,6 +34,7 @@ nlohmann::json evaluation_to_json(const fabl_core::EvaluationResult & r, const f
     {"intercept", fabl_core::to_string(o.solver.intercept)},
     {"max_iterations", o.solver.max_iterations},
     {"tolerance", o.solver.tolerance},
+    {"temporal_crop", o.temporal_crop},
   };
   if (o.kind == fabl_core::FeatureKind::pyramid) {
     j["settings"]["levels"] = o.pyramid.levels;

@@ -2,7 +2,9 @@
 //
 // Cost: every candidate is fitted on every inner fold. The features of a pyramid depth do not depend on
 // the fold (nor on the gammas), so they are extracted once per depth; each (depth, inner fold) task then
-// standardises once and fits every gamma pair, the tasks spread over the cores.
+// standardises once and fits every gamma pair, the tasks spread over the cores. Inner fits train on whole
+// sequences: temporal crops (TrainingOptions::temporal_crop) would triple n, and the samples form's cost
+// with it 27-fold; the model trained with the chosen settings has its crops.
 
 #include <algorithm>
 #include <cmath>
@@ -99,6 +101,8 @@ Selection select_hyperparameters(
   const std::vector<int> levels = options.kind == FeatureKind::pyramid ? grid.levels : std::vector<int>{options.pyramid.levels};
   const int threads = detail::resolve_threads(options.solver.threads);
   const int inner_iterations = std::max(1, std::min(options.solver.max_iterations, grid.inner_max_iterations));
+  TrainingOptions whole = options;
+  whole.temporal_crop = 0.0;
 
   std::vector<Candidate> candidates;
   for (int lv : levels) {
@@ -119,7 +123,7 @@ Selection select_hyperparameters(
   std::vector<Eigen::MatrixXd> depth_features(levels.size());
   if (shared_features) {
     for (std::size_t l = 0; l < levels.size(); ++l) {
-      TrainingOptions o = options;
+      TrainingOptions o = whole;
       o.pyramid.levels = levels[l];
       depth_model[l] = untrained_model(training, layout, class_names, o);
       depth_features[l].resize(depth_model[l].expected_dimension(), static_cast<Eigen::Index>(training.size()));
@@ -146,7 +150,7 @@ Selection select_hyperparameters(
       }
       if (train_idx.empty() || test.empty()) {return;}
       for (int i : test) {test_seqs.push_back(training[static_cast<std::size_t>(i)]);}
-      TrainingOptions o = options;
+      TrainingOptions o = whole;
       o.pyramid.levels = levels[l];
       o.solver.threads = 1;   // the tasks take the cores
       o.solver.max_iterations = inner_iterations;
@@ -219,7 +223,7 @@ Selection select_hyperparameters(
   if (options.kind == FeatureKind::pyramid && options.keep_joints == 0) {
     for (int k : grid.keep_joints) {
       if (k <= 0 || k >= layout.size()) {continue;}
-      TrainingOptions o = sel.applied_to(options);
+      TrainingOptions o = sel.applied_to(whole);
       o.keep_joints = k;
       o.solver.threads = 1;
       o.solver.max_iterations = inner_iterations;

@@ -33,7 +33,19 @@ struct TrainingOptions
   /// The joints to train on as they are (layout indices, ascending, with the torso); what keep_joints
   /// chooses. Empty: all (or keep_joints' choice).
   std::vector<int> selected_joints;
+  /// Temporal crops, a data augmentation: each training sequence also trains as itself without its
+  /// first and, again, without its last `temporal_crop` of frames (a fraction, 0 <= f < 0.5; 0: none). A
+  /// streaming window rarely starts or ends where a gesture does, and a recording seldom frames it the
+  /// same way twice; the crops teach the model that the gesture is the same. Training only: the model,
+  /// its features and the streaming recogniser do not change.
+  double temporal_crop{0.0};
 };
+
+/// The crops of @p sequence that TrainingOptions::temporal_crop adds: none when @p fraction is 0 or the
+/// sequence too short to lose a frame at each end and keep two; else two, without the first and
+/// without the last floor(fraction x frames) frames, in that order.
+/// @throws InvalidInput for a fraction outside [0, 0.5).
+std::vector<LabeledSequence> temporal_crops(const LabeledSequence & sequence, double fraction);
 
 /// The joints a body-part selection keeps: the torso and the @p count - 1 joints whose weights in
 /// @p model (trained on all joints) have the largest norm over all classes and modalities; ascending.
