@@ -43,8 +43,10 @@ void run_train(const TrainArgs & a)
   fabl_core::FablFit fit;
   const auto model = fabl_core::train_model(train, ds.layout, ds.class_names, options, &fit);
   fabl_core::save_model(model, a.output);
-  fmt::print("trained on {} sequences: {} features x {} classes, {} iterations{}, objective {:.6g}; saved {}\n",
-    train.size(), model.feature_dimension(), model.class_count(), fit.iterations,
+  std::size_t crops = 0;
+  for (const auto * s : train) {crops += fabl_core::temporal_crops(*s, options.temporal_crop).size();}
+  fmt::print("trained on {} sequences{}: {} features x {} classes, {} iterations{}, objective {:.6g}; saved {}\n",
+    train.size(), crops ? fmt::format(" and {} temporal crops of them", crops) : std::string(), model.feature_dimension(), model.class_count(), fit.iterations,
     fit.converged ? "" : " (iteration limit reached)", fit.objective.empty() ? 0.0 : fit.objective.back(), a.output);
   if (!model.feature_joints.empty()) {
     std::string names;
