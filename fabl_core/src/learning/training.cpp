@@ -44,11 +44,21 @@ std::vector<int> most_important_joints(const FablModel & model, int count)
   return keep;
 }
 
-std::vector<LabeledSequence> temporal_crops(const LabeledSequence & sequence, double fraction)
+namespace
+{
+
+void check_temporal_crop(double fraction)
 {
   if (!(fraction >= 0.0 && fraction < 0.5)) {
     throw InvalidInput("temporal_crop = " + std::to_string(fraction) + ", expected a fraction in [0, 0.5)");
   }
+}
+
+}  // namespace
+
+std::vector<LabeledSequence> temporal_crops(const LabeledSequence & sequence, double fraction)
+{
+  check_temporal_crop(fraction);
   const int T = sequence.skeleton.frames();
   const int cut = static_cast<int>(fraction * T);
   if (cut < 1 || T - cut < 2) {return {};}
@@ -73,9 +83,7 @@ FablModel untrained_model(
   options.pyramid.validate();
   options.solver.validate();
   layout.validate();
-  if (!(options.temporal_crop >= 0.0 && options.temporal_crop < 0.5)) {
-    throw InvalidInput("temporal_crop = " + std::to_string(options.temporal_crop) + ", expected a fraction in [0, 0.5)");
-  }
+  check_temporal_crop(options.temporal_crop);
 
   FablModel model;
   model.layout = layout;
