@@ -117,6 +117,9 @@ protected:
     config_.streaming.window_frames = 20;
     config_.skeleton_qos = {"reliable", "volatile", 1000};   // deterministic delivery for the test
     config_.behavior_qos = {"reliable", "volatile", 1000};   // a burst of behaviours, none replaced unsent
+    // The tests write whole recordings at once: a worker slowed by a loaded machine must not drop any
+    // of them as queue_full (CI met it, a test of its own covers that drop).
+    config_.input_queue_depth = 4096;
     config_.statistics_period = 0.05;
     config_.warning_period = 100.0;
     node_ = std::make_unique<fabl_dds_node::RecognizerNode>(config_, model(), options_,

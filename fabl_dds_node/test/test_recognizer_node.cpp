@@ -177,7 +177,9 @@ TEST_F(RecognizerNodeTest, two_persons_interleaved_are_recognised_separately)
   stream({{1, 0}, {2, 1}}, 4);
   const int frames = fabl_core::testing::synthetic_skeleton(0, 4, 3).frames();
   const std::size_t per_person = static_cast<std::size_t>(frames - 20 + 1);
-  ASSERT_TRUE(peer_->behaviors.wait_for([&](const auto & m) {return m.size() >= 2 * per_person;}, kMessageTimeout));
+  ASSERT_TRUE(peer_->behaviors.wait_for([&](const auto & m) {return m.size() >= 2 * per_person;}, kMessageTimeout))
+    << "received " << node_->counters().received << ", accepted " << node_->counters().accepted << ", dropped "
+    << node_->counters().dropped_total();
   std::map<std::uint32_t, std::string> last;
   for (const auto & b : peer_->behaviors.messages()) {last[b.person_id()] = b.label();}
   EXPECT_EQ(last[1], "hand up-down");
