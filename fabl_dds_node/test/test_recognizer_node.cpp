@@ -141,13 +141,19 @@ TEST_F(RecognizerNodeTest, bad_input_is_counted_dropped_and_reported)
   EXPECT_EQ(s.skeletons_received(), 7u);
   EXPECT_EQ(s.dropped_unknown_layout(), 1u);
   EXPECT_EQ(s.class_names().size(), 3u);
-  // ... and warned about once per reason (rate-limited), naming topic and person.
+  // ... and warned about once per reason (rate-limited), naming topic and person. The worker writes its
+  // lines after it lets go of the counters, so they may come a moment after them (CI met it under ASan).
+  const auto warnings_logged = [&] {
+      std::lock_guard<std::mutex> l(log_mutex_);
+      std::vector<std::string> warnings;
+      for (const auto & line : log_) {
+        if (line.find("warning") != std::string::npos) {warnings.push_back(line);}
+      }
+      return warnings;
+    };
+  tick_until([&] {return warnings_logged().size() >= 5;});
   {
-    std::lock_guard<std::mutex> l(log_mutex_);
-    std::vector<std::string> warnings;
-    for (const auto & line : log_) {
-      if (line.find("warning") != std::string::npos) {warnings.push_back(line);}
-    }
+    const auto warnings = warnings_logged();
     ASSERT_EQ(warnings.size(), 5u);   // five reasons, each warned once within warning_period
     EXPECT_NE(warnings.front().find("/fabl/skeletons"), std::string::npos) << warnings.front();
     EXPECT_NE(warnings.front().find("person 1"), std::string::npos) << warnings.front();
