@@ -1,6 +1,5 @@
 #include "fabl_idl/message_definitions.hpp"
 
-#include <cctype>
 #include <set>
 #include <sstream>
 #include <vector>

@@ -40,7 +40,7 @@ void BagWriter::add_topic(const TopicInfo & topic)
   if (topic_index_.count(topic.name)) {throw BagError(folder_.string() + ": topic " + topic.name + " added twice");}
   TopicInfo t = topic;
   t.message_count = 0;
-  storage_->add_topic(t, t.message_definition);
+  storage_->add_topic(t);
   topic_index_[t.name] = metadata_.topics.size();
   metadata_.topics.push_back(std::move(t));
 }

@@ -32,14 +32,14 @@ public:
     emit(mcap::header, h);
   }
 
-  void add_topic(const TopicInfo & t, const std::string & definition) override
+  void add_topic(const TopicInfo & t) override
   {
     if (channels_.size() >= 0xffff) {throw BagError(file_ + ": more than 65535 topics");}
     auto schema = schema_ids_.find(t.type);
     if (schema == schema_ids_.end()) {
       const auto id = static_cast<std::uint16_t>(schema_ids_.size() + 1);
       mcap::Bytes s;
-      s.integer(id).string(t.type).string("ros2msg").string(definition);
+      s.integer(id).string(t.type).string("ros2msg").string(t.message_definition);
       schema = schema_ids_.emplace(t.type, id).first;
       schema_records_.push_back(s);
       emit(mcap::schema, s);

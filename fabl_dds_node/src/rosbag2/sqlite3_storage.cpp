@@ -181,7 +181,7 @@ public:
         "INSERT INTO messages (topic_id, timestamp, data) VALUES (?, ?, ?)");
   }
 
-  void add_topic(const TopicInfo & t, const std::string & definition) override
+  void add_topic(const TopicInfo & t) override
   {
     Database::Statement s(db_, "INSERT INTO topics (id, name, type, serialization_format, offered_qos_profiles, "
       "type_description_hash) VALUES (?, ?, ?, ?, ?, ?)");
@@ -196,8 +196,8 @@ public:
       Database::Statement d(db_, "INSERT INTO message_definitions (topic_type, encoding, encoded_message_definition, "
         "type_description_hash) VALUES (?, ?, ?, ?)");
       sqlite3_bind_text(d.get(), 1, t.type.c_str(), -1, SQLITE_TRANSIENT);
-      sqlite3_bind_text(d.get(), 2, definition.empty() ? "unknown" : "ros2msg", -1, SQLITE_STATIC);
-      sqlite3_bind_text(d.get(), 3, definition.c_str(), -1, SQLITE_TRANSIENT);
+      sqlite3_bind_text(d.get(), 2, t.message_definition.empty() ? "unknown" : "ros2msg", -1, SQLITE_STATIC);
+      sqlite3_bind_text(d.get(), 3, t.message_definition.c_str(), -1, SQLITE_TRANSIENT);
       sqlite3_bind_text(d.get(), 4, t.type_description_hash.c_str(), -1, SQLITE_TRANSIENT);
       if (sqlite3_step(d.get()) != SQLITE_DONE) {db_.fail("adding the definition of " + t.type);}
     }

@@ -25,7 +25,7 @@ class StorageWriter
 {
 public:
   virtual ~StorageWriter() = default;
-  virtual void add_topic(const TopicInfo & topic, const std::string & message_definition) = 0;
+  virtual void add_topic(const TopicInfo & topic) = 0;   ///< with its message_definition
   virtual void write(std::size_t topic_index, const BagMessage & message) = 0;
   /// Finishes the file; `metadata` is the bag's, for the copy each storage keeps.
   virtual void close(const BagMetadata & metadata) = 0;
