@@ -42,12 +42,13 @@ inline std::shared_ptr<const fabl_core::FablModel> model()
 }
 
 /// The default recipe: temporal-pyramid statistics, standardised; @p levels as `fabl train --levels`.
-inline std::shared_ptr<const fabl_core::FablModel> make_pyramid_model(int levels)
+inline std::shared_ptr<const fabl_core::FablModel> make_pyramid_model(int levels, bool second_moments = false)
 {
   fabl_core::TrainingOptions o;
   o.kind = fabl_core::FeatureKind::pyramid;
   o.recipe.name = "pyramid";
   o.pyramid.levels = levels;
+  o.pyramid.second_moments = second_moments;
   o.standardize = true;
   return std::make_shared<const fabl_core::FablModel>(fabl_core::testing::synthetic_model(o));
 }

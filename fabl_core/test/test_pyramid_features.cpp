@@ -2,6 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
 #include "fabl_core/errors.hpp"
 #include "fabl_core/evaluation/evaluation.hpp"
 #include "fabl_core/model/model_io.hpp"
@@ -64,6 +69,58 @@ TEST(PyramidFeatures, whole_sequence_mean_of_a_static_pose_by_hand)
   EXPECT_NEAR(f.segment(velocity_block, 2 * 3 * per_axis).cwiseAbs().maxCoeff(), 0.0, kTight);
 }
 
+TEST(PyramidFeatures, second_moments_are_the_products_of_each_joints_axes_by_hand)
+{
+  // Torso at the origin; joint 1 moves along the diagonal x = y at 0.1 per frame, z = 0.5 still, 1 level.
+  // Scaled by the body size s, the pose products are xy = x^2 / s^2, xz, yz; the velocity products of
+  // (0.1, 0.1, 0) / s are 0.01 / s^2, 0, 0 (also at the ends, whose one-sided steps are the same).
+  fabl_core::SkeletonSequence s;
+  s.joint_count = 2;
+  s.positions = fabl_core::FrameMatrix::Zero(5, 6);
+  for (int t = 0; t < 5; ++t) {
+    s.positions(t, 3) = s.positions(t, 4) = 0.1 * t;
+    s.positions(t, 5) = 0.5;
+    s.timestamps.push_back(t);
+  }
+  fabl_core::PyramidRecipe r;
+  r.levels = 1;
+  r.second_moments = true;
+  const auto f = fabl_core::pyramid_features(s, 0, r);
+  ASSERT_EQ(f.size(), r.dimension(2));
+  ASSERT_EQ(r.dimension(2), 2 * 16 * 1 * 2);
+  const auto g = fabl_core::pyramid_feature_groups(r, 2);
+  ASSERT_EQ(g.dimension(), f.size());
+  EXPECT_EQ(g.modality_count, fabl_core::kPyramidModalityCount);
+  // Body size: the median over frames of (0 + |p_1 - p_torso|) / 2.
+  std::vector<double> sizes;
+  for (int t = 0; t < 5; ++t) {sizes.push_back(std::sqrt(2 * 0.01 * t * t + 0.25) / 2);}
+  std::sort(sizes.begin(), sizes.end());
+  const double b = sizes[2];
+  // The first-order modalities are those without second moments.
+  fabl_core::PyramidRecipe first_order = r;
+  first_order.second_moments = false;
+  const int d1 = first_order.dimension(2);
+  EXPECT_LT((f.head(d1) - fabl_core::pyramid_features(s, 0, first_order)).cwiseAbs().maxCoeff(), kTight);
+  // Pose products of joint 1: after joint 0's 3 axes x (mean, spread).
+  const int pose1 = d1 + 3 * 2;
+  double xy = 0, xz = 0;
+  for (int t = 0; t < 5; ++t) {
+    xy += (0.1 * t) * (0.1 * t) / (b * b) / 5;
+    xz += (0.1 * t) * 0.5 / (b * b) / 5;
+  }
+  EXPECT_NEAR(f(pose1), xy, kTight);
+  EXPECT_NEAR(f(pose1 + 2), xz, kTight);
+  EXPECT_NEAR(f(pose1 + 4), xz, kTight);   // yz = xz here
+  EXPECT_GT(f(pose1 + 1), 0.0);           // the product changes over the sequence
+  const int velocity1 = d1 + 2 * 3 * 2 + 3 * 2;
+  EXPECT_NEAR(f(velocity1), 0.01 / (b * b), kTight);
+  EXPECT_NEAR(f(velocity1 + 1), 0.0, kTight);   // constant velocity: no spread
+  EXPECT_NEAR(f(velocity1 + 2), 0.0, kTight);   // xz
+  EXPECT_EQ(g.modality_of[static_cast<std::size_t>(velocity1)], fabl_core::kPyramidModalityCount - 1);
+  EXPECT_EQ(g.joint_of[static_cast<std::size_t>(velocity1)], 1);
+  EXPECT_STREQ(fabl_core::modality_name(g.modality_of[static_cast<std::size_t>(pose1)]), "pose_products");
+}
+
 TEST(PyramidFeatures, invariant_to_translation_and_body_size)
 {
   const auto s = fabl_core::testing::synthetic_skeleton(1, 2, 3);
@@ -101,6 +158,36 @@ TEST(PyramidFeatures, model_round_trips_with_its_standardisation)
   EXPECT_TRUE((back.feature_mean.array() == m.feature_mean.array()).all());
   EXPECT_TRUE((back.feature_scale.array() == m.feature_scale.array()).all());
   for (int c = 0; c < 3; ++c) {EXPECT_EQ(back.classify(fabl_core::testing::synthetic_skeleton(c, 4, 6)).label, c);}
+}
+
+TEST(PyramidFeatures, second_moments_round_trip_and_older_model_files_have_none)
+{
+  fabl_core::TrainingOptions o;
+  o.kind = fabl_core::FeatureKind::pyramid;
+  o.recipe.name = "pyramid";
+  o.standardize = true;
+  o.pyramid.second_moments = true;
+  const auto m = fabl_core::testing::synthetic_model(o);
+  const std::string text = fabl_core::model_to_yaml(m);
+  const auto back = fabl_core::parse_model(text, "second_moments.yaml");
+  EXPECT_TRUE(back.pyramid.second_moments);
+  EXPECT_EQ(back.feature_dimension(), m.feature_dimension());
+  for (int c = 0; c < 3; ++c) {EXPECT_EQ(back.classify(fabl_core::testing::synthetic_skeleton(c, 4, 6)).label, c);}
+  // A file written before the key existed: first-order features (and its weights must fit them).
+  const auto plain = fabl_core::model_to_yaml(pyramid_model());
+  const auto key = plain.find("second_moments: false");
+  ASSERT_NE(key, std::string::npos);
+  std::string old = plain;
+  const auto line = old.rfind('\n', key) + 1;   // with its indentation
+  old.erase(line, old.find('\n', key) - line + 1);
+  EXPECT_FALSE(fabl_core::parse_model(old, "old.yaml").pyramid.second_moments);
+  // A second-moments key on a model whose weights are first-order is refused.
+  std::string wrong = plain;
+  wrong.replace(key, std::string("second_moments: false").size(), "second_moments: true");
+  EXPECT_THROW(fabl_core::parse_model(wrong, "wrong.yaml"), fabl_core::ParseError);
+  std::string bad = plain;
+  bad.replace(key, std::string("second_moments: false").size(), "second_moments: maybe");
+  EXPECT_THROW(fabl_core::parse_model(bad, "bad.yaml"), fabl_core::ParseError);
 }
 
 TEST(PyramidFeatures, streaming_window_matches_batch)

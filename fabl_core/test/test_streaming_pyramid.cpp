@@ -31,14 +31,18 @@ TEST(StreamingRecognizer, pyramid_windows_equal_the_batch_features)
 
 TEST(StreamingRecognizer, pyramid_windows_of_every_short_length_equal_the_batch_features)
 {
-  // Lengths 2 and 3 make segments of one frame and windows whose both ends are one-sided differences.
-  for (int window : {2, 3, 5, 8}) {
-    StreamingSettings s;
-    s.window_frames = window;
-    s.stride = window % 2 + 1;
-    StreamingRecognizer r(pyramid_model(), s);
-    const auto seq = stream(2);
-    expect_matches_batch(r, 1, seq, seq.timestamps, s);
+  // Lengths 2 and 3 make segments of one frame and windows whose both ends are one-sided differences
+  // (and their products, with second moments).
+  for (const bool second_moments : {false, true}) {
+    for (int window : {2, 3, 5, 8}) {
+      SCOPED_TRACE(std::string(second_moments ? "second moments, " : "") + "window " + std::to_string(window));
+      StreamingSettings s;
+      s.window_frames = window;
+      s.stride = window % 2 + 1;
+      StreamingRecognizer r(second_moments ? make_pyramid_model(3, true) : pyramid_model(), s);
+      const auto seq = stream(2);
+      expect_matches_batch(r, 1, seq, seq.timestamps, s);
+    }
   }
 }
 
@@ -46,14 +50,16 @@ TEST(StreamingRecognizer, pyramids_of_every_depth_equal_the_batch_features)
 {
   // `fabl eval --select` chooses 2, 3 or 4 levels; 1 is the whole window alone. Windows shorter than the
   // finest level's segment count repeat frames across segments.
-  for (int levels : {1, 2, 4}) {
-    SCOPED_TRACE("levels " + std::to_string(levels));
-    for (int window : {3, 20}) {
-      StreamingSettings s;
-      s.window_frames = window;
-      StreamingRecognizer r(make_pyramid_model(levels), s);
-      const auto seq = stream(2);
-      expect_matches_batch(r, 1, seq, seq.timestamps, s);
+  for (const bool second_moments : {false, true}) {
+    for (int levels : {1, 2, 4}) {
+      SCOPED_TRACE(std::string(second_moments ? "second moments, " : "") + "levels " + std::to_string(levels));
+      for (int window : {3, 20}) {
+        StreamingSettings s;
+        s.window_frames = window;
+        StreamingRecognizer r(make_pyramid_model(levels, second_moments), s);
+        const auto seq = stream(2);
+        expect_matches_batch(r, 1, seq, seq.timestamps, s);
+      }
     }
   }
 }
@@ -71,10 +77,11 @@ TEST(StreamingRecognizer, pyramid_decisions_while_the_window_fills_equal_the_bat
 }
 
 /// A raw (unstandardised) pyramid model of @p joints joints and @p classes classes with random weights.
-std::shared_ptr<const fabl_core::FablModel> random_pyramid_model(int joints, int classes)
+std::shared_ptr<const fabl_core::FablModel> random_pyramid_model(int joints, int classes, bool second_moments)
 {
   auto m = std::make_shared<fabl_core::FablModel>();
   m->kind = fabl_core::FeatureKind::pyramid;
+  m->pyramid.second_moments = second_moments;
   m->recipe.name = "pyramid";
   m->layout.name = "random";
   for (int j = 0; j < joints; ++j) {m->layout.joints.push_back({"j" + std::to_string(j), j == 0 ? -1 : 0});}
@@ -114,31 +121,33 @@ TEST(StreamingRecognizer, raw_pyramid_models_of_any_size_score_as_the_batch)
   for (int joints : {3, 20}) {
     for (int classes : {8, 21}) {
       for (int window : {4, 45}) {
-        SCOPED_TRACE(std::to_string(joints) + " joints, " + std::to_string(classes) + " classes, window " +
-          std::to_string(window));
-        const auto m = random_pyramid_model(joints, classes);
-        StreamingSettings settings;
-        settings.window_frames = window;
-        StreamingRecognizer r(m, settings);
-        const auto seq = moving_joints(joints, 400);
-        Decision d;
-        int decisions = 0;
-        for (int t = 0; t < seq.frames(); ++t) {
-          const Eigen::VectorXd x = seq.positions.row(t).transpose();
-          if (!r.push(1, seq.timestamps[static_cast<std::size_t>(t)], x, d).decided) {continue;}
-          ++decisions;
-          const int first = std::max(0, t - window + 1);
-          fabl_core::SkeletonSequence w;
-          w.joint_count = joints;
-          w.positions = seq.positions.middleRows(first, t - first + 1);
-          w.timestamps.assign(seq.timestamps.begin() + first, seq.timestamps.begin() + t + 1);
-          const auto expected = m->classify(w);
-          // Random weights on raw features make scores of order 100 here: float rounding relative to them.
-          ASSERT_LT((d.scores - expected.scores).cwiseAbs().maxCoeff(),
-            kPyramidScoreTolerance * std::max(1.0, expected.scores.cwiseAbs().maxCoeff())) << "frame " << t;
-          ASSERT_EQ(d.best_class, expected.label) << "frame " << t;
+        for (const bool second_moments : {false, true}) {
+          SCOPED_TRACE(std::to_string(joints) + " joints, " + std::to_string(classes) + " classes, window " +
+            std::to_string(window) + (second_moments ? ", second moments" : ""));
+          const auto m = random_pyramid_model(joints, classes, second_moments);
+          StreamingSettings settings;
+          settings.window_frames = window;
+          StreamingRecognizer r(m, settings);
+          const auto seq = moving_joints(joints, 400);
+          Decision d;
+          int decisions = 0;
+          for (int t = 0; t < seq.frames(); ++t) {
+            const Eigen::VectorXd x = seq.positions.row(t).transpose();
+            if (!r.push(1, seq.timestamps[static_cast<std::size_t>(t)], x, d).decided) {continue;}
+            ++decisions;
+            const int first = std::max(0, t - window + 1);
+            fabl_core::SkeletonSequence w;
+            w.joint_count = joints;
+            w.positions = seq.positions.middleRows(first, t - first + 1);
+            w.timestamps.assign(seq.timestamps.begin() + first, seq.timestamps.begin() + t + 1);
+            const auto expected = m->classify(w);
+            // Random weights on raw features make scores of order 100 here: float rounding relative to them.
+            ASSERT_LT((d.scores - expected.scores).cwiseAbs().maxCoeff(),
+              kPyramidScoreTolerance * std::max(1.0, expected.scores.cwiseAbs().maxCoeff())) << "frame " << t;
+            ASSERT_EQ(d.best_class, expected.label) << "frame " << t;
+          }
+          EXPECT_EQ(decisions, seq.frames() - window + 1);
         }
-        EXPECT_EQ(decisions, seq.frames() - window + 1);
       }
     }
   }

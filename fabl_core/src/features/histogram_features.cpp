@@ -12,9 +12,11 @@ namespace fabl_core
 
 const char * modality_name(int m)
 {
-  static const char * const names[kModalityCount] = {
-    "torso_displacement", "frame_displacement", "first_frame_displacement", "torso_distance"};
-  return (m >= 0 && m < kModalityCount) ? names[m] : "unknown";
+  // The pyramid recipe's second moments follow FABL's four.
+  static const char * const names[kModalityCount + 2] = {
+    "torso_displacement", "frame_displacement", "first_frame_displacement", "torso_distance",
+    "pose_products", "velocity_products"};
+  return (m >= 0 && m < kModalityCount + 2) ? names[m] : "unknown";
 }
 
 void HistogramRecipe::validate() const

@@ -15,6 +15,22 @@ namespace
 {
 
 constexpr int kValuesPerJoint = 3 + 3 + 3 + 1;
+constexpr int kProductsPerJoint = 3 + 3;
+
+/// Values per joint of pyramid modality @p m.
+int pyramid_axes_of(int m) {return m < kModalityCount ? axes_of(m) : 3;}
+
+/// The products xy, xz, yz of each joint's three values in @p v [T x 3J].
+Eigen::MatrixXd axis_products(const Eigen::MatrixXd & v)
+{
+  Eigen::MatrixXd p(v.rows(), v.cols());
+  for (Eigen::Index k = 0; k < v.cols(); k += 3) {
+    p.col(k) = v.col(k).cwiseProduct(v.col(k + 1));
+    p.col(k + 1) = v.col(k).cwiseProduct(v.col(k + 2));
+    p.col(k + 2) = v.col(k + 1).cwiseProduct(v.col(k + 2));
+  }
+  return p;
+}
 constexpr int kMaxLevels = 6;
 
 double body_size(const SkeletonSequence & s, int torso)
@@ -41,7 +57,10 @@ void PyramidRecipe::validate() const
   }
 }
 
-int PyramidRecipe::dimension(int joints) const {return joints * kValuesPerJoint * segments() * 2;}
+int PyramidRecipe::dimension(int joints) const
+{
+  return joints * (kValuesPerJoint + (second_moments ? kProductsPerJoint : 0)) * segments() * 2;
+}
 
 Eigen::VectorXd pyramid_features(const SkeletonSequence & s, int torso, const PyramidRecipe & recipe)
 {
@@ -52,7 +71,8 @@ Eigen::VectorXd pyramid_features(const SkeletonSequence & s, int torso, const Py
   const double scale = 1.0 / body_size(s, torso);
 
   // Per-frame values, modality-major as in histogram_features(): [T x (J * axes)] per modality.
-  auto v = modality_values(s, torso);
+  const auto first_order = modality_values(s, torso);
+  std::vector<Eigen::MatrixXd> v(first_order.begin(), first_order.end());
   // Velocity by central differences instead of the one-sided step: less tracker jitter.
   for (int t = 0; t < T; ++t) {
     const int a = std::max(0, t - 1), b = std::min(T - 1, t + 1);
@@ -60,11 +80,14 @@ Eigen::VectorXd pyramid_features(const SkeletonSequence & s, int torso, const Py
       Eigen::RowVectorXd::Zero(3 * J);
   }
   for (auto & m : v) {m *= scale;}
+  if (recipe.second_moments) {
+    v.push_back(axis_products(v[0]));
+    v.push_back(axis_products(v[1]));
+  }
 
   Eigen::VectorXd f(recipe.dimension(J));
   int offset = 0;
-  for (int m = 0; m < kModalityCount; ++m) {
-    const auto & values = v[static_cast<std::size_t>(m)];
+  for (const auto & values : v) {
     for (int col = 0; col < values.cols(); ++col) {
       for (int level = 0; level < recipe.levels; ++level) {
         const int parts = 1 << level;
@@ -87,12 +110,12 @@ Eigen::VectorXd pyramid_features(const SkeletonSequence & s, int torso, const Py
 GroupStructure pyramid_feature_groups(const PyramidRecipe & recipe, int joints)
 {
   GroupStructure g;
-  g.modality_count = kModalityCount;
+  g.modality_count = recipe.modalities();
   g.joint_count = joints;
   const int per_value = recipe.segments() * 2;
-  for (int m = 0; m < kModalityCount; ++m) {
+  for (int m = 0; m < g.modality_count; ++m) {
     for (int j = 0; j < joints; ++j) {
-      for (int k = 0; k < axes_of(m) * per_value; ++k) {
+      for (int k = 0; k < pyramid_axes_of(m) * per_value; ++k) {
         g.modality_of.push_back(m);
         g.joint_of.push_back(j);
       }

@@ -64,6 +64,7 @@ std::string model_to_yaml(const FablModel & m)
     out << YAML::Key << "shrink_bins" << YAML::Value << m.recipe.shrink_bins;
   } else {
     out << YAML::Key << "levels" << YAML::Value << m.pyramid.levels;
+    out << YAML::Key << "second_moments" << YAML::Value << m.pyramid.second_moments;
   }
   out << YAML::EndMap;
   if (!m.feature_joints.empty()) {
@@ -149,7 +150,7 @@ FablModel parse_model_unguarded(const std::string & text, const std::string & sr
   const int J = m.layout.size();
 
   const YAML::Node recipe = require(src, root, "recipe");
-  reject_unknown_keys(src, recipe, {"name", "kind", "bins", "shrink_bins", "levels"}, "recipe");
+  reject_unknown_keys(src, recipe, {"name", "kind", "bins", "shrink_bins", "levels", "second_moments"}, "recipe");
   m.recipe.name = get<std::string>(src, recipe, "name", "a string");
   if (recipe["kind"]) {
     const auto kind = get<std::string>(src, recipe, "kind", "histogram or pyramid");
@@ -160,6 +161,8 @@ FablModel parse_model_unguarded(const std::string & text, const std::string & sr
   const int J0 = m.layout.size();
   if (m.kind == FeatureKind::pyramid) {
     m.pyramid.levels = get<int>(src, recipe, "levels", "an integer");
+    // Absent in the files of models trained before the key existed, which had none.
+    m.pyramid.second_moments = recipe["second_moments"] && get<bool>(src, recipe, "second_moments", "true or false");
     try {
       m.pyramid.validate();
     } catch (const ConfigError & e) {fail(src, recipe, e.what());}

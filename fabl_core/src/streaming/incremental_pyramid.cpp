@@ -56,23 +56,44 @@ inline void replace_value(double x_in, double x_out, double inv_count, double & 
   m2 += delta * ((x_in - mean) + (x_out - old_mean));
 }
 
+/// The products xy, xz, yz of each joint's three values @p v [3J] into @p out [3J].
+inline void axis_products(const double * __restrict v, int joints, double * __restrict out)
+{
+  for (int j = 0; j < joints; ++j) {
+    out[3 * j] = v[3 * j] * v[3 * j + 1];
+    out[3 * j + 1] = v[3 * j] * v[3 * j + 2];
+    out[3 * j + 2] = v[3 * j + 1] * v[3 * j + 2];
+  }
+}
+
 }  // namespace
 
+int IncrementalPyramid::frame_width(int joints, const PyramidRecipe & recipe)
+{
+  return (recipe.second_moments ? 10 : 7) * joints;
+}
+
+int IncrementalPyramid::velocity_width(int joints, const PyramidRecipe & recipe)
+{
+  return (recipe.second_moments ? 6 : 3) * joints;
+}
+
 IncrementalPyramid::IncrementalPyramid(int joints, int torso, const PyramidRecipe & recipe, int rebuild_interval)
-: joints_(joints), torso_(torso), j3_(3 * joints), width_(7 * joints), values_per_segment_(width_ + j3_),
+: joints_(joints), torso_(torso), j3_(3 * joints), width_(frame_width(joints, recipe)),
+  vwidth_(velocity_width(joints, recipe)), products_(recipe.second_moments), values_per_segment_(width_ + vwidth_),
   recipe_(recipe), rebuild_interval_(rebuild_interval), segment_count_(recipe.segments()), capacity_(kInitialCapacity)
 {
   const auto S = static_cast<std::size_t>(segment_count_);
   values_.assign(static_cast<std::size_t>(capacity_) * width_, 0.0);
-  velocity_.assign(static_cast<std::size_t>(capacity_) * j3_, 0.0);
+  velocity_.assign(static_cast<std::size_t>(capacity_) * vwidth_, 0.0);
   body_.assign(static_cast<std::size_t>(capacity_), 0.0);
   stamp_.assign(static_cast<std::size_t>(capacity_), 0.0);
   have_.resize(S);
   have_core_.resize(S);
   mean_.assign(S * width_, 0.0);
   m2_.assign(S * width_, 0.0);
-  vmean_.assign(S * j3_, 0.0);
-  vm2_.assign(S * j3_, 0.0);
+  vmean_.assign(S * vwidth_, 0.0);
+  vm2_.assign(S * vwidth_, 0.0);
 }
 
 FABL_DISPATCH void IncrementalPyramid::frame_values(const double * x, double * row, double & body) const
@@ -91,6 +112,7 @@ FABL_DISPATCH void IncrementalPyramid::frame_values(const double * x, double * r
   }
   std::copy_n(x, j3_, row + j3_);
   for (int j = 0; j < joints_; ++j) {distance[j] = std::sqrt(distance[j]);}
+  if (products_) {axis_products(rel, joints_, distance + joints_);}
   double sum = 0.0;
   for (int j = 0; j < joints_; ++j) {sum += distance[j];}
   body = sum / joints_;
@@ -123,12 +145,12 @@ void IncrementalPyramid::grow()
   const long oldest = std::min(oldest_needed(), std::max(0L, frames_ - 2));
   const int cap = 2 * capacity_;
   std::vector<double> values(static_cast<std::size_t>(cap) * width_);
-  std::vector<double> velocity(static_cast<std::size_t>(cap) * j3_);
+  std::vector<double> velocity(static_cast<std::size_t>(cap) * vwidth_);
   std::vector<double> body(static_cast<std::size_t>(cap)), stamp(static_cast<std::size_t>(cap));
   for (long f = oldest; f < frames_; ++f) {
     const auto from = static_cast<std::size_t>(slot(f)), to = static_cast<std::size_t>(f % cap);
     std::copy_n(&values_[from * width_], width_, &values[to * width_]);
-    std::copy_n(&velocity_[from * j3_], j3_, &velocity[to * j3_]);
+    std::copy_n(&velocity_[from * vwidth_], vwidth_, &velocity[to * vwidth_]);
     body[to] = body_[from];
     stamp[to] = stamp_[from];
   }
@@ -155,8 +177,9 @@ void IncrementalPyramid::push(double stamp, const double * x)
   // (p(t + 1) - p(t - 1)) / 2 inside the window).
   if (f >= 2) {
     const double * before = values(f - 2) + j3_;
-    double * v = &velocity_[static_cast<std::size_t>(slot(f - 1)) * j3_];
+    double * v = &velocity_[static_cast<std::size_t>(slot(f - 1)) * vwidth_];
     for (int k = 0; k < j3_; ++k) {v[k] = (x[k] - before[k]) / 2;}
+    if (products_) {axis_products(v, joints_, v + j3_);}
   }
   body_[s] = body;
   stamp_[s] = stamp;
@@ -251,7 +274,8 @@ bool IncrementalPyramid::finest_only() const {return combines(recipe_, size());}
 Eigen::MatrixXd IncrementalPyramid::fold_coarse_means(
   const Eigen::MatrixXd & weights, int joints, const PyramidRecipe & recipe, int frames)
 {
-  const int F = 10 * joints, coarse = coarse_segments(recipe), finest_level = recipe.levels - 1;
+  const int F = frame_width(joints, recipe) + velocity_width(joints, recipe);
+  const int coarse = coarse_segments(recipe), finest_level = recipe.levels - 1;
   const int skip = coarse * F;
   Eigen::MatrixXd folded = weights.bottomRows(weights.rows() - skip);
   const auto bounds = [&](int i, int & b, int & e) {
@@ -296,8 +320,8 @@ void IncrementalPyramid::follow_window()
       move_range(have_[k], {start_ + b, start_ + e}, rebuild, width_, [&](long t) {return values(t);},
         &mean_[k * width_], &m2_[k * width_]);
       // Central differences exist for window positions 1 .. T-2.
-      move_range(have_core_[k], {start_ + std::max(b, 1), start_ + std::min(e, T - 1)}, rebuild, j3_,
-        [&](long t) {return velocity(t);}, &vmean_[k * j3_], &vm2_[k * j3_]);
+      move_range(have_core_[k], {start_ + std::max(b, 1), start_ + std::min(e, T - 1)}, rebuild, vwidth_,
+        [&](long t) {return velocity(t);}, &vmean_[k * vwidth_], &vm2_[k * vwidth_]);
     }
   }
   statistics_current_ = true;
@@ -337,13 +361,13 @@ void IncrementalPyramid::combine_coarse_segments()
   const auto join = [&](const Range & x, const Range & y) {return length(x) == 0 ? y : length(y) == 0 ? x : Range{x.begin, y.end};};
   for (int i = coarse_segments(recipe_) - 1; i >= 0; --i) {
     const auto k = static_cast<std::size_t>(i), a = 2 * k + 1, b = 2 * k + 2;
-    const std::size_t vs = width_, cs = j3_;
+    const std::size_t vs = width_, cs = vwidth_;
     combine_statistics(length(have_[a]), &mean_[a * vs], &m2_[a * vs], length(have_[b]), &mean_[b * vs],
       &m2_[b * vs], width_, &mean_[k * vs], &m2_[k * vs]);
     have_[k] = join(have_[a], have_[b]);
     const long ca = length(have_core_[a]), cb = length(have_core_[b]);
     if (ca + cb > 0) {
-      combine_statistics(ca, &vmean_[a * cs], &vm2_[a * cs], cb, &vmean_[b * cs], &vm2_[b * cs], j3_,
+      combine_statistics(ca, &vmean_[a * cs], &vm2_[a * cs], cb, &vmean_[b * cs], &vm2_[b * cs], vwidth_,
         &vmean_[k * cs], &vm2_[k * cs]);
     }
     have_core_[k] = join(have_core_[a], have_core_[b]);
@@ -352,18 +376,30 @@ void IncrementalPyramid::combine_coarse_segments()
 
 std::vector<int> IncrementalPyramid::feature_order(int joints, const PyramidRecipe & recipe)
 {
-  // pyramid_features(): modality (pose, velocity, displacement, reach), coordinate, segment, then mean and
-  // deviation. Here: mean or deviation, segment, then [pose 3J | displacement 3J | reach J | velocity 3J].
-  const int S = recipe.segments(), j3 = 3 * joints, F = 10 * joints;
-  const int pose = 0, velocity = j3 * 2 * S, displacement = 2 * j3 * 2 * S, reach = 3 * j3 * 2 * S;
+  // pyramid_features(): modality (pose, velocity, displacement, reach, pose products, velocity products),
+  // coordinate, segment, then mean and deviation. Here: mean or deviation, segment, then [pose 3J |
+  // displacement 3J | reach J (| pose products 3J) | velocity 3J (| velocity products 3J)].
+  const int S = recipe.segments(), J = joints, j3 = 3 * J, per = 2 * S;
+  const int w = frame_width(J, recipe), F = w + velocity_width(J, recipe);
   std::vector<int> order(static_cast<std::size_t>(2 * S * F));
   auto k = order.begin();
   for (int stat = 0; stat < 2; ++stat) {
     for (int i = 0; i < S; ++i) {
       for (int o = 0; o < F; ++o) {
-        const int base = o < j3 ? pose : o < 2 * j3 ? displacement : o < 2 * j3 + joints ? reach : velocity;
-        const int column = o < j3 ? o : o < 2 * j3 ? o - j3 : o < 2 * j3 + joints ? o - 2 * j3 : o - 2 * j3 - joints;
-        *k++ = base + column * 2 * S + 2 * i + stat;
+        int base = 0, column = o;   // the modality's first feature in pyramid_features(), the coordinate in it
+        if (o < j3) {
+        } else if (o < 2 * j3) {
+          base = 6 * J * per, column = o - j3;
+        } else if (o < 7 * J) {
+          base = 9 * J * per, column = o - 2 * j3;
+        } else if (o < w) {
+          base = 10 * J * per, column = o - 7 * J;
+        } else if (o < w + j3) {
+          base = 3 * J * per, column = o - w;
+        } else {
+          base = 13 * J * per, column = o - w - j3;
+        }
+        *k++ = base + column * per + 2 * i + stat;
       }
     }
   }
@@ -391,12 +427,16 @@ void IncrementalPyramid::unordered_features(Out * out, bool coarse_means)
   const double * before_last = values(frames_ - 1 - std::min(1, T - 1)) + j3_;
   // The window's end frames have one-sided differences, (p(1) - p(0)) / 1 and (p(T-1) - p(T-2)) / 1
   // (zero for a window of one frame), joined to the statistics of the central differences between them.
-  ends_.resize(static_cast<std::size_t>(2 * j3_));
+  ends_.resize(static_cast<std::size_t>(2 * vwidth_));
   double * head = ends_.data();
-  double * tail = head + j3_;
+  double * tail = head + vwidth_;
   for (int k = 0; k < j3_; ++k) {
     head[k] = T > 1 ? (second[k] - first[k]) / 1 : 0.0;
     tail[k] = T > 1 ? (last[k] - before_last[k]) / 1 : 0.0;
+  }
+  if (products_) {
+    axis_products(head, joints_, head + j3_);
+    axis_products(tail, joints_, tail + j3_);
   }
   // (The coarse ranges set here are let go at the next push(), before any slot of the ring is reused.)
   if (finest_only()) {combine_coarse_segments();}
@@ -416,13 +456,15 @@ FABL_DISPATCH void IncrementalPyramid::read_segment(int i, double scale, const d
 {
   const auto & r = have_[static_cast<std::size_t>(i)];
   const long n = r.end - r.begin;
-  const int j3 = j3_, j6 = 2 * j3_, w = width_;
-  const auto scale_out = static_cast<Out>(scale);
+  // First-order values scale by 1 / s, products by 1 / s^2: frame values [0, products) and velocity
+  // values [0, j3) are first-order, the rest products.
+  const int j3 = j3_, j6 = 2 * j3_, products = 7 * joints_, w = width_, vw = vwidth_;
+  const double scale2 = scale * scale;
   // The standard deviation of a variance, scaled; rounded to Out before the square root, so that float
   // read-outs take float square roots (this file is compiled without errno and FP-exception semantics,
   // so that these loops vectorise).
-  const auto spread = [scale_out](double variance) {
-      return scale_out * std::sqrt(std::max(Out(0), static_cast<Out>(variance)));
+  const auto spread = [](double s, double variance) {
+      return static_cast<Out>(s) * std::sqrt(std::max(Out(0), static_cast<Out>(variance)));
     };
   Out * __restrict vdeviation = deviation + w;   // the velocities follow the values kept per frame
   const bool at_head = r.begin == start_, at_tail = r.end == frames_;
@@ -431,11 +473,13 @@ FABL_DISPATCH void IncrementalPyramid::read_segment(int i, double scale, const d
       const double * v = values(r.begin);
       for (int k = 0; k < j3; ++k) {mean[k] = static_cast<Out>(scale * v[k]);}
       for (int k = j3; k < j6; ++k) {mean[k] = static_cast<Out>(scale * (v[k] - first[k - j3]));}
-      for (int k = j6; k < w; ++k) {mean[k] = static_cast<Out>(scale * v[k]);}
+      for (int k = j6; k < products; ++k) {mean[k] = static_cast<Out>(scale * v[k]);}
+      for (int k = products; k < w; ++k) {mean[k] = static_cast<Out>(scale2 * v[k]);}
       const double * one = at_head ? head : at_tail ? tail : velocity(r.begin);
       for (int k = 0; k < j3; ++k) {mean[w + k] = static_cast<Out>(scale * one[k]);}
+      for (int k = j3; k < vw; ++k) {mean[w + k] = static_cast<Out>(scale2 * one[k]);}
     }
-    std::fill(deviation, deviation + w + j3, Out(0));
+    std::fill(deviation, deviation + w + vw, Out(0));
     return;
   }
   const double inv_n = 1.0 / static_cast<double>(n);
@@ -446,31 +490,41 @@ FABL_DISPATCH void IncrementalPyramid::read_segment(int i, double scale, const d
   if (mean) {
     for (int k = 0; k < j3; ++k) {mean[k] = static_cast<Out>(scale * mu[k]);}
     for (int k = j3; k < j6; ++k) {mean[k] = static_cast<Out>(scale * (mu[k] - first[k - j3]));}
-    for (int k = j6; k < w; ++k) {mean[k] = static_cast<Out>(scale * mu[k]);}
+    for (int k = j6; k < products; ++k) {mean[k] = static_cast<Out>(scale * mu[k]);}
+    for (int k = products; k < w; ++k) {mean[k] = static_cast<Out>(scale2 * mu[k]);}
   }
-  for (int k = 0; k < w; ++k) {deviation[k] = spread(m2[k] * inv_n);}
+  for (int k = 0; k < products; ++k) {deviation[k] = spread(scale, m2[k] * inv_n);}
+  for (int k = products; k < w; ++k) {deviation[k] = spread(scale2, m2[k] * inv_n);}
   // Velocity: the central differences inside the segment (its core), joined with the one-sided value of
   // a window end the segment touches: mean = (n_c mean_c + sum x) / n, M2 = M2_c + n_c (mean_c - mean)^2 +
   // sum (x - mean)^2 (deviations from the final mean: stable).
   const auto & c = have_core_[static_cast<std::size_t>(i)];
   const long nc = std::max(0L, c.end - c.begin);
-  const double * __restrict cmu = &vmean_[static_cast<std::size_t>(i) * j3_];
-  const double * __restrict cm2 = &vm2_[static_cast<std::size_t>(i) * j3_];
+  const double * __restrict cmu = &vmean_[static_cast<std::size_t>(i) * vwidth_];
+  const double * __restrict cm2 = &vm2_[static_cast<std::size_t>(i) * vwidth_];
   if (nc == n) {   // a segment inside the window: its core is all of it
-    if (mean) {for (int k = 0; k < j3; ++k) {mean[w + k] = static_cast<Out>(scale * cmu[k]);}}
-    for (int k = 0; k < j3; ++k) {vdeviation[k] = spread(cm2[k] * inv_n);}
+    if (mean) {
+      for (int k = 0; k < j3; ++k) {mean[w + k] = static_cast<Out>(scale * cmu[k]);}
+      for (int k = j3; k < vw; ++k) {mean[w + k] = static_cast<Out>(scale2 * cmu[k]);}
+    }
+    for (int k = 0; k < j3; ++k) {vdeviation[k] = spread(scale, cm2[k] * inv_n);}
+    for (int k = j3; k < vw; ++k) {vdeviation[k] = spread(scale2, cm2[k] * inv_n);}
     return;
   }
   const double dnc = static_cast<double>(nc);
   const double use_head = at_head ? 1.0 : 0.0, use_tail = at_tail ? 1.0 : 0.0;
-  for (int k = 0; k < j3; ++k) {
-    const double mean_c = nc > 0 ? cmu[k] : 0.0, m2_c = nc > 0 ? cm2[k] : 0.0;
-    const double x0 = use_head * head[k], x1 = use_tail * tail[k];
-    const double average = (dnc * mean_c + x0 + x1) * inv_n;
-    const double dc = mean_c - average, d0 = x0 - average, d1 = x1 - average;
-    if (mean) {mean[w + k] = static_cast<Out>(scale * average);}
-    vdeviation[k] = spread((m2_c + dnc * dc * dc + use_head * d0 * d0 + use_tail * d1 * d1) * inv_n);
-  }
+  const auto join_ends = [&](int begin, int end, double s) {
+      for (int k = begin; k < end; ++k) {
+        const double mean_c = nc > 0 ? cmu[k] : 0.0, m2_c = nc > 0 ? cm2[k] : 0.0;
+        const double x0 = use_head * head[k], x1 = use_tail * tail[k];
+        const double average = (dnc * mean_c + x0 + x1) * inv_n;
+        const double dc = mean_c - average, d0 = x0 - average, d1 = x1 - average;
+        if (mean) {mean[w + k] = static_cast<Out>(s * average);}
+        vdeviation[k] = spread(s, (m2_c + dnc * dc * dc + use_head * d0 * d0 + use_tail * d1 * d1) * inv_n);
+      }
+    };
+  join_ends(0, j3, scale);
+  join_ends(j3, vw, scale2);
 }
 
 }  // namespace detail

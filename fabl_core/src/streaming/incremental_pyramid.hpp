@@ -8,11 +8,15 @@
 /// covers window positions [p T / parts, (p + 1) T / parts); when the window slides (or grows, or shrinks)
 /// a segment's ends move by a frame or so, and only the frames that enter or leave it change its running
 /// statistics. O(segments x coordinates) per frame, no pass over the window:
-///  - torso displacement, torso distance: per-frame values;
+///  - torso displacement, torso distance and the products of the torso displacement's axes (second
+///    moments): per-frame values;
 ///  - first-frame displacement p(t) - p(first): its mean is the mean of p minus p(first) and its standard
 ///    deviation that of p, so the statistics are of positions and the first frame enters only at the end;
-///  - velocity (central differences): a frame's value is known once the next frame is there; the two
-///    one-sided values at the window's ends are joined when the features are read;
+///  - velocity (central differences) and the products of its axes: a frame's values are known once the
+///    next frame is there; the two one-sided values at the window's ends are joined when the features are
+///    read;
+///  - every value is kept unscaled: the body size scales a segment's statistics of first-order values by
+///    1 / s and of products by 1 / s^2 when they are read;
 ///  - the body size is a median of the window's per-frame numbers, kept sorted as frames enter and leave;
 ///  - each segment keeps the mean and the sum of squared deviations of its values, updated in Welford's
 ///    stable form (rounding relative to the deviations, so a coordinate far from zero that barely moves
@@ -81,7 +85,7 @@ private:
 
   int slot(long frame) const {return static_cast<int>(frame % capacity_);}
   const double * values(long frame) const {return &values_[static_cast<std::size_t>(slot(frame)) * width_];}
-  const double * velocity(long frame) const {return &velocity_[static_cast<std::size_t>(slot(frame)) * j3_];}
+  const double * velocity(long frame) const {return &velocity_[static_cast<std::size_t>(slot(frame)) * vwidth_];}
   void frame_values(const double * x, double * row, double & body) const;
   /// The oldest frame the window or the statistics still need.
   long oldest_needed() const;
@@ -103,28 +107,35 @@ private:
   double median_body_size() const {return sorted_body_[sorted_body_.size() / 2];}
   /// Segment i's means into @p mean (none when null) and standard deviations into @p deviation, both
   /// scaled, [values_per_segment_] each. @p first: positions of the window's first frame; @p head, @p tail:
-  /// the one-sided velocities at the window's ends [3J].
+  /// the one-sided velocities (and their products) at the window's ends [vwidth_].
   template<typename Out>
   void read_segment(int i, double scale, const double * first, const double * head, const double * tail,
     Out * mean, Out * deviation) const;
 
-  int joints_, torso_, j3_, width_;   // width_: values kept per frame, [rel 3J | position 3J | distance J]
-  int values_per_segment_;          // width_ + 3J: a segment's means, [rel | position - first | distance | velocity]
+  /// Values kept per frame for @p recipe: [rel 3J | position 3J | distance J (| rel products 3J)].
+  static int frame_width(int joints, const PyramidRecipe & recipe);
+  /// Velocity values kept per frame: [velocity 3J (| velocity products 3J)].
+  static int velocity_width(int joints, const PyramidRecipe & recipe);
+
+  int joints_, torso_, j3_, width_, vwidth_;   // width_, vwidth_: frame_width(), velocity_width()
+  bool products_;                   // recipe.second_moments
+  int values_per_segment_;          // width_ + vwidth_: a segment's means, [rel | position - first | distance
+                                    // (| rel products) | velocity (| velocity products)]
   PyramidRecipe recipe_;
   int rebuild_interval_;
   int segment_count_;
   long start_{0}, frames_{0};       // the window is frames [start_, frames_); frame f lives in slot f % capacity_
   int capacity_{0};
   std::vector<double> values_;      // [cap x width]
-  std::vector<double> velocity_;    // [cap x 3J], central difference of each frame once its successor is in
+  std::vector<double> velocity_;    // [cap x vwidth], central difference of each frame once its successor is in
   std::vector<double> body_;        // [cap] per-frame body size
   std::vector<double> sorted_body_; // the window's body sizes in ascending order (its median in O(1))
   std::vector<double> stamp_;       // [cap]
   std::vector<Range> have_, have_core_;   // [segments] frames the statistics below describe
   std::vector<double> mean_, m2_;   // [segments x width] mean and sum of squared deviations (Welford)
-  std::vector<double> vmean_, vm2_; // [segments x 3J], of the central-difference velocities inside the window
+  std::vector<double> vmean_, vm2_; // [segments x vwidth], of the central-difference velocities inside the window
   int since_rebuild_{0};           // frames since the statistics were last computed from scratch
-  std::vector<double> ends_, unordered_;   // ends_: [head 3J | tail 3J]
+  std::vector<double> ends_, unordered_;   // ends_: [head vwidth | tail vwidth]
   /// The statistics describe the window as it is (set by follow_window(), cleared
   /// by push() and pop_oldest()): push() then need not follow it again.
   bool statistics_current_{false};

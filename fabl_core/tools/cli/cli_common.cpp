@@ -61,6 +61,10 @@ void add_model_options(CLI::App & app, ModelOptions & o)
   app.add_option("--levels", o.levels, "Temporal pyramid levels of the pyramid recipe (2: the whole and its halves; "
     "3: and its quarters)")
   ->check(CLI::Range(1, 6))->capture_default_str();
+  app.add_option("--second-moments", o.second_moments, "Pyramid recipe: also the products of each joint's axes "
+    "(xy, xz, yz) of its pose and of its velocity, as two more modalities, whose means are the joint's second "
+    "moments: the direction of a movement, which the per-axis statistics miss (true or false). Default: " +
+    std::string(kDefaultRecipeSecondMoments ? "true" : "false"));
   app.add_option("--keep-joints", o.keep_joints,
     "Body-part selection (pyramid recipe): keep the torso and the K-1 joints FABL's joint norms rank highest, "
     "retrain on them; the model then ignores the others (faster streaming). 0: all joints")
@@ -198,6 +202,7 @@ fabl_core::TrainingOptions make_training_options(const ModelOptions & o, const f
   if (t.recipe.name == "pyramid") {
     t.kind = fabl_core::FeatureKind::pyramid;
     t.pyramid.levels = o.levels;
+    t.pyramid.second_moments = o.second_moments.value_or(kDefaultRecipeSecondMoments);
     t.standardize = true;
   }
   t.keep_joints = o.keep_joints;

@@ -36,6 +36,8 @@ constexpr double kDefaultRecipeGammaJoint = 10.0;
 /// The default recipe's temporal crops (TrainingOptions::temporal_crop): 10 % off either end, the first
 /// and only size tried; the paper recipe trains on whole sequences, as the authors did.
 constexpr double kDefaultRecipeTemporalCrop = 0.1;
+/// Whether the default recipe adds the second moments (pyramid_features.hpp).
+constexpr bool kDefaultRecipeSecondMoments = false;
 /// The paper recipe's, the authors' settings of the Baxter reproduction.
 constexpr double kPaperRecipeGammaModality = 1.0;
 constexpr double kPaperRecipeGammaJoint = 0.1;
@@ -46,6 +48,7 @@ struct ModelOptions
 {
   std::string recipe{"default"};
   int levels{kDefaultRecipeLevels};
+  std::optional<bool> second_moments;     // unset: the recipe's
   int keep_joints{0};
   std::string ranges_csv;
   std::optional<double> gamma_modality;   // unset: the recipe's

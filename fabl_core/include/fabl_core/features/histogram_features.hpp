@@ -34,7 +34,8 @@ enum class Modality : int
 
 /// Values per joint of modality @p m: 3 axes for displacements, 1 for the distance.
 constexpr int axes_of(int m) {return m == static_cast<int>(Modality::torso_distance) ? 1 : 3;}
-/// Short names used in model files, ranges files and reports.
+/// Short names used in model files, ranges files and reports (4 and 5: the pyramid recipe's second
+/// moments, pyramid_features.hpp).
 const char * modality_name(int m);
 
 /// How the histograms are made. The defaults are the authors' reference recipe ("paper").

@@ -10,11 +10,17 @@
 ///  (2) velocity        (p_j(t+1) - p_j(t-1)) / (2 s), one-sided at the ends
 ///  (3) displacement    (p_j(t) - p_j(0)) / s
 ///  (4) reach           |p_j(t) - p_torso(t)| / s
+/// and with second_moments, two more, the products of each joint's axes (xy, xz, yz) of
+///  (5) pose products     pose_x pose_y, pose_x pose_z, pose_y pose_z
+///  (6) velocity products velocity_x velocity_y, ... (of the central differences)
+/// whose segment means are the joint's second moments: the direction of a movement (a diagonal, a
+/// circle, a wave in one plane), which the per-axis means and deviations of a linear model do not see.
 /// Layout: modality, joint, axis, segment (level by level), then mean and standard deviation.
 
 #include <Eigen/Core>
 
 #include "fabl_core/features/group_structure.hpp"
+#include "fabl_core/features/histogram_features.hpp"
 #include "fabl_core/skeleton/skeleton_sequence.hpp"
 
 namespace fabl_core
@@ -23,14 +29,19 @@ namespace fabl_core
 /// Below this median body size (metres) the skeleton is degenerate (all joints on the torso): no scaling then.
 constexpr double kPyramidMinBodySize = 1e-6;
 
+/// Modalities of the pyramid recipe with second moments: the four of FABL, then the products.
+constexpr int kPyramidModalityCount = kModalityCount + 2;
+
 struct PyramidRecipe
 {
   int levels{3};   ///< 3: 1 + 2 + 4 = 7 segments
+  bool second_moments{false};   ///< modalities (5) and (6)
 
   /// @throws ConfigError naming the setting.
   void validate() const;
   int segments() const {return (1 << levels) - 1;}
-  /// joints * (3 + 3 + 3 + 1) * segments * 2
+  int modalities() const {return second_moments ? kPyramidModalityCount : kModalityCount;}
+  /// joints * (3 + 3 + 3 + 1 [+ 3 + 3]) * segments * 2
   int dimension(int joints) const;
 };
 
