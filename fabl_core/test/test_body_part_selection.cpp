@@ -108,6 +108,7 @@ TEST(BodyPartSelection, inner_cross_validation_chooses_the_count_after_the_gamma
   grid.gamma_joint = {0.1, 1.0};
   grid.levels = {2};
   grid.keep_joints = {0, 4, 3, 8};   // 8 >= the layout's 5 joints: skipped
+  grid.second_moments = {false};    // the options' own: no stage of its own
   const auto sel = fabl_core::select_hyperparameters(train, ds.layout, ds.class_names, pyramid_options(0), grid);
   EXPECT_EQ(sel.candidates, 2 + 2);
   // The distractors carry nothing: dropping them costs no inner accuracy, and ties go to fewer joints.

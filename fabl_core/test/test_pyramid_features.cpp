@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -230,7 +231,7 @@ TEST(HyperparameterSelection, picks_a_grid_point_from_the_training_data_only)
   ASSERT_EQ(r.folds.size(), 3u);
   for (const auto & f : r.folds) {
     ASSERT_TRUE(f.selection.has_value());
-    EXPECT_EQ(f.selection->candidates, 8);
+    EXPECT_EQ(f.selection->candidates, 8 + 1);   // the grid, then with second moments
     EXPECT_TRUE(f.selection->gamma_modality == 0.1 || f.selection->gamma_modality == 1.0);
     EXPECT_TRUE(f.selection->levels == 1 || f.selection->levels == 2);
     EXPECT_GE(f.selection->inner_accuracy, 0.0);
@@ -240,7 +241,7 @@ TEST(HyperparameterSelection, picks_a_grid_point_from_the_training_data_only)
   std::vector<const fabl_core::LabeledSequence *> one;
   for (const auto & s : ds.sequences) {if (s.subject == 1) {one.push_back(&s);}}
   const auto sel = fabl_core::select_hyperparameters(one, ds.layout, ds.class_names, o, grid);
-  EXPECT_EQ(sel.candidates, 8);
+  EXPECT_EQ(sel.candidates, 8 + 1);
 }
 
 std::vector<const fabl_core::LabeledSequence *> sequences_except_subject(const fabl_core::Dataset & ds, int subject)
@@ -270,7 +271,8 @@ TEST(HyperparameterSelection, the_inner_accuracy_is_that_of_models_trained_the_o
     auto o = standardised_pyramid();
     o.temporal_crop = crop;
     fabl_core::HyperparameterGrid grid;
-    grid.keep_joints = {};   // no body-part stage: the figure is the gamma stage's
+    grid.keep_joints = {};   // no body-part stage and no second moments: the figure is the gamma stage's
+    grid.second_moments = {false};
     grid.gamma_modality = {0.3};
     grid.gamma_joint = {0.05};
     grid.levels = {2};
@@ -290,6 +292,100 @@ TEST(HyperparameterSelection, the_inner_accuracy_is_that_of_models_trained_the_o
     EXPECT_DOUBLE_EQ(sel.inner_accuracy, expected.mean_class_accuracy());
     EXPECT_EQ(sel.levels, 2);
   }
+}
+
+/// Classes 0 and 1 swing the hand along the two diagonals of the xy plane, class 2 the foot, in whole
+/// cycles from a random phase: the per-axis means and deviations of the hand are the same in classes 0
+/// and 1, only the products of its axes (the second moments) tell them apart.
+fabl_core::Dataset diagonal_swings(int subjects, int repetitions)
+{
+  fabl_core::Dataset ds;
+  ds.name = "diagonals";
+  ds.layout = fabl_core::testing::three_joint_layout();
+  ds.class_names = {"hand along x = y", "hand along x = -y", "foot swing"};
+  for (int subject = 1; subject <= subjects; ++subject) {
+    for (int c = 0; c < 3; ++c) {
+      for (int r = 0; r < repetitions; ++r) {
+        std::mt19937 rng(static_cast<unsigned>(100 * subject + 10 * c + r));
+        std::uniform_real_distribution<double> start(0.0, 2.0 * M_PI);
+        std::normal_distribution<double> noise(0.0, 0.004);
+        const double phase0 = start(rng), size = 1.0 + 0.1 * subject;
+        fabl_core::LabeledSequence q;
+        q.label = c;
+        q.subject = subject;
+        q.id = "s" + std::to_string(subject) + "_c" + std::to_string(c) + "_r" + std::to_string(r);
+        const int frames = 60;
+        q.skeleton.joint_count = 3;
+        q.skeleton.positions.resize(frames, 9);
+        for (int t = 0; t < frames; ++t) {
+          const double swing = 0.3 * size * std::sin(2.0 * 2.0 * M_PI * t / frames + phase0);
+          const Eigen::Vector3d torso(0.0, 0.0, size);
+          // Above the torso, so that its distance to the torso moves alike along both diagonals.
+          Eigen::Vector3d hand = torso + Eigen::Vector3d(0.0, 0.0, 0.4) * size;
+          Eigen::Vector3d foot = torso + Eigen::Vector3d(0.0, 0.1, -0.9) * size;
+          if (c < 2) {hand += swing * Eigen::Vector3d(1.0, c == 0 ? 1.0 : -1.0, 0.0) / std::sqrt(2.0);}
+          if (c == 2) {foot.x() += swing;}
+          const Eigen::Vector3d joints[3] = {torso, hand, foot};
+          for (int j = 0; j < 3; ++j) {
+            for (int a = 0; a < 3; ++a) {q.skeleton.positions(t, 3 * j + a) = joints[j](a) + noise(rng);}
+          }
+          q.skeleton.timestamps.push_back(t / 30.0);
+        }
+        ds.sequences.push_back(q);
+      }
+    }
+  }
+  return ds;
+}
+
+TEST(HyperparameterSelection, second_moments_are_added_only_when_the_inner_folds_need_them)
+{
+  fabl_core::HyperparameterGrid grid;   // the default recipe's stage: its own gammas and levels fixed
+  grid.gamma_modality = {0.1};
+  grid.gamma_joint = {0.1};
+  grid.levels = {1};
+  grid.keep_joints = {};
+  auto o = standardised_pyramid();
+  o.pyramid.levels = 1;
+  o.solver.gamma_modality = o.solver.gamma_joint = 0.1;
+  const auto diagonals = diagonal_swings(4, 4);
+  std::vector<const fabl_core::LabeledSequence *> train;
+  for (const auto & q : diagonals.sequences) {train.push_back(&q);}
+  const auto sel = fabl_core::select_hyperparameters(train, diagonals.layout, diagonals.class_names, o, grid);
+  EXPECT_EQ(sel.candidates, 2);
+  EXPECT_TRUE(sel.second_moments);
+  // Its inner figure is that of models trained with them the ordinary way, one subject held out at a time.
+  auto direct = o;
+  direct.pyramid.second_moments = true;
+  fabl_core::ConfusionMatrix expected(3), first_order(3);
+  for (int held_out = 1; held_out <= 4; ++held_out) {
+    std::vector<const fabl_core::LabeledSequence *> inner;
+    for (const auto * q : train) {if (q->subject != held_out) {inner.push_back(q);}}
+    const auto m = fabl_core::train_model(inner, diagonals.layout, diagonals.class_names, direct);
+    const auto m1 = fabl_core::train_model(inner, diagonals.layout, diagonals.class_names, o);
+    for (const auto * q : train) {
+      if (q->subject != held_out) {continue;}
+      expected.add(q->label, m.classify(q->skeleton).label);
+      first_order.add(q->label, m1.classify(q->skeleton).label);
+    }
+  }
+  EXPECT_DOUBLE_EQ(sel.inner_accuracy, expected.mean_class_accuracy());
+  EXPECT_GT(expected.mean_class_accuracy(), first_order.mean_class_accuracy() + 10.0)
+    << "the data do not need the second moments: the test tests nothing";
+  EXPECT_TRUE(sel.applied_to(o).pyramid.second_moments);
+
+  // Classes told apart by the axis a joint swings along need none: the simpler model stays.
+  const auto axes = fabl_core::testing::synthetic_dataset(3, 3);
+  std::vector<const fabl_core::LabeledSequence *> plain;
+  for (const auto & q : axes.sequences) {plain.push_back(&q);}
+  EXPECT_FALSE(fabl_core::select_hyperparameters(plain, axes.layout, axes.class_names, o, grid).second_moments);
+
+  // Given as the options' own and only value, there is nothing to choose.
+  grid.second_moments = {true};
+  direct.pyramid.second_moments = true;
+  const auto given = fabl_core::select_hyperparameters(train, diagonals.layout, diagonals.class_names, direct, grid);
+  EXPECT_EQ(given.candidates, 1);
+  EXPECT_TRUE(given.second_moments);
 }
 
 TEST(TemporalCrops, each_sequence_loses_its_start_or_its_end_and_the_model_learns_from_both)

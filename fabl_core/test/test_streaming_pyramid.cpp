@@ -48,7 +48,7 @@ TEST(StreamingRecognizer, pyramid_windows_of_every_short_length_equal_the_batch_
 
 TEST(StreamingRecognizer, pyramids_of_every_depth_equal_the_batch_features)
 {
-  // `fabl eval --select` chooses 2, 3 or 4 levels; 1 is the whole window alone. Windows shorter than the
+  // `fabl eval --select` chooses 2 or 3 levels, --levels any; 1 is the whole window alone. Windows shorter than the
   // finest level's segment count repeat frames across segments.
   for (const bool second_moments : {false, true}) {
     for (int levels : {1, 2, 4}) {

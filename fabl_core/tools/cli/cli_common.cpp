@@ -194,6 +194,20 @@ fabl_core::Dataset load_dataset(const DataOptions & o)
   return ds;
 }
 
+std::optional<fabl_core::HyperparameterGrid> selection_grid(const ModelOptions & o, const fabl_core::TrainingOptions & t,
+  bool select)
+{
+  fabl_core::HyperparameterGrid grid;
+  if (o.second_moments) {grid.second_moments = {*o.second_moments};}
+  if (select) {return grid;}
+  if (t.kind != fabl_core::FeatureKind::pyramid || o.second_moments) {return std::nullopt;}
+  grid.gamma_modality = {t.solver.gamma_modality};
+  grid.gamma_joint = {t.solver.gamma_joint};
+  grid.levels = {t.pyramid.levels};
+  grid.keep_joints = {};
+  return grid;
+}
+
 fabl_core::TrainingOptions make_training_options(const ModelOptions & o, const fabl_core::JointLayout & layout)
 {
   fabl_core::TrainingOptions t;

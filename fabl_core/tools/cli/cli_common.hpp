@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 
 #include "fabl_core/datasets/dataset.hpp"
+#include "fabl_core/evaluation/evaluation.hpp"
 #include "fabl_core/learning/training.hpp"
 
 namespace fabl_cli
@@ -71,6 +72,11 @@ fabl_core::JointLayout resolve_layout(const std::string & name_or_path);
 
 fabl_core::Dataset load_dataset(const DataOptions & o);
 fabl_core::TrainingOptions make_training_options(const ModelOptions & o, const fabl_core::JointLayout & layout);
+/// The inner cross-validation that `eval` runs per fold and `train` on its sequences: with --select the
+/// whole grid; without it, for the pyramid recipe with --second-moments unset, only whether to add the
+/// second moments (the gammas and levels as given); otherwise none (nullopt).
+std::optional<fabl_core::HyperparameterGrid> selection_grid(const ModelOptions & o, const fabl_core::TrainingOptions & t,
+  bool select);
 
 /// Progress goes to stderr so that --json output on stdout stays machine-readable.
 void progress(const std::string & line);

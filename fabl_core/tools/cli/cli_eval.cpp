@@ -162,13 +162,13 @@ std::string describe(const std::string & protocol, const fabl_core::Dataset & ds
   return "cross-subject within " + protocol + " (" + split + ")";
 }
 
-fabl_core::EvaluationResult evaluate(const Run & run, const fabl_core::TrainingOptions & options, bool select)
+fabl_core::EvaluationResult evaluate(const Run & run, const fabl_core::TrainingOptions & options,
+  const std::optional<fabl_core::HyperparameterGrid> & grid)
 {
-  const fabl_core::HyperparameterGrid grid;
   return fabl_core::cross_validate(run.dataset, run.folds, options,
            [&](int fold, int folds, const std::string & stage) {
              progress(fmt::format("{}: fold {}/{}: {}", run.name, fold + 1, folds, stage));
-           }, select ? &grid : nullptr);
+           }, grid ? &*grid : nullptr);
 }
 
 void run_eval(const EvalArgs & a)
@@ -199,7 +199,7 @@ void run_eval(const EvalArgs & a)
     double mean_sum = 0.0, overall_sum = 0.0, mean_sq = 0.0, overall_sq = 0.0;
     for (const auto & run : runs) {
       progress(std::string("variant: ") + v.title + ", run " + run.name);
-      const auto r = evaluate(run, o, a.select);
+      const auto r = evaluate(run, o, selection_grid(a.model, o, a.select));
       if (!a.report.empty() && std::string(v.key) == "fabl") {
         const bool selected = !r.folds.empty() && r.folds.front().selection;
         const auto ro = selected ? r.folds.front().selection->applied_to(o) : o;
@@ -222,7 +222,8 @@ void run_eval(const EvalArgs & a)
         fmt::print("{} on {} ({} sequences), recipe {}, {}, intercept {}, ranges {}\n",
           describe(protocol, ds), ds.name, run.dataset.sequences.size(), o.recipe.name,
           a.select ? std::string("gammas selected per fold") :
-          fmt::format("gamma_modality {}, gamma_joint {}", o.solver.gamma_modality, o.solver.gamma_joint),
+          fmt::format("gamma_modality {}, gamma_joint {}{}", o.solver.gamma_modality, o.solver.gamma_joint,
+            selection_grid(a.model, o, false) ? ", second moments chosen per fold" : ""),
           fabl_core::to_string(o.solver.intercept),
           o.kind == fabl_core::FeatureKind::pyramid ? "n/a (pyramid recipe)" :
           o.fixed_ranges ? a.model.ranges_csv : "fitted on the training subjects");
@@ -284,10 +285,12 @@ void add_eval_command(CLI::App & app)
     "skeleton, modality importance");
   cmd->add_flag("--json", args->json, "Print one JSON object (accuracies in percent, confusion, per-fold figures)");
   cmd->add_flag("--select", args->select,
-    "Choose gamma_modality, gamma_joint (0.01, 0.1, 1, 10) and the pyramid levels (2, 3, 4) per fold by "
+    "Choose gamma_modality, gamma_joint (0.01, 0.1, 1, 10) and the pyramid levels (2, 3) per fold by "
     "cross-validation inside its training subjects (at most 5 inner folds by subject; one subject: by sequence); "
     "of the candidates within one standard error of the best inner accuracy, the simplest wins (fewest levels, "
-    "then the largest gamma_joint, then gamma_modality). The test subjects are never used");
+    "then the largest gamma_joint, then gamma_modality); then the second moments and the body-part selection "
+    "with those fixed. Without --select the default recipe still chooses the second moments so, unless "
+    "--second-moments is given. The test subjects are never used");
   cmd->add_flag("--ablations", args->ablations,
     "Also run feature learning only (gamma_joint = 0) and body-part learning only (gamma_modality = 0)");
   cmd->callback([args]() {run_eval(*args);});

@@ -30,11 +30,10 @@ void run_train(const TrainArgs & a)
   auto options = make_training_options(a.model, ds.layout);
   std::vector<const fabl_core::LabeledSequence *> train;
   for (const auto & s : ds.sequences) {train.push_back(&s);}
-  if (a.select) {
-    // The same choice `fabl eval --select` makes per fold, here on all the given sequences.
+  if (const auto grid = selection_grid(a.model, options, a.select)) {
+    // The same choice `fabl eval` makes per fold, here on all the given sequences.
     progress("selecting hyperparameters on the " + std::to_string(train.size()) + " sequences");
-    const fabl_core::HyperparameterGrid grid;
-    const auto sel = fabl_core::select_hyperparameters(train, ds.layout, ds.class_names, options, grid);
+    const auto sel = fabl_core::select_hyperparameters(train, ds.layout, ds.class_names, options, *grid);
     options = sel.applied_to(options);
     fmt::print("selected by cross-validation ({} candidates): {} (mean class accuracy {:.2f} %)\n", sel.candidates,
       selection_text(sel), sel.inner_accuracy);

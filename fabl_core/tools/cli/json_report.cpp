@@ -46,7 +46,8 @@ nlohmann::json evaluation_to_json(const fabl_core::EvaluationResult & r, const f
     nlohmann::json sel = nullptr;
     if (f.selection) {
       sel = {{"gamma_modality", f.selection->gamma_modality}, {"gamma_joint", f.selection->gamma_joint},
-        {"levels", f.selection->levels}, {"keep_joints", f.selection->keep_joints},
+        {"levels", f.selection->levels}, {"second_moments", f.selection->second_moments},
+        {"keep_joints", f.selection->keep_joints},
         {"inner_mean_class_accuracy", f.selection->inner_accuracy},
         {"candidates", f.selection->candidates}};
     }

@@ -11,10 +11,11 @@
 namespace fabl_cli
 {
 
-/// "gamma_modality G, gamma_joint G, levels L, joints K|all".
+/// "gamma_modality G, gamma_joint G, levels L, second moments yes|no, joints K|all".
 inline std::string selection_text(const fabl_core::Selection & s)
 {
-  return fmt::format("gamma_modality {}, gamma_joint {}, levels {}, joints {}", s.gamma_modality, s.gamma_joint, s.levels,
+  return fmt::format("gamma_modality {}, gamma_joint {}, levels {}, second moments {}, joints {}", s.gamma_modality,
+    s.gamma_joint, s.levels, s.second_moments ? "yes" : "no",
     s.keep_joints == 0 ? std::string("all") : std::to_string(s.keep_joints));
 }
 

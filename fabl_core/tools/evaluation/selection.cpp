@@ -51,6 +51,30 @@ std::vector<std::vector<int>> inner_folds(const std::vector<const LabeledSequenc
   return test;
 }
 
+/// Per inner fold, the confusion of a model trained the ordinary way with @p o on the fold's other
+/// training sequences (the folds spread over the cores, one solver thread each).
+std::vector<ConfusionMatrix> inner_cross_validation(
+  const std::vector<const LabeledSequence *> & training, const std::vector<std::vector<int>> & fold_test,
+  const JointLayout & layout, const std::vector<std::string> & class_names, const TrainingOptions & o, int threads)
+{
+  const int folds = static_cast<int>(fold_test.size());
+  std::vector<ConfusionMatrix> per_fold(static_cast<std::size_t>(folds), ConfusionMatrix(static_cast<int>(class_names.size())));
+  detail::parallel_for(folds, threads, [&](int f, int) {
+      const auto & test = fold_test[static_cast<std::size_t>(f)];
+      std::vector<const LabeledSequence *> train;
+      for (std::size_t i = 0; i < training.size(); ++i) {
+        if (std::find(test.begin(), test.end(), static_cast<int>(i)) == test.end()) {train.push_back(training[i]);}
+      }
+      if (train.empty() || test.empty()) {return;}
+      const FablModel m = train_model(train, layout, class_names, o);
+      for (int i : test) {
+        const auto * s = training[static_cast<std::size_t>(i)];
+        per_fold[static_cast<std::size_t>(f)].add(s->label, m.classify(s->skeleton).label);
+      }
+    });
+  return per_fold;
+}
+
 struct Candidate
 {
   int levels;
@@ -64,11 +88,16 @@ struct Candidate
     return c;
   }
   /// Standard error of the mean class accuracy over the inner folds that have test sequences.
-  double standard_error() const
+  double standard_error() const {return paired_standard_error(nullptr);}
+  /// The same of the differences to @p other's accuracy fold by fold (null: none): two candidates on the
+  /// same folds share each fold's difficulty, which this leaves out.
+  double paired_standard_error(const Candidate * other) const
   {
     std::vector<double> a;
-    for (const auto & f : folds) {
-      if (f.total() > 0) {a.push_back(f.mean_class_accuracy());}
+    for (std::size_t f = 0; f < folds.size(); ++f) {
+      if (folds[f].total() > 0) {
+        a.push_back(folds[f].mean_class_accuracy() - (other ? other->folds[f].mean_class_accuracy() : 0.0));
+      }
     }
     if (a.size() < 2) {return 0.0;}
     double mean = 0.0, sq = 0.0;
@@ -218,6 +247,34 @@ Selection select_hyperparameters(
   sel.candidates = static_cast<int>(candidates.size());
   sel.keep_joints = options.keep_joints;
 
+  sel.second_moments = options.pyramid.second_moments;
+
+  // Then the second moments with those fixed: one more inner cross-validation per value rather than a
+  // grid twice as large. Kept only if better by more than a standard error (they add 60 % features) of
+  // the paired, fold-by-fold differences: the rule above compares many candidates, this one two models
+  // on the same folds, whose unpaired spread is mostly how hard each fold is.
+  if (options.kind == FeatureKind::pyramid) {
+    const Candidate & without = candidates[chosen];
+    for (const bool sm : grid.second_moments) {
+      if (sm == options.pyramid.second_moments) {continue;}
+      TrainingOptions o = sel.applied_to(whole);
+      o.pyramid.second_moments = sm;
+      o.solver.threads = 1;
+      o.solver.max_iterations = inner_iterations;
+      Candidate with{sel.levels, sel.gamma_modality, sel.gamma_joint,
+        inner_cross_validation(training, fold_test, layout, class_names, o, threads)};
+      ++sel.candidates;
+      const double a = with.pooled(classes).mean_class_accuracy();
+      // The simpler of the two is the one without (sm true here means the options had none).
+      const double margin = grid.one_standard_error ? with.paired_standard_error(&without) : 0.0;
+      const bool take = sm ? a > sel.inner_accuracy + margin : a + margin >= sel.inner_accuracy;
+      if (take) {
+        sel.second_moments = sm;
+        sel.inner_accuracy = a;
+      }
+    }
+  }
+
   // Then the body-part selection with those fixed (unless the caller fixed it): one more inner
   // cross-validation per count rather than a grid that many times larger.
   if (options.kind == FeatureKind::pyramid && options.keep_joints == 0) {
@@ -227,22 +284,10 @@ Selection select_hyperparameters(
       o.keep_joints = k;
       o.solver.threads = 1;
       o.solver.max_iterations = inner_iterations;
-      std::vector<ConfusionMatrix> per_fold(static_cast<std::size_t>(folds), ConfusionMatrix(classes));
-      detail::parallel_for(folds, threads, [&](int f, int) {
-          const auto & test = fold_test[static_cast<std::size_t>(f)];
-          std::vector<const LabeledSequence *> train;
-          for (std::size_t i = 0; i < training.size(); ++i) {
-            if (std::find(test.begin(), test.end(), static_cast<int>(i)) == test.end()) {train.push_back(training[i]);}
-          }
-          if (train.empty() || test.empty()) {return;}
-          const FablModel m = train_model(train, layout, class_names, o);
-          for (int i : test) {
-            const auto * s = training[static_cast<std::size_t>(i)];
-            per_fold[static_cast<std::size_t>(f)].add(s->label, m.classify(s->skeleton).label);
-          }
-        });
       ConfusionMatrix pooled(classes);
-      for (const auto & c : per_fold) {pooled.counts += c.counts;}
+      for (const auto & c : inner_cross_validation(training, fold_test, layout, class_names, o, threads)) {
+        pooled.counts += c.counts;
+      }
       ++sel.candidates;
       const double a = pooled.mean_class_accuracy();
       if (a >= sel.inner_accuracy) {   // ties: the smaller selection, the cheaper model

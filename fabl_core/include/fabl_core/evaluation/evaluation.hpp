@@ -36,11 +36,18 @@ struct HyperparameterGrid
 {
   std::vector<double> gamma_modality{0.01, 0.1, 1.0, 10.0};
   std::vector<double> gamma_joint{0.01, 0.1, 1.0, 10.0};
-  std::vector<int> levels{2, 3, 4};   ///< pyramid recipe only
+  /// Pyramid recipe only. 4 was in the grid until the second moments came; the selection had chosen 2
+  /// levels in all 16 outer folds of the four data sets (training subjects only), so it left, to keep
+  /// MSR Action3D cs20's selection within a minute.
+  std::vector<int> levels{2, 3};
   /// Body-part selections tried once the others are chosen, with those fixed (pyramid recipe only;
   /// 0: all joints; counts at or above the layout's joint count are skipped). Ties go to the later,
   /// smaller selection: the cheaper model.
   std::vector<int> keep_joints{0, 12, 10, 8};
+  /// Second moments (PyramidRecipe::second_moments) tried after the gammas and levels, with those fixed
+  /// (pyramid recipe only; values equal to the options' own are the candidate already fitted). By the
+  /// one-standard-error rule: without them unless with them is better by more than a standard error.
+  std::vector<bool> second_moments{false, true};
   /// Inner folds when the training data hold a single subject (then split by sequence).
   int single_subject_folds{4};
   /// At most this many inner folds by subject: with more training subjects, several share a fold (dealt
@@ -66,15 +73,18 @@ struct Selection
   double gamma_joint{0.0};
   int levels{0};
   int keep_joints{0};           ///< body-part selection, 0: all joints
+  bool second_moments{false};   ///< PyramidRecipe::second_moments
   double inner_accuracy{0.0};   ///< mean class accuracy of the choice in the inner folds, percent
   int candidates{0};
 
-  /// @p options with this choice: the gammas, the pyramid levels and the body-part selection.
+  /// @p options with this choice: the gammas, the pyramid levels, the second moments and the body-part
+  /// selection.
   TrainingOptions applied_to(TrainingOptions options) const
   {
     options.solver.gamma_modality = gamma_modality;
     options.solver.gamma_joint = gamma_joint;
     options.pyramid.levels = levels;
+    options.pyramid.second_moments = second_moments;
     options.keep_joints = keep_joints;
     return options;
   }
@@ -103,7 +113,7 @@ using ProgressCallback = std::function<void(int fold, int folds, const std::stri
 
 /// For each entry of @p test_subject_folds: trains on every other subject, tests on these.
 /// @throws InvalidInput when a fold has no training or no test sequences.
-/// With @p grid, each fold first selects gamma_modality, gamma_joint (and levels) by cross-validation on
+/// With @p grid, each fold first selects gamma_modality, gamma_joint (levels, second moments and body parts) by cross-validation on
 /// its training sequences only (leave one training subject out; by sequence when there is one subject);
 /// the test subjects are never used for any choice.
 EvaluationResult cross_validate(
