@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The main job: builds the workspace, then evaluates FABL on the paper's Baxter data (2-fold
 # cross-subject): the paper's reproduction with its confusion matrix, the ablations, the paper's recipe
-# without test-subject ranges, the default recipe with inner cross-validation; then MSR Action3D cs20.
+# without test-subject ranges, the default recipe with inner cross-validation; then MSR Action3D (cs20 and
+# AS1-3) and UTKinect (leave one subject out), each when its folder is there.
 # Skips with a message when the data are absent.
 # Usage: scripts/run_eval.sh [DATASETS_DIR]   (default: $FABL_DATASETS or ../shared/datasets)
 set -euo pipefail
@@ -28,6 +29,13 @@ msr="$datasets/msr_action3d"
 if [ -d "$msr" ]; then
   echo; echo "== MSR Action3D, cross-subject over all 20 actions (cs20): paper recipe, then default recipe =="
   run eval --dataset msr --data "$msr" --recipe paper --intercept paper
-  run eval --dataset msr --data "$msr" --recipe default --gamma-joint 10
-  echo "(--select chooses gamma_joint 10 here too; it takes ~95 s: fabl eval --dataset msr --data $msr --select)"
+  run eval --dataset msr --data "$msr" --recipe default
+  echo; echo "== MSR Action3D AS1, AS2, AS3 and their mean: the default recipe (no flags) =="
+  run eval --dataset msr --data "$msr" --protocol as
+fi
+utk="$datasets/utkinect"
+if [ -d "$utk" ]; then
+  echo; echo "== UTKinect-Action3D, leave one subject out: paper recipe, then default recipe =="
+  run eval --dataset utkinect --data "$utk" --recipe paper
+  run eval --dataset utkinect --data "$utk" --recipe default
 fi
