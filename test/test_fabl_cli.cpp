@@ -143,6 +143,14 @@ TEST_F(FablCli, train_then_predict_recognises_a_new_recording)
   const auto t = run("-q train --data " + data_.string() + " --subjects 1 -o " + model);
   ASSERT_EQ(t.exit_code, 0) << t.err;
   ASSERT_TRUE(fs::exists(model));
+  // With no flags the default recipe still chooses the second moments on the training data, and says so;
+  // given, there is nothing to choose.
+  EXPECT_NE(t.out.find("selected by cross-validation (2 candidates)"), std::string::npos) << t.out;
+  EXPECT_NE(t.out.find("second moments "), std::string::npos) << t.out;
+  const auto given = run("-q train --data " + data_.string() + " --subjects 1 --second-moments true -o " + model);
+  ASSERT_EQ(given.exit_code, 0) << given.err;
+  EXPECT_EQ(given.out.find("selected by cross-validation"), std::string::npos) << given.out;
+  EXPECT_NE(slurp(model).find("second_moments: true"), std::string::npos);
   const auto probe = scratch_ / "probe.txt";
   std::ofstream(probe) << recording(3, 2, 9);   // another person, action 2
   const auto p = run("predict --model " + model + " " + probe.string() + " --json");
@@ -158,7 +166,8 @@ TEST_F(FablCli, train_select_chooses_on_the_training_data_and_the_model_recognis
   const auto model = (scratch_ / "selected.yaml").string();
   const auto t = run("train --data " + data_.string() + " --select -o " + model);
   ASSERT_EQ(t.exit_code, 0) << t.err;
-  EXPECT_NE(t.out.find("selected by cross-validation (51 candidates)"), std::string::npos) << t.out;
+  // 4 x 4 gammas x 2 depths, then with second moments, then 3 body-part selections.
+  EXPECT_NE(t.out.find("selected by cross-validation (36 candidates)"), std::string::npos) << t.out;
   // Only the right and left hands move in these recordings: the fewest joints tried (8) do as well as all
   // (ties go to fewer joints), and they include both hands.
   EXPECT_NE(t.out.find("joints 8 "), std::string::npos) << t.out;

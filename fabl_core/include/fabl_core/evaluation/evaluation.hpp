@@ -45,8 +45,9 @@ struct HyperparameterGrid
   /// smaller selection: the cheaper model.
   std::vector<int> keep_joints{0, 12, 10, 8};
   /// Second moments (PyramidRecipe::second_moments) tried after the gammas and levels, with those fixed
-  /// (pyramid recipe only; values equal to the options' own are the candidate already fitted). By the
-  /// one-standard-error rule: without them unless with them is better by more than a standard error.
+  /// (pyramid recipe only; values equal to the options' own are the candidate already fitted): without
+  /// them unless with them the inner accuracy is higher by more than the standard error of the paired,
+  /// fold-by-fold differences (off with one_standard_error: the higher, ties to without).
   std::vector<bool> second_moments{false, true};
   /// Inner folds when the training data hold a single subject (then split by sequence).
   int single_subject_folds{4};
@@ -113,9 +114,9 @@ using ProgressCallback = std::function<void(int fold, int folds, const std::stri
 
 /// For each entry of @p test_subject_folds: trains on every other subject, tests on these.
 /// @throws InvalidInput when a fold has no training or no test sequences.
-/// With @p grid, each fold first selects gamma_modality, gamma_joint (levels, second moments and body parts) by cross-validation on
-/// its training sequences only (leave one training subject out; by sequence when there is one subject);
-/// the test subjects are never used for any choice.
+/// With @p grid, each fold first selects gamma_modality, gamma_joint (levels, second moments and body
+/// parts) by cross-validation on its training sequences only (leave one training subject out; by sequence
+/// when there is one subject); the test subjects are never used for any choice.
 EvaluationResult cross_validate(
   const Dataset & dataset, const std::vector<std::vector<int>> & test_subject_folds,
   const TrainingOptions & options, const ProgressCallback & progress = nullptr,
