@@ -63,8 +63,9 @@ void add_model_options(CLI::App & app, ModelOptions & o)
   ->check(CLI::Range(1, 6))->capture_default_str();
   app.add_option("--second-moments", o.second_moments, "Pyramid recipe: also the products of each joint's axes "
     "(xy, xz, yz) of its pose and of its velocity, as two more modalities, whose means are the joint's second "
-    "moments: the direction of a movement, which the per-axis statistics miss (true or false). Default: " +
-    std::string(kDefaultRecipeSecondMoments ? "true" : "false"));
+    "moments: the direction of a movement, which the per-axis statistics miss (true or false). Default: chosen "
+    "by an inner cross-validation on the training subjects, one fit with and one without per inner fold, kept "
+    "if better by more than the standard error of the fold-by-fold differences");
   app.add_option("--keep-joints", o.keep_joints,
     "Body-part selection (pyramid recipe): keep the torso and the K-1 joints FABL's joint norms rank highest, "
     "retrain on them; the model then ignores the others (faster streaming). 0: all joints")
@@ -216,7 +217,8 @@ fabl_core::TrainingOptions make_training_options(const ModelOptions & o, const f
   if (t.recipe.name == "pyramid") {
     t.kind = fabl_core::FeatureKind::pyramid;
     t.pyramid.levels = o.levels;
-    t.pyramid.second_moments = o.second_moments.value_or(kDefaultRecipeSecondMoments);
+    // Unset: the first-order features, the simpler candidate of the choice selection_grid() asks for.
+    t.pyramid.second_moments = o.second_moments.value_or(false);
     t.standardize = true;
   }
   t.keep_joints = o.keep_joints;

@@ -37,8 +37,6 @@ constexpr double kDefaultRecipeGammaJoint = 10.0;
 /// The default recipe's temporal crops (TrainingOptions::temporal_crop): 10 % off either end, the first
 /// and only size tried; the paper recipe trains on whole sequences, as the authors did.
 constexpr double kDefaultRecipeTemporalCrop = 0.1;
-/// Whether the default recipe adds the second moments (pyramid_features.hpp).
-constexpr bool kDefaultRecipeSecondMoments = false;
 /// The paper recipe's, the authors' settings of the Baxter reproduction.
 constexpr double kPaperRecipeGammaModality = 1.0;
 constexpr double kPaperRecipeGammaJoint = 0.1;
