@@ -80,7 +80,7 @@ int IncrementalPyramid::velocity_width(int joints, const PyramidRecipe & recipe)
 
 IncrementalPyramid::IncrementalPyramid(int joints, int torso, const PyramidRecipe & recipe, int rebuild_interval)
 : joints_(joints), torso_(torso), j3_(3 * joints), width_(frame_width(joints, recipe)),
-  vwidth_(velocity_width(joints, recipe)), products_(recipe.second_moments), values_per_segment_(width_ + vwidth_),
+  vwidth_(velocity_width(joints, recipe)), values_per_segment_(width_ + vwidth_),
   recipe_(recipe), rebuild_interval_(rebuild_interval), segment_count_(recipe.segments()), capacity_(kInitialCapacity)
 {
   const auto S = static_cast<std::size_t>(segment_count_);
@@ -112,7 +112,7 @@ FABL_DISPATCH void IncrementalPyramid::frame_values(const double * x, double * r
   }
   std::copy_n(x, j3_, row + j3_);
   for (int j = 0; j < joints_; ++j) {distance[j] = std::sqrt(distance[j]);}
-  if (products_) {axis_products(rel, joints_, distance + joints_);}
+  if (recipe_.second_moments) {axis_products(rel, joints_, distance + joints_);}
   double sum = 0.0;
   for (int j = 0; j < joints_; ++j) {sum += distance[j];}
   body = sum / joints_;
@@ -179,7 +179,7 @@ void IncrementalPyramid::push(double stamp, const double * x)
     const double * before = values(f - 2) + j3_;
     double * v = &velocity_[static_cast<std::size_t>(slot(f - 1)) * vwidth_];
     for (int k = 0; k < j3_; ++k) {v[k] = (x[k] - before[k]) / 2;}
-    if (products_) {axis_products(v, joints_, v + j3_);}
+    if (recipe_.second_moments) {axis_products(v, joints_, v + j3_);}
   }
   body_[s] = body;
   stamp_[s] = stamp;
@@ -434,7 +434,7 @@ void IncrementalPyramid::unordered_features(Out * out, bool coarse_means)
     head[k] = T > 1 ? (second[k] - first[k]) / 1 : 0.0;
     tail[k] = T > 1 ? (last[k] - before_last[k]) / 1 : 0.0;
   }
-  if (products_) {
+  if (recipe_.second_moments) {
     axis_products(head, joints_, head + j3_);
     axis_products(tail, joints_, tail + j3_);
   }

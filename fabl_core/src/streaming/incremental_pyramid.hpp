@@ -118,7 +118,6 @@ private:
   static int velocity_width(int joints, const PyramidRecipe & recipe);
 
   int joints_, torso_, j3_, width_, vwidth_;   // width_, vwidth_: frame_width(), velocity_width()
-  bool products_;                   // recipe.second_moments
   int values_per_segment_;          // width_ + vwidth_: a segment's means, [rel | position - first | distance
                                     // (| rel products) | velocity (| velocity products)]
   PyramidRecipe recipe_;

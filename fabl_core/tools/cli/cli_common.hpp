@@ -47,7 +47,7 @@ struct ModelOptions
 {
   std::string recipe{"default"};
   int levels{kDefaultRecipeLevels};
-  std::optional<bool> second_moments;     // unset: the recipe's
+  std::optional<bool> second_moments;     // unset: chosen by inner cross-validation (selection_grid())
   int keep_joints{0};
   std::string ranges_csv;
   std::optional<double> gamma_modality;   // unset: the recipe's

@@ -246,7 +246,6 @@ Selection select_hyperparameters(
   sel.inner_accuracy = accuracy[chosen];
   sel.candidates = static_cast<int>(candidates.size());
   sel.keep_joints = options.keep_joints;
-
   sel.second_moments = options.pyramid.second_moments;
 
   // Then the second moments with those fixed: one more inner cross-validation per value rather than a
