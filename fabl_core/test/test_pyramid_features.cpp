@@ -388,6 +388,68 @@ TEST(HyperparameterSelection, second_moments_are_added_only_when_the_inner_folds
   EXPECT_TRUE(given.second_moments);
 }
 
+TEST(HyperparameterSelection, another_recipe_replaces_the_choice_only_when_the_inner_folds_show_it_better)
+{
+  // The default recipe lets the paper's histograms compete (cli_common.cpp); here the other recipe is the
+  // pyramid with second moments, which the diagonal swings need and the first-order features lack.
+  fabl_core::HyperparameterGrid grid;
+  grid.gamma_modality = {0.1};
+  grid.gamma_joint = {0.1};
+  grid.levels = {1};
+  grid.second_moments = {false};
+  grid.keep_joints = {2};   // a body-part stage, which a chosen other recipe skips
+  auto o = standardised_pyramid();
+  o.pyramid.levels = 1;
+  o.solver.gamma_modality = o.solver.gamma_joint = 0.1;
+  auto other = o;
+  other.pyramid.second_moments = true;
+  other.recipe.name = "other";
+  other.temporal_crop = 0.2;   // inner fits train on whole sequences; the chosen options keep their crops
+  grid.other_recipes = {other};
+  const auto diagonals = diagonal_swings(4, 4);
+  std::vector<const fabl_core::LabeledSequence *> train;
+  for (const auto & q : diagonals.sequences) {train.push_back(&q);}
+  const auto sel = fabl_core::select_hyperparameters(train, diagonals.layout, diagonals.class_names, o, grid);
+  ASSERT_TRUE(sel.other_recipe.has_value());
+  EXPECT_EQ(sel.candidates, 2);   // the first-order candidate and the other; no body-part stage
+  EXPECT_EQ(sel.recipe_name(o), "other");
+  const auto chosen = sel.applied_to(o);
+  EXPECT_TRUE(chosen.pyramid.second_moments);
+  EXPECT_DOUBLE_EQ(chosen.temporal_crop, 0.2);
+  EXPECT_EQ(chosen.keep_joints, 0);
+  // Its inner figure is that of the other recipe trained the ordinary way on whole sequences.
+  auto direct = other;
+  direct.temporal_crop = 0.0;
+  fabl_core::ConfusionMatrix expected(3);
+  for (int held_out = 1; held_out <= 4; ++held_out) {
+    std::vector<const fabl_core::LabeledSequence *> inner;
+    for (const auto * q : train) {if (q->subject != held_out) {inner.push_back(q);}}
+    const auto m = fabl_core::train_model(inner, diagonals.layout, diagonals.class_names, direct);
+    for (const auto * q : train) {if (q->subject == held_out) {expected.add(q->label, m.classify(q->skeleton).label);}}
+  }
+  EXPECT_DOUBLE_EQ(sel.inner_accuracy, expected.mean_class_accuracy());
+
+  // On data the first choice already separates, the other recipe is no better: the choice stays, and the
+  // body-part stage runs after it.
+  const auto axes = fabl_core::testing::synthetic_dataset(3, 3);
+  std::vector<const fabl_core::LabeledSequence *> plain;
+  for (const auto & q : axes.sequences) {plain.push_back(&q);}
+  const auto kept = fabl_core::select_hyperparameters(plain, axes.layout, axes.class_names, o, grid);
+  EXPECT_FALSE(kept.other_recipe.has_value());
+  EXPECT_EQ(kept.candidates, 3);
+  EXPECT_EQ(kept.recipe_name(o), o.recipe.name);
+  EXPECT_FALSE(kept.applied_to(o).pyramid.second_moments);
+
+  // The paper's histograms as the other recipe: another feature kind, fitted ranges per inner fold.
+  fabl_core::TrainingOptions paper;
+  paper.solver.gamma_modality = 1.0;
+  paper.solver.gamma_joint = 0.1;
+  grid.other_recipes = {paper};
+  const auto h = fabl_core::select_hyperparameters(plain, axes.layout, axes.class_names, o, grid);
+  EXPECT_EQ(h.candidates, h.other_recipe ? 2 : 3);
+  EXPECT_EQ(h.applied_to(o).kind, h.other_recipe ? fabl_core::FeatureKind::histogram : fabl_core::FeatureKind::pyramid);
+}
+
 TEST(TemporalCrops, each_sequence_loses_its_start_or_its_end_and_the_model_learns_from_both)
 {
   const auto ds = fabl_core::testing::synthetic_dataset(2, 2);

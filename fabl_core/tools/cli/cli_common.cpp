@@ -200,6 +200,18 @@ std::optional<fabl_core::HyperparameterGrid> selection_grid(const ModelOptions &
 {
   fabl_core::HyperparameterGrid grid;
   if (o.second_moments) {grid.second_moments = {*o.second_moments};}
+  if (o.recipe == "default" && !o.second_moments && o.keep_joints == 0) {
+    // No recipe named and nothing asked that only the pyramid recipe has: the paper's histograms, with
+    // their own gammas and without crops, compete too (no data set suits one recipe alone).
+    ModelOptions paper = o;
+    paper.recipe = "paper";
+    paper.gamma_modality.reset();
+    paper.gamma_joint.reset();
+    paper.temporal_crop.reset();
+    paper.ranges_csv.clear();   // then the layout is not needed; t holds the ranges read from the file
+    grid.other_recipes.push_back(make_training_options(paper, fabl_core::JointLayout{}));
+    grid.other_recipes.back().fixed_ranges = t.fixed_ranges;
+  }
   if (select) {return grid;}
   if (t.kind != fabl_core::FeatureKind::pyramid || o.second_moments) {return std::nullopt;}
   grid.gamma_modality = {t.solver.gamma_modality};

@@ -45,11 +45,16 @@ nlohmann::json evaluation_to_json(const fabl_core::EvaluationResult & r, const f
   for (const auto & f : r.folds) {
     nlohmann::json sel = nullptr;
     if (f.selection) {
-      sel = {{"gamma_modality", f.selection->gamma_modality}, {"gamma_joint", f.selection->gamma_joint},
-        {"levels", f.selection->levels}, {"second_moments", f.selection->second_moments},
-        {"keep_joints", f.selection->keep_joints},
+      const auto chosen = f.selection->applied_to(o);
+      sel = {{"recipe", chosen.recipe.name},
+        {"gamma_modality", chosen.solver.gamma_modality}, {"gamma_joint", chosen.solver.gamma_joint},
         {"inner_mean_class_accuracy", f.selection->inner_accuracy},
         {"candidates", f.selection->candidates}};
+      if (chosen.kind == fabl_core::FeatureKind::pyramid) {
+        sel["levels"] = chosen.pyramid.levels;
+        sel["second_moments"] = chosen.pyramid.second_moments;
+        sel["keep_joints"] = chosen.keep_joints;
+      }
     }
     folds.push_back({
         {"selected", sel},

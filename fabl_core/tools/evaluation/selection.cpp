@@ -252,8 +252,9 @@ Selection select_hyperparameters(
   // grid twice as large. Kept only if better by more than a standard error (they add 60 % features) of
   // the paired, fold-by-fold differences: the rule above compares many candidates, this one two models
   // on the same folds, whose unpaired spread is mostly how hard each fold is.
+  Candidate current = candidates[chosen];   // the inner folds of the choice so far
   if (options.kind == FeatureKind::pyramid) {
-    const Candidate & without = candidates[chosen];
+    const Candidate without = current;
     for (const bool sm : grid.second_moments) {
       if (sm == options.pyramid.second_moments) {continue;}
       TrainingOptions o = sel.applied_to(whole);
@@ -270,8 +271,32 @@ Selection select_hyperparameters(
       if (take) {
         sel.second_moments = sm;
         sel.inner_accuracy = a;
+        current = std::move(with);
       }
     }
+  }
+
+  // Then whole other recipes against that choice, with the same paired rule: a different model family
+  // has to show it is better on these subjects, not merely as good.
+  double best_other = 0.0;
+  for (const auto & other : grid.other_recipes) {
+    TrainingOptions o = other;
+    o.temporal_crop = 0.0;
+    o.solver.threads = 1;
+    o.solver.max_iterations = std::max(1, std::min(other.solver.max_iterations, grid.inner_max_iterations));
+    Candidate c{other.pyramid.levels, other.solver.gamma_modality, other.solver.gamma_joint,
+      inner_cross_validation(training, fold_test, layout, class_names, o, threads)};
+    ++sel.candidates;
+    const double a = c.pooled(classes).mean_class_accuracy();
+    const double margin = grid.one_standard_error ? c.paired_standard_error(&current) : 0.0;
+    if (a > sel.inner_accuracy + margin && (!sel.other_recipe || a > best_other)) {
+      sel.other_recipe = other;
+      best_other = a;
+    }
+  }
+  if (sel.other_recipe) {
+    sel.inner_accuracy = best_other;
+    return sel;
   }
 
   // Then the body-part selection with those fixed (unless the caller fixed it): one more inner

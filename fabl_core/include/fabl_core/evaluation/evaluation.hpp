@@ -49,6 +49,11 @@ struct HyperparameterGrid
   /// them unless with them the inner accuracy is higher by more than the standard error of the paired,
   /// fold-by-fold differences (off with one_standard_error: the higher, ties to without).
   std::vector<bool> second_moments{false, true};
+  /// Whole other recipes tried last, each against the choice so far: complete options (feature kind,
+  /// recipe, gammas, crops), such as the paper's histograms. One is taken only if its inner accuracy is
+  /// higher by more than the standard error of the paired, fold-by-fold differences (of several, the
+  /// highest); the body-part selection is then not tried (it needs the pyramid recipe).
+  std::vector<TrainingOptions> other_recipes;
   /// Inner folds when the training data hold a single subject (then split by sequence).
   int single_subject_folds{4};
   /// At most this many inner folds by subject: with more training subjects, several share a fold (dealt
@@ -75,13 +80,22 @@ struct Selection
   int levels{0};
   int keep_joints{0};           ///< body-part selection, 0: all joints
   bool second_moments{false};   ///< PyramidRecipe::second_moments
+  /// Set when one of HyperparameterGrid::other_recipes was chosen: the options to train with, whole
+  /// (the fields above then describe the choice it beat).
+  std::optional<TrainingOptions> other_recipe;
   double inner_accuracy{0.0};   ///< mean class accuracy of the choice in the inner folds, percent
   int candidates{0};
 
-  /// @p options with this choice: the gammas, the pyramid levels, the second moments and the body-part
-  /// selection.
+  /// Name of the chosen recipe: the other recipe's, or that of the options it was made for.
+  std::string recipe_name(const TrainingOptions & options) const
+  {
+    return other_recipe ? other_recipe->recipe.name : options.recipe.name;
+  }
+  /// @p options with this choice: the other recipe's options, or the gammas, the pyramid levels, the second
+  /// moments and the body-part selection.
   TrainingOptions applied_to(TrainingOptions options) const
   {
+    if (other_recipe) {return *other_recipe;}
     options.solver.gamma_modality = gamma_modality;
     options.solver.gamma_joint = gamma_joint;
     options.pyramid.levels = levels;
