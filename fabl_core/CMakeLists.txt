@@ -166,6 +166,7 @@ if(BUILD_TESTING)
     test_utkinect_reader
     test_dataset_readers
     test_body_part_selection
+    test_mirror_augmentation
   )
   foreach(t ${FABL_TESTS})
     add_executable(${t} test/${t}.cpp)

@@ -11,6 +11,8 @@ namespace fabl_core
 
 /// A training feature whose spread is below this is constant: it is not scaled.
 constexpr double kMinFeatureScale = 1e-9;
+/// Mean left-to-right offset (metres per frame) below which a sequence has no plane of symmetry.
+constexpr double kMinMirrorSpan = 1e-9;
 
 Eigen::MatrixXd feature_matrix(const FablModel & model, const std::vector<const LabeledSequence *> & sequences)
 {
@@ -70,6 +72,42 @@ std::vector<LabeledSequence> temporal_crops(const LabeledSequence & sequence, do
     c.skeleton.timestamps.assign(begin, begin + (T - cut));
     c.id += first > 0 ? "/crop_start" : "/crop_end";
     out.push_back(std::move(c));
+  }
+  return out;
+}
+
+LabeledSequence mirrored_sequence(const LabeledSequence & sequence, const JointLayout & layout)
+{
+  const auto & P = sequence.skeleton.positions;
+  if (sequence.skeleton.joint_count != layout.size()) {
+    throw InvalidInput("mirroring " + sequence.id + ": " + std::to_string(sequence.skeleton.joint_count) +
+            " joints, layout '" + layout.name + "' has " + std::to_string(layout.size()));
+  }
+  Eigen::Vector3d normal = Eigen::Vector3d::Zero();
+  bool sided = false;
+  for (int j = 0; j < layout.size(); ++j) {
+    const auto & joint = layout.joints[static_cast<std::size_t>(j)];
+    if (joint.side != BodySide::right) {continue;}
+    sided = true;
+    for (Eigen::Index t = 0; t < P.rows(); ++t) {
+      normal += (P.block<1, 3>(t, 3 * j) - P.block<1, 3>(t, 3 * joint.mirror)).transpose();
+    }
+  }
+  if (!sided) {throw InvalidInput("layout '" + layout.name + "' has no left and right joints to mirror");}
+  if (!(normal.norm() > kMinMirrorSpan * static_cast<double>(std::max<Eigen::Index>(1, P.rows())))) {
+    throw InvalidInput("mirroring " + sequence.id + ": its left and right joints coincide, no plane of symmetry");
+  }
+  normal.normalize();
+  const Eigen::Vector3d centre = P.middleCols(3 * layout.torso, 3).colwise().mean().transpose();
+  LabeledSequence out = sequence;
+  out.id += "_mirrored";
+  for (int j = 0; j < layout.size(); ++j) {
+    const int mirror = layout.joints[static_cast<std::size_t>(j)].mirror;
+    const int source = mirror >= 0 ? mirror : j;
+    for (Eigen::Index t = 0; t < P.rows(); ++t) {
+      const Eigen::Vector3d p = P.block<1, 3>(t, 3 * source).transpose();
+      out.skeleton.positions.block<1, 3>(t, 3 * j) = (p - 2.0 * (p - centre).dot(normal) * normal).transpose();
+    }
   }
   return out;
 }
@@ -155,6 +193,15 @@ FablModel train_model(
   std::vector<LabeledSequence> crops;
   for (const auto * s : training) {
     for (auto & c : temporal_crops(*s, options.temporal_crop)) {crops.push_back(std::move(c));}
+  }
+  if (options.mirror) {
+    // Then each sequence mirrored, followed by its crops.
+    for (const auto * s : training) {
+      LabeledSequence m = mirrored_sequence(*s, layout);
+      auto mirrored_crops = temporal_crops(m, options.temporal_crop);
+      crops.push_back(std::move(m));
+      for (auto & c : mirrored_crops) {crops.push_back(std::move(c));}
+    }
   }
   std::vector<const LabeledSequence *> fitted = training;
   for (const auto & c : crops) {fitted.push_back(&c);}

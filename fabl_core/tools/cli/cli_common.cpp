@@ -56,7 +56,9 @@ void add_model_options(CLI::App & app, ModelOptions & o)
 {
   app.add_option("--recipe", o.recipe,
     "Feature recipe: 'paper' (the authors' histograms), 'pyramid' (body-size-normalised temporal-pyramid "
-    "statistics of the same four modalities, standardised) or 'default' (= pyramid)")
+    "statistics of the same four modalities, standardised) or 'default': the pyramid, unless an inner "
+    "cross-validation on the training subjects finds the paper's histograms better by more than the standard "
+    "error of the fold-by-fold differences (not with --second-moments, --mirror or --keep-joints given)")
   ->check(CLI::IsMember({"paper", "pyramid", "default"}))->capture_default_str();
   app.add_option("--levels", o.levels, "Temporal pyramid levels of the pyramid recipe (2: the whole and its halves; "
     "3: and its quarters)")
@@ -90,6 +92,11 @@ void add_model_options(CLI::App & app, ModelOptions & o)
     "a gesture framed a little differently, as a streaming window frames it, is still the same gesture. Default: " +
     fmt::format("{}", kDefaultRecipeTemporalCrop) + " for the default recipe, 0 for the paper recipe")
   ->check(CLI::Range(0.0, 0.4999));
+  app.add_option("--mirror", o.mirror, "Training augmentation: each training sequence (and crop) also trains "
+    "mirrored through the body's plane of symmetry, left and right joints swapped, as if done with the other "
+    "hand (true or false; needs a layout with left and right joints). Default: the pyramid recipe chooses it "
+    "by an inner cross-validation on the training subjects, kept if better by more than the standard error "
+    "of the fold-by-fold differences; the paper recipe trains without");
   app.add_option("--intercept", o.intercept,
     "'fitted' (centre X, b = mean(Y) - W^T mean(X)) or 'paper' (b = class frequencies, X not centred)")
   ->check(CLI::IsMember({"fitted", "paper"}))->capture_default_str();
@@ -200,7 +207,8 @@ std::optional<fabl_core::HyperparameterGrid> selection_grid(const ModelOptions &
 {
   fabl_core::HyperparameterGrid grid;
   if (o.second_moments) {grid.second_moments = {*o.second_moments};}
-  if (o.recipe == "default" && !o.second_moments && o.keep_joints == 0) {
+  if (o.mirror) {grid.mirror = {*o.mirror};}
+  if (o.recipe == "default" && !o.second_moments && !o.mirror && o.keep_joints == 0) {
     // No recipe named and nothing asked that only the pyramid recipe has: the paper's histograms, with
     // their own gammas and without crops, compete too (no data set suits one recipe alone).
     ModelOptions paper = o;
@@ -213,7 +221,7 @@ std::optional<fabl_core::HyperparameterGrid> selection_grid(const ModelOptions &
     grid.other_recipes.back().fixed_ranges = t.fixed_ranges;
   }
   if (select) {return grid;}
-  if (t.kind != fabl_core::FeatureKind::pyramid || o.second_moments) {return std::nullopt;}
+  if (t.kind != fabl_core::FeatureKind::pyramid || (o.second_moments && o.mirror)) {return std::nullopt;}
   grid.gamma_modality = {t.solver.gamma_modality};
   grid.gamma_joint = {t.solver.gamma_joint};
   grid.levels = {t.pyramid.levels};
@@ -234,6 +242,7 @@ fabl_core::TrainingOptions make_training_options(const ModelOptions & o, const f
     t.standardize = true;
   }
   t.keep_joints = o.keep_joints;
+  t.mirror = o.mirror.value_or(false);   // unset: the simpler candidate of selection_grid()'s choice
   const bool paper = t.recipe.name == "paper";
   t.solver.gamma_modality = o.gamma_modality.value_or(paper ? kPaperRecipeGammaModality : kDefaultRecipeGammaModality);
   t.solver.gamma_joint = o.gamma_joint.value_or(paper ? kPaperRecipeGammaJoint : kDefaultRecipeGammaJoint);

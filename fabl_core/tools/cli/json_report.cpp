@@ -35,6 +35,7 @@ nlohmann::json evaluation_to_json(const fabl_core::EvaluationResult & r, const f
     {"max_iterations", o.solver.max_iterations},
     {"tolerance", o.solver.tolerance},
     {"temporal_crop", o.temporal_crop},
+    {"mirror", o.mirror},
   };
   if (o.kind == fabl_core::FeatureKind::pyramid) {
     j["settings"]["levels"] = o.pyramid.levels;
@@ -48,6 +49,7 @@ nlohmann::json evaluation_to_json(const fabl_core::EvaluationResult & r, const f
       const auto chosen = f.selection->applied_to(o);
       sel = {{"recipe", chosen.recipe.name},
         {"gamma_modality", chosen.solver.gamma_modality}, {"gamma_joint", chosen.solver.gamma_joint},
+        {"mirror", chosen.mirror},
         {"inner_mean_class_accuracy", f.selection->inner_accuracy},
         {"candidates", f.selection->candidates}};
       if (chosen.kind == fabl_core::FeatureKind::pyramid) {

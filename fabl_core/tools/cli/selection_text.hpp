@@ -11,7 +11,8 @@
 namespace fabl_cli
 {
 
-/// "gamma_modality G, gamma_joint G, levels L, second moments yes|no, joints K|all", or for another recipe
+/// "gamma_modality G, gamma_joint G, levels L, second moments yes|no, mirrored yes|no, joints K|all", or for
+/// another recipe
 /// "recipe R, gamma_modality G, gamma_joint G".
 inline std::string selection_text(const fabl_core::Selection & s)
 {
@@ -19,8 +20,8 @@ inline std::string selection_text(const fabl_core::Selection & s)
     return fmt::format("recipe {}, gamma_modality {}, gamma_joint {}", s.other_recipe->recipe.name,
       s.other_recipe->solver.gamma_modality, s.other_recipe->solver.gamma_joint);
   }
-  return fmt::format("gamma_modality {}, gamma_joint {}, levels {}, second moments {}, joints {}", s.gamma_modality,
-    s.gamma_joint, s.levels, s.second_moments ? "yes" : "no",
+  return fmt::format("gamma_modality {}, gamma_joint {}, levels {}, second moments {}, mirrored {}, joints {}",
+    s.gamma_modality, s.gamma_joint, s.levels, s.second_moments ? "yes" : "no", s.mirror ? "yes" : "no",
     s.keep_joints == 0 ? std::string("all") : std::to_string(s.keep_joints));
 }
 

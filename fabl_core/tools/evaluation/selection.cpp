@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <set>
 #include <string>
 
@@ -247,33 +248,49 @@ Selection select_hyperparameters(
   sel.candidates = static_cast<int>(candidates.size());
   sel.keep_joints = options.keep_joints;
   sel.second_moments = options.pyramid.second_moments;
+  sel.mirror = options.mirror;
 
-  // Then the second moments with those fixed: one more inner cross-validation per value rather than a
-  // grid twice as large. Kept only if better by more than a standard error (they add 60 % features) of
-  // the paired, fold-by-fold differences: the rule above compares many candidates, this one two models
-  // on the same folds, whose unpaired spread is mostly how hard each fold is.
+  // Then the second moments, and then the mirror augmentation, with those fixed: one more inner
+  // cross-validation per value rather than a grid twice as large. Each is added only if better by more
+  // than a standard error (the second moments add 60 % features, the mirror doubles n) of the paired,
+  // fold-by-fold differences: the rule above compares many candidates, this one two models on the same
+  // folds, whose unpaired spread is mostly how hard each fold is.
   Candidate current = candidates[chosen];   // the inner folds of the choice so far
-  if (options.kind == FeatureKind::pyramid) {
-    const Candidate without = current;
-    for (const bool sm : grid.second_moments) {
-      if (sm == options.pyramid.second_moments) {continue;}
-      TrainingOptions o = sel.applied_to(whole);
-      o.pyramid.second_moments = sm;
-      o.solver.threads = 1;
-      o.solver.max_iterations = inner_iterations;
-      Candidate with{sel.levels, sel.gamma_modality, sel.gamma_joint,
-        inner_cross_validation(training, fold_test, layout, class_names, o, threads)};
-      ++sel.candidates;
-      const double a = with.pooled(classes).mean_class_accuracy();
-      // The simpler of the two is the one without (sm true here means the options had none).
-      const double margin = grid.one_standard_error ? with.paired_standard_error(&without) : 0.0;
-      const bool take = sm ? a > sel.inner_accuracy + margin : a + margin >= sel.inner_accuracy;
-      if (take) {
-        sel.second_moments = sm;
-        sel.inner_accuracy = a;
-        current = std::move(with);
-      }
+  const auto yes_or_no = [&](bool value, bool own, const std::function<void(TrainingOptions &, Selection &)> & set) {
+    if (value == own) {return;}
+    TrainingOptions o = sel.applied_to(whole);
+    Selection changed = sel;
+    set(o, changed);
+    o.solver.threads = 1;
+    o.solver.max_iterations = inner_iterations;
+    Candidate other{sel.levels, sel.gamma_modality, sel.gamma_joint,
+      inner_cross_validation(training, fold_test, layout, class_names, o, threads)};
+    ++sel.candidates;
+    const double a = other.pooled(classes).mean_class_accuracy();
+    const double margin = grid.one_standard_error ? other.paired_standard_error(&current) : 0.0;
+    // The simpler model is the one without (value true here means the options had none).
+    if (value ? a > sel.inner_accuracy + margin : a + margin >= sel.inner_accuracy) {
+      changed.inner_accuracy = a;
+      changed.candidates = sel.candidates;
+      sel = changed;
+      current = std::move(other);
     }
+  };
+  if (options.kind == FeatureKind::pyramid) {
+    for (const bool sm : grid.second_moments) {
+      yes_or_no(sm, options.pyramid.second_moments, [sm](TrainingOptions & o, Selection & s) {
+          o.pyramid.second_moments = sm;
+          s.second_moments = sm;
+        });
+    }
+  }
+  const bool sided = std::any_of(layout.joints.begin(), layout.joints.end(), [](const Joint & j) {return j.mirror >= 0;});
+  for (const bool mirror : grid.mirror) {
+    if (mirror && !sided) {continue;}
+    yes_or_no(mirror, options.mirror, [mirror](TrainingOptions & o, Selection & s) {
+        o.mirror = mirror;
+        s.mirror = mirror;
+      });
   }
 
   // Then whole other recipes against that choice, with the same paired rule: a different model family

@@ -49,6 +49,9 @@ struct HyperparameterGrid
   /// them unless with them the inner accuracy is higher by more than the standard error of the paired,
   /// fold-by-fold differences (off with one_standard_error: the higher, ties to without).
   std::vector<bool> second_moments{false, true};
+  /// The mirror augmentation (TrainingOptions::mirror) tried next, the same way and by the same rule
+  /// (layouts without left and right joints: not tried).
+  std::vector<bool> mirror{false, true};
   /// Whole other recipes tried last, each against the choice so far: complete options (feature kind,
   /// recipe, gammas, crops), such as the paper's histograms. One is taken only if its inner accuracy is
   /// higher by more than the standard error of the paired, fold-by-fold differences (of several, the
@@ -80,6 +83,7 @@ struct Selection
   int levels{0};
   int keep_joints{0};           ///< body-part selection, 0: all joints
   bool second_moments{false};   ///< PyramidRecipe::second_moments
+  bool mirror{false};           ///< TrainingOptions::mirror
   /// Set when one of HyperparameterGrid::other_recipes was chosen: the options to train with, whole
   /// (the fields above then describe the choice it beat).
   std::optional<TrainingOptions> other_recipe;
@@ -92,7 +96,7 @@ struct Selection
     return other_recipe ? other_recipe->recipe.name : options.recipe.name;
   }
   /// @p options with this choice: the other recipe's options, or the gammas, the pyramid levels, the second
-  /// moments and the body-part selection.
+  /// moments, the mirror augmentation and the body-part selection.
   TrainingOptions applied_to(TrainingOptions options) const
   {
     if (other_recipe) {return *other_recipe;}
@@ -100,6 +104,7 @@ struct Selection
     options.solver.gamma_joint = gamma_joint;
     options.pyramid.levels = levels;
     options.pyramid.second_moments = second_moments;
+    options.mirror = mirror;
     options.keep_joints = keep_joints;
     return options;
   }

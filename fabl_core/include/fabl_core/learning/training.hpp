@@ -39,7 +39,19 @@ struct TrainingOptions
   /// same way twice; the crops teach the model that the gesture is the same. Training only: the model,
   /// its features and the streaming recogniser do not change.
   double temporal_crop{0.0};
+  /// Mirror augmentation: each training sequence (and each of its crops) also trains mirrored, as if
+  /// done with the other hand (mirrored_sequence()). People of either handedness meet a robot; a model
+  /// trained on right-handers alone takes a left-hander's punch for another action. Training only, as the
+  /// crops; it needs a layout with left and right joints.
+  bool mirror{false};
 };
+
+/// @p sequence mirrored through its body's plane of symmetry: each sided joint takes its mirror's track,
+/// reflected through the plane through the mean torso position whose normal is the mean of the right
+/// joints' offsets from their left mirrors over all frames. Lengths, angles and timing are kept; left
+/// and right change places, whichever way the camera looks. The id gains "_mirrored".
+/// @throws InvalidInput when @p layout has no sided joints, or left and right coincide in every frame.
+LabeledSequence mirrored_sequence(const LabeledSequence & sequence, const JointLayout & layout);
 
 /// The crops of @p sequence that TrainingOptions::temporal_crop adds: none when @p fraction is 0 or the
 /// sequence too short to lose a frame at each end and keep two; else two, without the first and
