@@ -220,6 +220,7 @@ TEST(MirrorAugmentation, chosen_by_the_inner_folds_only_when_they_gain_from_it)
   grid.levels = {1};
   grid.keep_joints = {};
   grid.second_moments = {false};
+  grid.mirror = {false, true};   // not tried by default
   const auto o = first_order_pyramid();
   // One left-hander among four: the inner fold that holds it out gains.
   const auto mixed = handed_actions(4, 3, {3}, false);

@@ -58,7 +58,7 @@ void add_model_options(CLI::App & app, ModelOptions & o)
     "Feature recipe: 'paper' (the authors' histograms), 'pyramid' (body-size-normalised temporal-pyramid "
     "statistics of the same four modalities, standardised) or 'default': the pyramid, unless an inner "
     "cross-validation on the training subjects finds the paper's histograms better by more than the standard "
-    "error of the fold-by-fold differences (not with --second-moments, --mirror or --keep-joints given)")
+    "error of the fold-by-fold differences (not with --second-moments, --mirror true or --keep-joints given)")
   ->check(CLI::IsMember({"paper", "pyramid", "default"}))->capture_default_str();
   app.add_option("--levels", o.levels, "Temporal pyramid levels of the pyramid recipe (2: the whole and its halves; "
     "3: and its quarters)")
@@ -94,9 +94,10 @@ void add_model_options(CLI::App & app, ModelOptions & o)
   ->check(CLI::Range(0.0, 0.4999));
   app.add_option("--mirror", o.mirror, "Training augmentation: each training sequence (and crop) also trains "
     "mirrored through the body's plane of symmetry, left and right joints swapped, as if done with the other "
-    "hand (true or false; needs a layout with left and right joints). Default: the pyramid recipe chooses it "
-    "by an inner cross-validation on the training subjects, kept if better by more than the standard error "
-    "of the fold-by-fold differences; the paper recipe trains without");
+    "hand, for people of either handedness (needs a layout with left and right joints). 'auto': chosen by an "
+    "inner cross-validation on the training subjects, kept if better by more than the standard error of the "
+    "fold-by-fold differences (it can only see a gain when the training subjects include both handednesses)")
+  ->check(CLI::IsMember({"false", "true", "auto"}))->capture_default_str();
   app.add_option("--intercept", o.intercept,
     "'fitted' (centre X, b = mean(Y) - W^T mean(X)) or 'paper' (b = class frequencies, X not centred)")
   ->check(CLI::IsMember({"fitted", "paper"}))->capture_default_str();
@@ -207,8 +208,8 @@ std::optional<fabl_core::HyperparameterGrid> selection_grid(const ModelOptions &
 {
   fabl_core::HyperparameterGrid grid;
   if (o.second_moments) {grid.second_moments = {*o.second_moments};}
-  if (o.mirror) {grid.mirror = {*o.mirror};}
-  if (o.recipe == "default" && !o.second_moments && !o.mirror && o.keep_joints == 0) {
+  grid.mirror = o.mirror == "auto" ? std::vector<bool>{false, true} : std::vector<bool>{o.mirror == "true"};
+  if (o.recipe == "default" && !o.second_moments && o.mirror != "true" && o.keep_joints == 0) {
     // No recipe named and nothing asked that only the pyramid recipe has: the paper's histograms, with
     // their own gammas and without crops, compete too (no data set suits one recipe alone).
     ModelOptions paper = o;
@@ -221,7 +222,7 @@ std::optional<fabl_core::HyperparameterGrid> selection_grid(const ModelOptions &
     grid.other_recipes.back().fixed_ranges = t.fixed_ranges;
   }
   if (select) {return grid;}
-  if (t.kind != fabl_core::FeatureKind::pyramid || (o.second_moments && o.mirror)) {return std::nullopt;}
+  if (t.kind != fabl_core::FeatureKind::pyramid || (o.second_moments && o.mirror != "auto")) {return std::nullopt;}
   grid.gamma_modality = {t.solver.gamma_modality};
   grid.gamma_joint = {t.solver.gamma_joint};
   grid.levels = {t.pyramid.levels};
@@ -242,7 +243,7 @@ fabl_core::TrainingOptions make_training_options(const ModelOptions & o, const f
     t.standardize = true;
   }
   t.keep_joints = o.keep_joints;
-  t.mirror = o.mirror.value_or(false);   // unset: the simpler candidate of selection_grid()'s choice
+  t.mirror = o.mirror == "true";   // auto: the simpler candidate of selection_grid()'s choice
   const bool paper = t.recipe.name == "paper";
   t.solver.gamma_modality = o.gamma_modality.value_or(paper ? kPaperRecipeGammaModality : kDefaultRecipeGammaModality);
   t.solver.gamma_joint = o.gamma_joint.value_or(paper ? kPaperRecipeGammaJoint : kDefaultRecipeGammaJoint);

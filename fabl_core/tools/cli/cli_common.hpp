@@ -53,7 +53,7 @@ struct ModelOptions
   std::optional<double> gamma_modality;   // unset: the recipe's
   std::optional<double> gamma_joint;
   std::optional<double> temporal_crop;    // unset: the recipe's
-  std::optional<bool> mirror;             // unset: chosen by inner cross-validation (pyramid recipe)
+  std::string mirror{"false"};            // false, true, or auto: chosen by inner cross-validation
   std::string intercept{"fitted"};
   int max_iterations{50};
   double tolerance{1e-4};
@@ -72,9 +72,10 @@ fabl_core::JointLayout resolve_layout(const std::string & name_or_path);
 fabl_core::Dataset load_dataset(const DataOptions & o);
 fabl_core::TrainingOptions make_training_options(const ModelOptions & o, const fabl_core::JointLayout & layout);
 /// The inner cross-validation that `eval` runs per fold and `train` on its sequences: with --select the
-/// whole grid; without it, for the pyramid recipe, whether to add the second moments and the mirror
-/// augmentation (those of the two not given; the gammas and levels as given) and, for the default recipe
-/// with neither given, whether the paper's histograms do better; otherwise none (nullopt).
+/// whole grid; without it, for the pyramid recipe, whether to add the second moments (unless given) and the
+/// mirror augmentation (--mirror auto), the gammas and levels as given, and for the default recipe (no
+/// --second-moments, --mirror true or --keep-joints) whether the paper's histograms do better; otherwise
+/// none (nullopt).
 std::optional<fabl_core::HyperparameterGrid> selection_grid(const ModelOptions & o, const fabl_core::TrainingOptions & t,
   bool select);
 

@@ -49,9 +49,10 @@ struct HyperparameterGrid
   /// them unless with them the inner accuracy is higher by more than the standard error of the paired,
   /// fold-by-fold differences (off with one_standard_error: the higher, ties to without).
   std::vector<bool> second_moments{false, true};
-  /// The mirror augmentation (TrainingOptions::mirror) tried next, the same way and by the same rule
-  /// (layouts without left and right joints: not tried).
-  std::vector<bool> mirror{false, true};
+  /// The mirror augmentation (TrainingOptions::mirror) tried next, the same way and by the same rule, when
+  /// this holds a value other than the options' own (layouts without left and right joints: never). Not by
+  /// default: on the training subjects of MSR Action3D and UTKinect it lost as often as it won.
+  std::vector<bool> mirror{false};
   /// Whole other recipes tried last, each against the choice so far: complete options (feature kind,
   /// recipe, gammas, crops), such as the paper's histograms. One is taken only if its inner accuracy is
   /// higher by more than the standard error of the paired, fold-by-fold differences (of several, the
