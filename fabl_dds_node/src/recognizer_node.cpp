@@ -500,4 +500,11 @@ std::size_t RecognizerNode::queued() const
   return count_;
 }
 
+std::size_t RecognizerNode::behavior_subscription_count() const
+{
+  eprosima::fastdds::dds::PublicationMatchedStatus status;
+  behavior_writer_->get_publication_matched_status(status);
+  return static_cast<std::size_t>(std::max(0, status.current_count));
+}
+
 }  // namespace fabl_dds_node

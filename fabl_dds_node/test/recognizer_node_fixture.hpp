@@ -125,7 +125,20 @@ protected:
     node_ = std::make_unique<fabl_dds_node::RecognizerNode>(config_, model(), options_,
         [this](const std::string & line) {std::lock_guard<std::mutex> l(log_mutex_); log_.push_back(line);});
     peer_ = std::make_unique<Peer>(options_);
-    ASSERT_TRUE(peer_->wait_for_node()) << "node and peer did not match";
+    ASSERT_TRUE(matched()) << "node and peer did not match";
+  }
+
+  /// The peer has matched the node's reader and writer, and the node's writer the peer's reader (each side
+  /// learns of the other on its own; behaviours published before the second would not reach the peer).
+  bool matched()
+  {
+    if (!peer_->wait_for_node()) {return false;}
+    const auto deadline = std::chrono::steady_clock::now() + kMatchTimeout;
+    while (node_->behavior_subscription_count() == 0) {
+      if (std::chrono::steady_clock::now() > deadline) {return false;}
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return true;
   }
 
   /// Sends frames of @p label's motion for each person in @p persons, all persons in one message per frame.

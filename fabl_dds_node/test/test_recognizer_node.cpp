@@ -48,7 +48,7 @@ TEST_F(RecognizerNodeTest, the_listener_thread_design_publishes_the_same_behavio
   node_.reset();
   config_.processing_thread = "listener";
   node_ = std::make_unique<fabl_dds_node::RecognizerNode>(config_, model(), options_);
-  ASSERT_TRUE(peer_->wait_for_node());
+  ASSERT_TRUE(matched());
   const auto listener = run();
   ASSERT_EQ(worker.size(), 2u);
   EXPECT_EQ(listener, worker);

@@ -86,7 +86,7 @@ TEST_F(RecognizerNodeTest, invalid_stamps_long_frame_ids_and_one_person_too_many
   node_.reset();
   config_.max_persons = 2;
   node_ = std::make_unique<fabl_dds_node::RecognizerNode>(config_, model(), options_);
-  ASSERT_TRUE(peer_->wait_for_node());
+  ASSERT_TRUE(matched());
   const Eigen::VectorXd x = fabl_core::testing::synthetic_skeleton(0, 1, 1).positions.row(0).transpose();
   fabl_idl::msg::SkeletonArray m;
   auto bad_ns = skeleton(1, 10.0, x, "three_joints");
@@ -272,7 +272,7 @@ TEST_F(RecognizerNodeTest, a_held_up_worker_never_holds_up_the_listener_and_a_fu
   node_.reset();
   config_.input_queue_depth = 1;
   node_ = std::make_unique<fabl_dds_node::RecognizerNode>(config_, model(), options_);
-  ASSERT_TRUE(peer_->wait_for_node());
+  ASSERT_TRUE(matched());
   std::mutex m;
   std::condition_variable cv;
   bool entered = false, release = false;

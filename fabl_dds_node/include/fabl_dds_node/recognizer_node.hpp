@@ -71,6 +71,10 @@ public:
   /// Messages taken and not yet done with by the worker (the one it is on included); 0 with
   /// `processing_thread: listener`.
   std::size_t queued() const;
+  /// Readers of the behaviours topic this node's writer has matched (rclcpp's get_subscription_count()).
+  /// Matching is learnt by each side on its own: a peer that sees the node's writer may not be seen by it
+  /// yet, and what a volatile writer publishes before that does not reach the peer.
+  std::size_t behavior_subscription_count() const;
 
   /// Recognises with @p model from now on, without losing anyone: every tracked person keeps its window and
   /// the next decision is the new model's (StreamingRecognizer::replace_model). tick() calls it itself
