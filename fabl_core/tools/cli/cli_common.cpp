@@ -210,12 +210,12 @@ std::optional<fabl_core::HyperparameterGrid> selection_grid(const ModelOptions &
   if (o.second_moments) {grid.second_moments = {*o.second_moments};}
   grid.mirror = o.mirror == "auto" ? std::vector<bool>{false, true} : std::vector<bool>{o.mirror == "true"};
   if (o.recipe == "default" && !o.second_moments && o.mirror != "true" && o.keep_joints == 0) {
-    // No recipe named and nothing asked that only the pyramid recipe has: the paper's histograms, with
-    // their own gammas and without crops, compete too (no data set suits one recipe alone).
+    // No recipe named and nothing asked that only the pyramid recipe has: the paper's histograms, without
+    // crops, compete too (no data set suits one recipe alone).
     ModelOptions paper = o;
     paper.recipe = "paper";
-    paper.gamma_modality.reset();
-    paper.gamma_joint.reset();
+    paper.gamma_modality = kHistogramCandidateGammaModality;
+    paper.gamma_joint = kHistogramCandidateGammaJoint;
     paper.temporal_crop.reset();
     paper.ranges_csv.clear();   // then the layout is not needed; t holds the ranges read from the file
     grid.other_recipes.push_back(make_training_options(paper, fabl_core::JointLayout{}));

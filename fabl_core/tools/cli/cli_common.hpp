@@ -40,6 +40,13 @@ constexpr double kDefaultRecipeTemporalCrop = 0.1;
 /// The paper recipe's, the authors' settings of the Baxter reproduction.
 constexpr double kPaperRecipeGammaModality = 1.0;
 constexpr double kPaperRecipeGammaJoint = 0.1;
+/// The gammas of the paper's histograms when they compete in the default recipe's inner cross-validation
+/// (selection_grid()). Chosen on training subjects only (leave one of MSR cs20's 5 training subjects out,
+/// and of either half of UTKinect's 10): 65.7 / 89.0 / 92.7 % with gamma_joint 1, against 61.7 / 87.0 /
+/// 86.7 % with the authors' 0.1; the best mean of the eight pairs tried (gamma_modality 0.1 to 10,
+/// gamma_joint 0.01 to 3).
+constexpr double kHistogramCandidateGammaModality = 1.0;
+constexpr double kHistogramCandidateGammaJoint = 1.0;
 
 /// How a model is trained; the defaults are the project's own: fitted ranges and intercept, and the
 /// recipe's gammas (above) unless given.
