@@ -412,7 +412,7 @@ TEST(HyperparameterSelection, another_recipe_replaces_the_choice_only_when_the_i
   const auto sel = fabl_core::select_hyperparameters(train, diagonals.layout, diagonals.class_names, o, grid);
   ASSERT_TRUE(sel.other_recipe.has_value());
   EXPECT_EQ(sel.candidates, 2);   // the first-order candidate and the other; no body-part stage
-  EXPECT_EQ(sel.recipe_name(o), "other");
+  EXPECT_EQ(sel.applied_to(o).recipe.name, "other");
   const auto chosen = sel.applied_to(o);
   EXPECT_TRUE(chosen.pyramid.second_moments);
   EXPECT_DOUBLE_EQ(chosen.temporal_crop, 0.2);
@@ -437,7 +437,7 @@ TEST(HyperparameterSelection, another_recipe_replaces_the_choice_only_when_the_i
   const auto kept = fabl_core::select_hyperparameters(plain, axes.layout, axes.class_names, o, grid);
   EXPECT_FALSE(kept.other_recipe.has_value());
   EXPECT_EQ(kept.candidates, 3);
-  EXPECT_EQ(kept.recipe_name(o), o.recipe.name);
+  EXPECT_EQ(kept.applied_to(o).recipe.name, o.recipe.name);
   EXPECT_FALSE(kept.applied_to(o).pyramid.second_moments);
 
   // The paper's histograms as the other recipe: another feature kind, fitted ranges per inner fold.

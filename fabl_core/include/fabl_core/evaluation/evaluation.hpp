@@ -91,11 +91,6 @@ struct Selection
   double inner_accuracy{0.0};   ///< mean class accuracy of the choice in the inner folds, percent
   int candidates{0};
 
-  /// Name of the chosen recipe: the other recipe's, or that of the options it was made for.
-  std::string recipe_name(const TrainingOptions & options) const
-  {
-    return other_recipe ? other_recipe->recipe.name : options.recipe.name;
-  }
   /// @p options with this choice: the other recipe's options, or the gammas, the pyramid levels, the second
   /// moments, the mirror augmentation and the body-part selection.
   TrainingOptions applied_to(TrainingOptions options) const
