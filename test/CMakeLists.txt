@@ -36,6 +36,14 @@ if(BUILD_TESTING)
   add_test(NAME end_to_end_demo_composed COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/../scripts/run_demo.sh)
   set_tests_properties(end_to_end_demo_composed PROPERTIES TIMEOUT 300
     ENVIRONMENT "FABL_DEMO_NO_BUILD=1;FABL_DEMO_COMPOSED=1;ROS_LOCALHOST_ONLY=1;ROS_DOMAIN_ID=92")
+  # The same chain on the real Baxter recordings (subject 2 replayed, standing still 4 s after each gesture);
+  # skipped when ../shared/datasets is absent.
+  set(FABL_DEMO_DATASETS_DIR ${CMAKE_CURRENT_SOURCE_DIR}/../../shared/datasets)
+  add_test(NAME end_to_end_demo_baxter_data COMMAND bash -c
+    "[ -d \"$1/baxter_fabl\" ] || { echo \"skipped: no Baxter data in $1/baxter_fabl\"; exit 77; }; exec bash \"$0\" --baxter-data \"$1\""
+    ${CMAKE_CURRENT_SOURCE_DIR}/../scripts/run_demo.sh ${FABL_DEMO_DATASETS_DIR})
+  set_tests_properties(end_to_end_demo_baxter_data PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE
+    ENVIRONMENT "FABL_DEMO_NO_BUILD=1;ROS_LOCALHOST_ONLY=1;ROS_DOMAIN_ID=94")
 endif()
 
 # The README's walk-through of teaching new gestures, the block itself: record -> label -> train -> reload ->

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <sstream>
@@ -34,7 +35,7 @@ struct Options
   std::vector<std::string> files;
   std::string bag, bag_topic, form{"skeletons"}, format{"baxter"}, layout, topic, frame_id{"camera"}, camera_frame;
   std::string reliability{"best_effort"};
-  double rate = 30.0, speed = 1.0, wait_timeout = 10.0;
+  double rate = 30.0, speed = 1.0, wait_timeout = 10.0, hold = 0.0;
   bool rate_given = false;
   int loops = 1, wait_for = 1, joints = 15;
   bool fast = false;
@@ -46,7 +47,10 @@ std::vector<fabl_core::SkeletonSequence> read_persons(const Options & o)
   for (const auto & arg : o.files) {
     std::vector<Eigen::RowVectorXd> rows;
     std::stringstream list(arg);
+    const auto held = static_cast<std::size_t>(std::lround(o.hold * o.rate));
     for (std::string f; std::getline(list, f, ','); ) {
+      // --hold: the person stands still in the last pose before the next recording, as one waiting for the robot.
+      if (!rows.empty()) {rows.insert(rows.end(), held, rows.back());}
       const auto s = o.format == "msr" ? fabl_core::read_msr_sequence(f) : fabl_core::read_baxter_sequence(f, o.joints);
       for (int t = 0; t < s.frames(); ++t) {rows.push_back(s.positions.row(t));}
     }
@@ -222,6 +226,9 @@ int main(int argc, char ** argv)
   ->check(CLI::IsMember({"baxter", "msr"}))->capture_default_str();
   app.add_option("--layout", o.layout, "Files: layout name put in the messages (default: openni15 for baxter, "
     "kinect_v1_20 for msr)");
+  app.add_option("--hold", o.hold, "Files: seconds a person holds the last pose of one recording before the next "
+    "of the comma-joined list (standing still, as a person waiting for the robot)")->check(CLI::NonNegativeNumber)
+  ->capture_default_str();
   app.add_option("--joints", o.joints, "Joints per frame of baxter-format files")->capture_default_str();
   auto * rate = app.add_option("--rate", o.rate, "Files: recorded frame rate, Hz. Bags: playback rate factor, as in "
     "ros2 bag play (default 1)")->check(CLI::PositiveNumber);
