@@ -122,6 +122,8 @@ if(BUILD_TESTING)
     # Every participant in the tests stays on 127.0.0.1 (Jazzy's variable here, Humble's in the other tests).
     gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST")
   endforeach()
+  # fabl_replay --hold as a user runs it: the frames it publishes.
+  add_test(NAME replay_hold COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/replay_hold.sh $<TARGET_FILE:fabl_replay>)
 
   target_link_libraries(test_rosbag2 PRIVATE SQLite::SQLite3 yaml-cpp)
 

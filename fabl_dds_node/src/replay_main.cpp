@@ -227,7 +227,7 @@ int main(int argc, char ** argv)
   app.add_option("--layout", o.layout, "Files: layout name put in the messages (default: openni15 for baxter, "
     "kinect_v1_20 for msr)");
   app.add_option("--hold", o.hold, "Files: seconds a person holds the last pose of one recording before the next "
-    "of the comma-joined list (standing still, as a person waiting for the robot)")->check(CLI::NonNegativeNumber)
+    "of the comma-joined list (standing still, as a person waiting for the robot)")->check(CLI::Range(0.0, 3600.0))
   ->capture_default_str();
   app.add_option("--joints", o.joints, "Joints per frame of baxter-format files")->capture_default_str();
   auto * rate = app.add_option("--rate", o.rate, "Files: recorded frame rate, Hz. Bags: playback rate factor, as in "
