@@ -9,8 +9,10 @@
 #   --secure: the same chain under DDS-Security, as ROS 2 runs it (ROS_SECURITY_ENABLE=true,
 #   ROS_SECURITY_STRATEGY=Enforce, a fresh keystore of scripts/create_keystore.sh; each executable in its
 #   enclave /fabl/<executable>): only the recogniser may publish behaviours, only the bridge Baxter's commands.
-#   --baxter-data: the same chain on the real recordings in ../shared/datasets/baxter_fabl instead
-#   (FABL_DEMO_SPEED=2 replays twice as fast, but the robot's motions keep their own speed, so the person
+#   --baxter-data: the same chain on the real recordings in ../shared/datasets/baxter_fabl instead, the
+#   person standing still FABL_DEMO_HOLD seconds (default 4) after each gesture (scripts/run_bridge_demo.sh).
+#   Environment (FABL_DEMO_SPEED=2 replays twice as fast, but the robot's motions keep their own speed, so the
+#   person
 #   then gestures while the arm still moves and the task falls behind: the bridge ignores those triggers
 #   and pauses at step 3 of 6, exit 1; FABL_DEMO_NO_BUILD=1 skips the build; FABL_DEMO_COMPOSED=1 runs the
 #   recogniser inside fabl_baxter_bridge, `--recognizer`, instead of as a fabl_dds_node process;
