@@ -12,8 +12,7 @@
 #   --baxter-data: the same chain on the real recordings in ../shared/datasets/baxter_fabl instead, the
 #   person standing still FABL_DEMO_HOLD seconds (default 4) after each gesture (scripts/run_bridge_demo.sh).
 #   Environment (FABL_DEMO_SPEED=2 replays twice as fast, but the robot's motions keep their own speed, so the
-#   person
-#   then gestures while the arm still moves and the task falls behind: the bridge ignores those triggers
+#   person then gestures while the arm still moves and the task falls behind: the bridge ignores those triggers
 #   and pauses at step 3 of 6, exit 1; FABL_DEMO_NO_BUILD=1 skips the build; FABL_DEMO_COMPOSED=1 runs the
 #   recogniser inside fabl_baxter_bridge, `--recognizer`, instead of as a fabl_dds_node process;
 #   FABL_DEMO_CAMERA, FABL_DEMO_PERCEPTION, FABL_DEMO_ROBOT: command prefixes that run the replay, the
