@@ -41,14 +41,17 @@ inline std::shared_ptr<const fabl_core::FablModel> model()
   return m;
 }
 
-/// The default recipe: temporal-pyramid statistics, standardised; @p levels as `fabl train --levels`.
-inline std::shared_ptr<const fabl_core::FablModel> make_pyramid_model(int levels, bool second_moments = false)
+/// The default recipe: temporal-pyramid statistics, standardised; @p levels as `fabl train --levels`,
+/// @p second_moments and @p extremes as PyramidRecipe's.
+inline std::shared_ptr<const fabl_core::FablModel> make_pyramid_model(int levels, bool second_moments = false,
+  bool extremes = false)
 {
   fabl_core::TrainingOptions o;
   o.kind = fabl_core::FeatureKind::pyramid;
   o.recipe.name = "pyramid";
   o.pyramid.levels = levels;
   o.pyramid.second_moments = second_moments;
+  o.pyramid.extremes = extremes;
   o.standardize = true;
   return std::make_shared<const fabl_core::FablModel>(fabl_core::testing::synthetic_model(o));
 }

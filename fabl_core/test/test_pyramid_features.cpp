@@ -122,6 +122,61 @@ TEST(PyramidFeatures, second_moments_are_the_products_of_each_joints_axes_by_han
   EXPECT_STREQ(fabl_core::modality_name(g.modality_of[static_cast<std::size_t>(pose1)]), "pose_products");
 }
 
+TEST(PyramidFeatures, extremes_are_each_segments_minimum_and_maximum_by_hand)
+{
+  // Torso at the origin; joint 1 rises (y = 0.1, 0.3, 0.9, 0.5, 0.2: up and back) at x = 0.4; 2 levels.
+  // After mean and deviation, each segment's minimum and maximum: the whole 0.1 .. 0.9, the first half
+  // (frames 0-1) 0.1 .. 0.3, the second (2-4) 0.2 .. 0.9, all over the body size.
+  fabl_core::SkeletonSequence s;
+  s.joint_count = 2;
+  s.positions = fabl_core::FrameMatrix::Zero(5, 6);
+  const double y[] = {0.1, 0.3, 0.9, 0.5, 0.2};
+  for (int t = 0; t < 5; ++t) {
+    s.positions(t, 3) = 0.4;
+    s.positions(t, 4) = y[t];
+    s.timestamps.push_back(t);
+  }
+  fabl_core::PyramidRecipe r;
+  r.levels = 2;
+  r.extremes = true;
+  const auto f = fabl_core::pyramid_features(s, 0, r);
+  ASSERT_EQ(r.statistics(), 4);
+  ASSERT_EQ(f.size(), r.dimension(2));
+  ASSERT_EQ(r.dimension(2), 2 * 10 * 3 * 4);
+  const auto g = fabl_core::pyramid_feature_groups(r, 2);
+  ASSERT_EQ(g.dimension(), f.size());
+  std::vector<double> sizes;
+  for (int t = 0; t < 5; ++t) {sizes.push_back(std::hypot(0.4, y[t]) / 2);}
+  std::sort(sizes.begin(), sizes.end());
+  const double b = sizes[2];
+  // Pose y of joint 1: after joint 0's 3 axes and joint 1's x, 3 segments x 4 statistics each.
+  const int pose1y = (3 + 1) * 12;
+  EXPECT_NEAR(f(pose1y + 2), 0.1 / b, kTight);
+  EXPECT_NEAR(f(pose1y + 3), 0.9 / b, kTight);
+  EXPECT_NEAR(f(pose1y + 4 + 2), 0.1 / b, kTight);
+  EXPECT_NEAR(f(pose1y + 4 + 3), 0.3 / b, kTight);
+  EXPECT_NEAR(f(pose1y + 8 + 2), 0.2 / b, kTight);
+  EXPECT_NEAR(f(pose1y + 8 + 3), 0.9 / b, kTight);
+  // Velocity y of joint 1 (central differences, one-sided at the ends): 0.2, 0.4, 0.1, -0.35, -0.3.
+  const int velocity1y = 2 * 3 * 12 + pose1y;
+  EXPECT_NEAR(f(velocity1y + 2), -0.35 / b, kTight);
+  EXPECT_NEAR(f(velocity1y + 3), 0.4 / b, kTight);
+  // The mean and the deviation are those without extremes, in the same order.
+  fabl_core::PyramidRecipe plain = r;
+  plain.extremes = false;
+  const auto p = fabl_core::pyramid_features(s, 0, plain);
+  ASSERT_EQ(p.size() * 2, f.size());
+  for (Eigen::Index k = 0; k < p.size(); k += 2) {
+    EXPECT_NEAR(f(2 * k), p(k), kTight) << k;
+    EXPECT_NEAR(f(2 * k + 1), p(k + 1), kTight) << k;
+  }
+  // Each segment's minimum is at most its mean, its maximum at least.
+  for (Eigen::Index k = 0; k < f.size(); k += 4) {
+    EXPECT_LE(f(k + 2), f(k) + kTight) << k;
+    EXPECT_GE(f(k + 3), f(k) - kTight) << k;
+  }
+}
+
 TEST(PyramidFeatures, invariant_to_translation_and_body_size)
 {
   const auto s = fabl_core::testing::synthetic_skeleton(1, 2, 3);
@@ -188,6 +243,37 @@ TEST(PyramidFeatures, second_moments_round_trip_and_older_model_files_have_none)
   EXPECT_THROW(fabl_core::parse_model(wrong, "wrong.yaml"), fabl_core::ParseError);
   std::string bad = plain;
   bad.replace(key, std::string("second_moments: false").size(), "second_moments: maybe");
+  EXPECT_THROW(fabl_core::parse_model(bad, "bad.yaml"), fabl_core::ParseError);
+}
+
+TEST(PyramidFeatures, extremes_round_trip_and_older_model_files_have_none)
+{
+  fabl_core::TrainingOptions o;
+  o.kind = fabl_core::FeatureKind::pyramid;
+  o.recipe.name = "pyramid";
+  o.standardize = true;
+  o.pyramid.extremes = true;
+  const auto m = fabl_core::testing::synthetic_model(o);
+  ASSERT_EQ(m.feature_dimension(), 2 * pyramid_model().feature_dimension());
+  const std::string text = fabl_core::model_to_yaml(m);
+  const auto back = fabl_core::parse_model(text, "extremes.yaml");
+  EXPECT_TRUE(back.pyramid.extremes);
+  EXPECT_EQ(back.feature_dimension(), m.feature_dimension());
+  for (int c = 0; c < 3; ++c) {EXPECT_EQ(back.classify(fabl_core::testing::synthetic_skeleton(c, 4, 6)).label, c);}
+  // A file written before the key existed: mean and deviation only.
+  const auto plain = fabl_core::model_to_yaml(pyramid_model());
+  const auto key = plain.find("extremes: false");
+  ASSERT_NE(key, std::string::npos);
+  std::string old = plain;
+  const auto line = old.rfind('\n', key) + 1;
+  old.erase(line, old.find('\n', key) - line + 1);
+  EXPECT_FALSE(fabl_core::parse_model(old, "old.yaml").pyramid.extremes);
+  // The key on a model whose weights have no extremes is refused, as is a value that is not a bool.
+  std::string wrong = plain;
+  wrong.replace(key, std::string("extremes: false").size(), "extremes: true");
+  EXPECT_THROW(fabl_core::parse_model(wrong, "wrong.yaml"), fabl_core::ParseError);
+  std::string bad = plain;
+  bad.replace(key, std::string("extremes: false").size(), "extremes: maybe");
   EXPECT_THROW(fabl_core::parse_model(bad, "bad.yaml"), fabl_core::ParseError);
 }
 

@@ -13,6 +13,17 @@ namespace
 
 using namespace streaming_test;
 
+/// The pyramid recipe's optional statistics, every combination: second moments, extremes.
+struct Variant
+{
+  bool second_moments, extremes;
+  std::string name() const
+  {
+    return std::string(second_moments ? "second moments, " : "") + (extremes ? "extremes, " : "");
+  }
+};
+const Variant kVariants[] = {{false, false}, {true, false}, {false, true}, {true, true}};
+
 TEST(StreamingRecognizer, pyramid_windows_equal_the_batch_features)
 {
   // Long enough to slide far past several rebuilds of the running sums (every 128 frames).
@@ -27,19 +38,22 @@ TEST(StreamingRecognizer, pyramid_windows_equal_the_batch_features)
   for (int t = 0; t < again.frames(); ++t) {seq.timestamps.push_back((first + t) / 30.0);}
   ASSERT_GT(seq.frames(), 300);
   expect_matches_batch(r, 7, seq, seq.timestamps, s);
+  // The extremes are read by a pass over the window, not followed: the same frames, far past any rebuild.
+  StreamingRecognizer e(make_pyramid_model(3, false, true), s);
+  expect_matches_batch(e, 8, seq, seq.timestamps, s);
 }
 
 TEST(StreamingRecognizer, pyramid_windows_of_every_short_length_equal_the_batch_features)
 {
   // Lengths 2 and 3 make segments of one frame and windows whose both ends are one-sided differences
   // (and their products, with second moments).
-  for (const bool second_moments : {false, true}) {
+  for (const auto & v : kVariants) {
     for (int window : {2, 3, 5, 8}) {
-      SCOPED_TRACE(std::string(second_moments ? "second moments, " : "") + "window " + std::to_string(window));
+      SCOPED_TRACE(v.name() + "window " + std::to_string(window));
       StreamingSettings s;
       s.window_frames = window;
       s.stride = window % 2 + 1;
-      StreamingRecognizer r(second_moments ? make_pyramid_model(3, true) : pyramid_model(), s);
+      StreamingRecognizer r(make_pyramid_model(3, v.second_moments, v.extremes), s);
       const auto seq = stream(2);
       expect_matches_batch(r, 1, seq, seq.timestamps, s);
     }
@@ -50,13 +64,13 @@ TEST(StreamingRecognizer, pyramids_of_every_depth_equal_the_batch_features)
 {
   // `fabl eval --select` chooses 2 or 3 levels, --levels any; 1 is the whole window alone. Windows shorter than the
   // finest level's segment count repeat frames across segments.
-  for (const bool second_moments : {false, true}) {
+  for (const auto & v : kVariants) {
     for (int levels : {1, 2, 4}) {
-      SCOPED_TRACE(std::string(second_moments ? "second moments, " : "") + "levels " + std::to_string(levels));
+      SCOPED_TRACE(v.name() + "levels " + std::to_string(levels));
       for (int window : {3, 20}) {
         StreamingSettings s;
         s.window_frames = window;
-        StreamingRecognizer r(make_pyramid_model(levels, second_moments), s);
+        StreamingRecognizer r(make_pyramid_model(levels, v.second_moments, v.extremes), s);
         const auto seq = stream(2);
         expect_matches_batch(r, 1, seq, seq.timestamps, s);
       }
@@ -71,17 +85,21 @@ TEST(StreamingRecognizer, pyramid_decisions_while_the_window_fills_equal_the_bat
   StreamingSettings s;
   s.window_frames = 20;
   s.min_frames = 2;
-  StreamingRecognizer r(pyramid_model(), s);
-  const auto seq = stream(1);
-  expect_matches_batch(r, 1, seq, seq.timestamps, s);
+  for (const bool extremes : {false, true}) {
+    SCOPED_TRACE(extremes ? "extremes" : "mean and deviation");
+    StreamingRecognizer r(make_pyramid_model(3, false, extremes), s);
+    const auto seq = stream(1);
+    expect_matches_batch(r, 1, seq, seq.timestamps, s);
+  }
 }
 
 /// A raw (unstandardised) pyramid model of @p joints joints and @p classes classes with random weights.
-std::shared_ptr<const fabl_core::FablModel> random_pyramid_model(int joints, int classes, bool second_moments)
+std::shared_ptr<const fabl_core::FablModel> random_pyramid_model(int joints, int classes, const Variant & v)
 {
   auto m = std::make_shared<fabl_core::FablModel>();
   m->kind = fabl_core::FeatureKind::pyramid;
-  m->pyramid.second_moments = second_moments;
+  m->pyramid.second_moments = v.second_moments;
+  m->pyramid.extremes = v.extremes;
   m->recipe.name = "pyramid";
   m->layout.name = "random";
   for (int j = 0; j < joints; ++j) {m->layout.joints.push_back({"j" + std::to_string(j), j == 0 ? -1 : 0});}
@@ -121,10 +139,10 @@ TEST(StreamingRecognizer, raw_pyramid_models_of_any_size_score_as_the_batch)
   for (int joints : {3, 20}) {
     for (int classes : {8, 21}) {
       for (int window : {4, 45}) {
-        for (const bool second_moments : {false, true}) {
-          SCOPED_TRACE(std::to_string(joints) + " joints, " + std::to_string(classes) + " classes, window " +
-            std::to_string(window) + (second_moments ? ", second moments" : ""));
-          const auto m = random_pyramid_model(joints, classes, second_moments);
+        for (const auto & v : kVariants) {
+          SCOPED_TRACE(v.name() + std::to_string(joints) + " joints, " + std::to_string(classes) + " classes, window " +
+            std::to_string(window));
+          const auto m = random_pyramid_model(joints, classes, v);
           StreamingSettings settings;
           settings.window_frames = window;
           StreamingRecognizer r(m, settings);
@@ -189,6 +207,7 @@ TEST(StreamingRecognizer, body_part_selection_windows_equal_the_batch_features)
 TEST(StreamingRecognizer, pyramid_windows_in_seconds_equal_the_batch_features)
 {
   expect_seconds_windows_match(pyramid_model());
+  expect_seconds_windows_match(make_pyramid_model(3, true, true));
 }
 
 }  // namespace

@@ -59,7 +59,7 @@ void PyramidRecipe::validate() const
 
 int PyramidRecipe::dimension(int joints) const
 {
-  return joints * (kValuesPerJoint + (second_moments ? kProductsPerJoint : 0)) * segments() * 2;
+  return joints * (kValuesPerJoint + (second_moments ? kProductsPerJoint : 0)) * segments() * statistics();
 }
 
 Eigen::VectorXd pyramid_features(const SkeletonSequence & s, int torso, const PyramidRecipe & recipe)
@@ -100,6 +100,10 @@ Eigen::VectorXd pyramid_features(const SkeletonSequence & s, int torso, const Py
           const double var = (seg.array() - mean).square().mean();
           f(offset++) = mean;
           f(offset++) = std::sqrt(var);
+          if (recipe.extremes) {
+            f(offset++) = seg.minCoeff();
+            f(offset++) = seg.maxCoeff();
+          }
         }
       }
     }
@@ -112,7 +116,7 @@ GroupStructure pyramid_feature_groups(const PyramidRecipe & recipe, int joints)
   GroupStructure g;
   g.modality_count = recipe.modalities();
   g.joint_count = joints;
-  const int per_value = recipe.segments() * 2;
+  const int per_value = recipe.segments() * recipe.statistics();
   for (int m = 0; m < g.modality_count; ++m) {
     for (int j = 0; j < joints; ++j) {
       for (int k = 0; k < pyramid_axes_of(m) * per_value; ++k) {

@@ -65,6 +65,7 @@ std::string model_to_yaml(const FablModel & m)
   } else {
     out << YAML::Key << "levels" << YAML::Value << m.pyramid.levels;
     out << YAML::Key << "second_moments" << YAML::Value << m.pyramid.second_moments;
+    out << YAML::Key << "extremes" << YAML::Value << m.pyramid.extremes;
   }
   out << YAML::EndMap;
   if (!m.feature_joints.empty()) {
@@ -150,7 +151,7 @@ FablModel parse_model_unguarded(const std::string & text, const std::string & sr
   const int J = m.layout.size();
 
   const YAML::Node recipe = require(src, root, "recipe");
-  reject_unknown_keys(src, recipe, {"name", "kind", "bins", "shrink_bins", "levels", "second_moments"}, "recipe");
+  reject_unknown_keys(src, recipe, {"name", "kind", "bins", "shrink_bins", "levels", "second_moments", "extremes"}, "recipe");
   m.recipe.name = get<std::string>(src, recipe, "name", "a string");
   if (recipe["kind"]) {
     const auto kind = get<std::string>(src, recipe, "kind", "histogram or pyramid");
@@ -163,6 +164,7 @@ FablModel parse_model_unguarded(const std::string & text, const std::string & sr
     m.pyramid.levels = get<int>(src, recipe, "levels", "an integer");
     // Absent in the files of models trained before the key existed, which had none.
     m.pyramid.second_moments = recipe["second_moments"] && get<bool>(src, recipe, "second_moments", "true or false");
+    m.pyramid.extremes = recipe["extremes"] && get<bool>(src, recipe, "extremes", "true or false");
     try {
       m.pyramid.validate();
     } catch (const ConfigError & e) {fail(src, recipe, e.what());}

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "fabl_core/features/histogram_features.hpp"
 #include "common/cpu_dispatch.hpp"
@@ -94,6 +95,8 @@ IncrementalPyramid::IncrementalPyramid(int joints, int torso, const PyramidRecip
   m2_.assign(S * width_, 0.0);
   vmean_.assign(S * vwidth_, 0.0);
   vm2_.assign(S * vwidth_, 0.0);
+  low_.assign(static_cast<std::size_t>(values_per_segment_), 0.0);
+  high_.assign(static_cast<std::size_t>(values_per_segment_), 0.0);
 }
 
 FABL_DISPATCH void IncrementalPyramid::frame_values(const double * x, double * row, double & body) const
@@ -377,13 +380,13 @@ void IncrementalPyramid::combine_coarse_segments()
 std::vector<int> IncrementalPyramid::feature_order(int joints, const PyramidRecipe & recipe)
 {
   // pyramid_features(): modality (pose, velocity, displacement, reach, pose products, velocity products),
-  // coordinate, segment, then mean and deviation. Here: mean or deviation, segment, then [pose 3J |
+  // coordinate, segment, then mean and deviation (then minimum and maximum). Here: the statistic, segment, then [pose 3J |
   // displacement 3J | reach J (| pose products 3J) | velocity 3J (| velocity products 3J)].
-  const int S = recipe.segments(), J = joints, j3 = 3 * J, per = 2 * S;
+  const int S = recipe.segments(), J = joints, j3 = 3 * J, stats = recipe.statistics(), per = stats * S;
   const int w = frame_width(J, recipe), F = w + velocity_width(J, recipe);
-  std::vector<int> order(static_cast<std::size_t>(2 * S * F));
+  std::vector<int> order(static_cast<std::size_t>(stats * S * F));
   auto k = order.begin();
-  for (int stat = 0; stat < 2; ++stat) {
+  for (int stat = 0; stat < stats; ++stat) {
     for (int i = 0; i < S; ++i) {
       for (int o = 0; o < F; ++o) {
         int base = 0, column = o;   // the modality's first feature in pyramid_features(), the coordinate in it
@@ -399,7 +402,7 @@ std::vector<int> IncrementalPyramid::feature_order(int joints, const PyramidReci
         } else {
           base = 13 * J * per, column = o - w - j3;
         }
-        *k++ = base + column * per + 2 * i + stat;
+        *k++ = base + column * per + stats * i + stat;
       }
     }
   }
@@ -445,6 +448,73 @@ void IncrementalPyramid::unordered_features(Out * out, bool coarse_means)
   for (int i = 0; i < segment_count_; ++i) {
     read_segment(i, scale, first, head, tail, i < unread ? nullptr : out + i * F, out + all + i * F);
   }
+  if (!recipe_.extremes) {return;}
+  Out * minimum = out + 2 * all;
+  Out * maximum = out + 3 * all;
+  const bool combined = finest_only();
+  // Children before parents: a coarse segment of a combined window is the union of its two halves.
+  for (int i = segment_count_ - 1; i >= 0; --i) {
+    Out * lo = minimum + i * F;
+    Out * hi = maximum + i * F;
+    if (combined && i < coarse_segments(recipe_)) {
+      const Out * lo_a = minimum + (2 * i + 1) * F, * lo_b = minimum + (2 * i + 2) * F;
+      const Out * hi_a = maximum + (2 * i + 1) * F, * hi_b = maximum + (2 * i + 2) * F;
+      for (int k = 0; k < F; ++k) {
+        lo[k] = std::min(lo_a[k], lo_b[k]);
+        hi[k] = std::max(hi_a[k], hi_b[k]);
+      }
+      continue;
+    }
+    scan_extremes(i, head, tail);
+    read_extremes(scale, first, lo, hi);
+  }
+}
+
+FABL_DISPATCH void IncrementalPyramid::scan_extremes(int i, const double * head, const double * tail)
+{
+  const auto & r = have_[static_cast<std::size_t>(i)];
+  const auto & c = have_core_[static_cast<std::size_t>(i)];
+  const int w = width_, vw = vwidth_;
+  double * __restrict lo = low_.data();
+  double * __restrict hi = high_.data();
+  std::fill(lo, lo + w + vw, std::numeric_limits<double>::infinity());
+  std::fill(hi, hi + w + vw, -std::numeric_limits<double>::infinity());
+  for (long t = r.begin; t < r.end; ++t) {
+    const double * __restrict row = values(t);
+    for (int k = 0; k < w; ++k) {
+      lo[k] = std::min(lo[k], row[k]);
+      hi[k] = std::max(hi[k], row[k]);
+    }
+  }
+  // Velocities: the central differences of the core, and the one-sided value at a window end the segment
+  // touches (as pyramid_features() has them).
+  const auto take = [&](const double * __restrict v) {
+      for (int k = 0; k < vw; ++k) {
+        lo[w + k] = std::min(lo[w + k], v[k]);
+        hi[w + k] = std::max(hi[w + k], v[k]);
+      }
+    };
+  for (long t = c.begin; t < c.end; ++t) {take(velocity(t));}
+  if (r.begin == start_) {take(head);}
+  if (r.end == frames_) {take(tail);}
+}
+
+template<typename Out>
+void IncrementalPyramid::read_extremes(double scale, const double * first, Out * minimum, Out * maximum) const
+{
+  // The scalings of read_segment()'s means: positive factors, so they keep minima minima.
+  const int j3 = j3_, j6 = 2 * j3_, products = 7 * joints_, w = width_, vw = vwidth_;
+  const double scale2 = scale * scale;
+  const auto put = [&](int k, double s, double offset) {
+      minimum[k] = static_cast<Out>(s * (low_[static_cast<std::size_t>(k)] - offset));
+      maximum[k] = static_cast<Out>(s * (high_[static_cast<std::size_t>(k)] - offset));
+    };
+  for (int k = 0; k < j3; ++k) {put(k, scale, 0.0);}
+  for (int k = j3; k < j6; ++k) {put(k, scale, first[k - j3]);}
+  for (int k = j6; k < products; ++k) {put(k, scale, 0.0);}
+  for (int k = products; k < w; ++k) {put(k, scale2, 0.0);}
+  for (int k = 0; k < j3; ++k) {put(w + k, scale, 0.0);}
+  for (int k = j3; k < vw; ++k) {put(w + k, scale2, 0.0);}
 }
 
 template void IncrementalPyramid::unordered_features<double>(double * out, bool coarse_means);

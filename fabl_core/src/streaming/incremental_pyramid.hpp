@@ -24,7 +24,12 @@
 ///    rebuilt two-pass from the window every rebuild_interval frames, so rounding cannot accumulate;
 ///  - once the window has at least as many frames as the finest level has segments, every coarser segment
 ///    is exactly the union of two finer ones: only the finest are followed frame by frame, and the others
-///    are combined from them (Chan et al.'s pairwise formula) when the features are read.
+///    are combined from them (Chan et al.'s pairwise formula) when the features are read;
+///  - the extremes (PyramidRecipe::extremes), a segment's minimum and maximum of each value, are not
+///    followed frame by frame: each read makes one pass over the finest segments' frames in the ring
+///    (O(window x coordinates), vectorised), the coarser segments' taken as the extremes of their halves.
+///    Minima cannot be updated when a frame leaves without keeping more per segment than this pass costs
+///    at the window lengths used (tens of frames).
 /// The features equal pyramid_features() of the same frames up to rounding (see the tests' tolerance).
 
 #include <vector>
@@ -111,6 +116,13 @@ private:
   template<typename Out>
   void read_segment(int i, double scale, const double * first, const double * head, const double * tail,
     Out * mean, Out * deviation) const;
+  /// With PyramidRecipe::extremes: segment i's minima and maxima of the values kept per frame and of the
+  /// velocities (the core's, and the one-sided value of a window end the segment touches), unscaled, into
+  /// low_ and high_ [values_per_segment_], by a pass over the segment's frames in the ring.
+  void scan_extremes(int i, const double * head, const double * tail);
+  /// low_ and high_, scaled as read_segment() scales the means, into @p minimum and @p maximum.
+  template<typename Out>
+  void read_extremes(double scale, const double * first, Out * minimum, Out * maximum) const;
 
   /// Values kept per frame for @p recipe: [rel 3J | position 3J | distance J (| rel products 3J)].
   static int frame_width(int joints, const PyramidRecipe & recipe);
@@ -135,6 +147,7 @@ private:
   std::vector<double> vmean_, vm2_; // [segments x vwidth], of the central-difference velocities inside the window
   int since_rebuild_{0};           // frames since the statistics were last computed from scratch
   std::vector<double> ends_, unordered_;   // ends_: [head vwidth | tail vwidth]
+  std::vector<double> low_, high_;   // [values_per_segment_] scan_extremes()' minima and maxima
   /// The statistics describe the window as it is (set by follow_window(), cleared
   /// by push() and pop_oldest()): push() then need not follow it again.
   bool statistics_current_{false};

@@ -68,6 +68,10 @@ void add_model_options(CLI::App & app, ModelOptions & o)
     "moments: the direction of a movement, which the per-axis statistics miss (true or false). Default: chosen "
     "by an inner cross-validation on the training subjects, one fit with and one without per inner fold, kept "
     "if better by more than the standard error of the fold-by-fold differences");
+  app.add_option("--extremes", o.extremes, "Pyramid recipe: each temporal segment's minimum and maximum of every "
+    "value besides its mean and standard deviation (how high a hand rises, how far a foot reaches; doubles the "
+    "features). true or false")
+  ->capture_default_str();
   app.add_option("--keep-joints", o.keep_joints,
     "Body-part selection (pyramid recipe): keep the torso and the K-1 joints FABL's joint norms rank highest, "
     "retrain on them; the model then ignores the others (faster streaming). 0: all joints")
@@ -240,6 +244,7 @@ fabl_core::TrainingOptions make_training_options(const ModelOptions & o, const f
     t.pyramid.levels = o.levels;
     // Unset: the first-order features, the simpler candidate of the choice selection_grid() asks for.
     t.pyramid.second_moments = o.second_moments.value_or(false);
+    t.pyramid.extremes = o.extremes;
     t.standardize = true;
   }
   t.keep_joints = o.keep_joints;

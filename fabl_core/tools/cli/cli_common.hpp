@@ -55,6 +55,7 @@ struct ModelOptions
   std::string recipe{"default"};
   int levels{kDefaultRecipeLevels};
   std::optional<bool> second_moments;     // unset: chosen by inner cross-validation (selection_grid())
+  bool extremes{true};                    // PyramidRecipe::extremes
   int keep_joints{0};
   std::string ranges_csv;
   std::optional<double> gamma_modality;   // unset: the recipe's

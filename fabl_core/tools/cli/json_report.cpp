@@ -40,6 +40,7 @@ nlohmann::json evaluation_to_json(const fabl_core::EvaluationResult & r, const f
   if (o.kind == fabl_core::FeatureKind::pyramid) {
     j["settings"]["levels"] = o.pyramid.levels;
     j["settings"]["second_moments"] = o.pyramid.second_moments;
+    j["settings"]["extremes"] = o.pyramid.extremes;
     j["settings"]["keep_joints"] = o.keep_joints;
   }
   nlohmann::json folds = nlohmann::json::array();

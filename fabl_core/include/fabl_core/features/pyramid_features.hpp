@@ -15,7 +15,10 @@
 ///  (6) velocity products velocity_x velocity_y, ... (of the central differences)
 /// whose segment means are the joint's second moments: the direction of a movement (a diagonal, a
 /// circle, a wave in one plane), which the per-axis means and deviations of a linear model do not see.
-/// Layout: modality, joint, axis, segment (level by level), then mean and standard deviation.
+/// With extremes, each segment's minimum and maximum of every value follow its mean and deviation: how
+/// high a hand rises, how far a foot reaches, which a mean and a spread blur when the movement is brief.
+/// Layout: modality, joint, axis, segment (level by level), then mean and standard deviation (then
+/// minimum and maximum).
 
 #include <Eigen/Core>
 
@@ -36,12 +39,15 @@ struct PyramidRecipe
 {
   int levels{3};   ///< 3: 1 + 2 + 4 = 7 segments
   bool second_moments{false};   ///< modalities (5) and (6)
+  bool extremes{false};         ///< each segment's minimum and maximum too (the CLI's default recipe has them)
 
   /// @throws ConfigError naming the setting.
   void validate() const;
   int segments() const {return (1 << levels) - 1;}
   int modalities() const {return second_moments ? kPyramidModalityCount : kModalityCount;}
-  /// joints * (3 + 3 + 3 + 1 [+ 3 + 3]) * segments * 2
+  /// Statistics per value and segment: mean and deviation (and minimum and maximum).
+  int statistics() const {return extremes ? 4 : 2;}
+  /// joints * (3 + 3 + 3 + 1 [+ 3 + 3]) * segments * statistics
   int dimension(int joints) const;
 };
 
