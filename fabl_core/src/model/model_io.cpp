@@ -116,9 +116,10 @@ std::string model_to_yaml(const FablModel & m)
   emit_row(out, m.bias.transpose());
   out << YAML::Key << "weights" << YAML::Value;
   // The feature order of the model's recipe: histograms by modality, joint, axis, bin; temporal pyramids
-  // by modality, joint coordinate, segment, then mean and deviation.
+  // by modality, joint coordinate, segment, then mean and deviation (then minimum and maximum).
+  const std::string statistics = m.pyramid.extremes ? "mean|deviation|minimum|maximum" : "mean|deviation";
   out << YAML::Comment("one row per class, " + std::to_string(m.feature_dimension()) + " values in feature order (" +
-    (m.kind == FeatureKind::pyramid ? "modality, joint, axis, segment, mean|deviation" : "modality, joint, axis, bin") + ")");
+    (m.kind == FeatureKind::pyramid ? "modality, joint, axis, segment, " + statistics : "modality, joint, axis, bin") + ")");
   out << YAML::BeginSeq;
   for (Eigen::Index c = 0; c < m.weights.cols(); ++c) {emit_row(out, m.weights.col(c).transpose());}
   out << YAML::EndSeq;
