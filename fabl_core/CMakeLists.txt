@@ -44,6 +44,7 @@ add_library(fabl_core
   src/model/model_io.cpp
   src/skeleton/joint_layout.cpp
   src/skeleton/skeleton_sequence.cpp
+  src/streaming/extremes_queue.cpp
   src/streaming/incremental_histograms.cpp
   src/streaming/incremental_pyramid.cpp
   src/streaming/streaming_recognizer.cpp
@@ -53,7 +54,7 @@ add_library(fabl_core::fabl_core ALIAS fabl_core)
 # ~1400 square roots per decision, and the products reduce in many lanes: without errno and FP-exception
 # semantics (neither is used there) the compiler vectorises those loops; both flags leave every rounded
 # result unchanged.
-set_source_files_properties(src/streaming/incremental_histograms.cpp src/streaming/incremental_pyramid.cpp
+set_source_files_properties(src/streaming/extremes_queue.cpp src/streaming/incremental_histograms.cpp src/streaming/incremental_pyramid.cpp
   src/common/column_products.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
 
 # The offline tools on top of it: data-set readers, evaluation (cross-validation, selection), SVG reports,
@@ -176,6 +177,12 @@ if(BUILD_TESTING)
       FABL_FUZZ_FINDINGS_DIR="${FABL_FUZZ_FINDINGS_DIR}")
     gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60)
   endforeach()
+  # A test of an internal piece of the library, so it sees its sources' headers.
+  add_executable(test_extremes_queue test/test_extremes_queue.cpp)
+  target_link_libraries(test_extremes_queue PRIVATE fabl_core GTest::gtest GTest::gtest_main)
+  target_include_directories(test_extremes_queue PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  target_compile_options(test_extremes_queue PRIVATE -Wall -Wextra)
+  gtest_discover_tests(test_extremes_queue DISCOVERY_TIMEOUT 60)
 endif()
 
 if(FABL_BUILD_BENCHMARKS)

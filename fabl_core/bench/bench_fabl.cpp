@@ -281,9 +281,9 @@ void BM_StreamingFrame(benchmark::State & state, bool recording_ranges)
 
 /// The default recipe (temporal pyramid, standardised), kept incrementally per segment. Same stream and
 /// window; random weights. @p selection: the model's body-part selection (layout joints), empty: all 20;
-/// @p second_moments, @p extremes: PyramidRecipe's.
+/// @p second_moments, @p extremes, @p levels: PyramidRecipe's.
 void BM_StreamingFramePyramidModel(benchmark::State & state, std::vector<int> selection, bool second_moments,
-  bool extremes)
+  bool extremes, int levels)
 {
   const auto & f = stream_fixture();
   auto model = std::make_shared<fabl_core::FablModel>(*f.model);
@@ -291,6 +291,7 @@ void BM_StreamingFramePyramidModel(benchmark::State & state, std::vector<int> se
   model->recipe.name = "pyramid";
   model->pyramid.second_moments = second_moments;
   model->pyramid.extremes = extremes;
+  model->pyramid.levels = levels;
   model->feature_joints = selection;
   const int d = model->pyramid.dimension(model->feature_joint_count());
   model->weights = Eigen::MatrixXd::Random(d, 8);
@@ -365,17 +366,20 @@ int main(int argc, char ** argv)
   benchmark::RegisterBenchmark("Streaming/frame_20_joints_recording_ranges", BM_StreamingFrame, true)->Arg(1)
   ->Unit(benchmark::kNanosecond);
   benchmark::RegisterBenchmark("Streaming/frame_20_joints_pyramid_model", BM_StreamingFramePyramidModel,
-    std::vector<int>{}, false, false)->Arg(1)->Arg(3)->Arg(1000000)->Unit(benchmark::kNanosecond);
+    std::vector<int>{}, false, false, 3)->Arg(1)->Arg(3)->Arg(1000000)->Unit(benchmark::kNanosecond);
   // With the second moments, which the default recipe's inner cross-validation adds on MSR Action3D.
   benchmark::RegisterBenchmark("Streaming/frame_20_joints_pyramid_model_second_moments", BM_StreamingFramePyramidModel,
-    std::vector<int>{}, true, false)->Arg(1)->Arg(1000000)->Unit(benchmark::kNanosecond);
+    std::vector<int>{}, true, false, 3)->Arg(1)->Arg(1000000)->Unit(benchmark::kNanosecond);
   // With the segments' extremes, which models that `fabl train` makes have (read by a pass over the window).
   benchmark::RegisterBenchmark("Streaming/frame_20_joints_pyramid_model_extremes", BM_StreamingFramePyramidModel,
-    std::vector<int>{}, false, true)->Arg(1)->Arg(3)->Arg(1000000)->Unit(benchmark::kNanosecond);
+    std::vector<int>{}, false, true, 3)->Arg(1)->Arg(3)->Arg(1000000)->Unit(benchmark::kNanosecond);
+  // What `fabl train` makes with no flags where the second moments are not chosen: 2 levels, extremes.
+  benchmark::RegisterBenchmark("Streaming/frame_20_joints_pyramid_model_cli_default", BM_StreamingFramePyramidModel,
+    std::vector<int>{}, false, true, 2)->Arg(1)->Arg(3)->Arg(1000000)->Unit(benchmark::kNanosecond);
   // The 10 joints (of 20) that `fabl train --dataset msr --subjects 1,3,5,7,9 --gamma-joint 10 --keep-joints 10`
   // keeps: right shoulder, spine (the torso), hip centre, both elbows, wrists and hands, head.
   benchmark::RegisterBenchmark("Streaming/frame_20_joints_pyramid_model_10_joints", BM_StreamingFramePyramidModel,
-    std::vector<int>{1, 3, 6, 7, 8, 9, 10, 11, 12, 19}, false, false)->Arg(1)->Arg(3)->Unit(benchmark::kNanosecond);
+    std::vector<int>{1, 3, 6, 7, 8, 9, 10, 11, 12, 19}, false, false, 3)->Arg(1)->Arg(3)->Unit(benchmark::kNanosecond);
   benchmark::RegisterBenchmark("Streaming/pyramid_scores_product_only/float", BM_PyramidScoresProductOnly<float>)
   ->Unit(benchmark::kNanosecond);
   benchmark::RegisterBenchmark("Streaming/pyramid_scores_product_only/double_baseline", BM_PyramidScoresProductOnly<double>)

@@ -96,6 +96,8 @@ IncrementalPyramid::IncrementalPyramid(int joints, int torso, const PyramidRecip
   vmean_.assign(S * vwidth_, 0.0);
   vm2_.assign(S * vwidth_, 0.0);
   low_.assign(static_cast<std::size_t>(values_per_segment_), 0.0);
+  value_extremes_.resize(static_cast<std::size_t>(1) << (recipe.levels - 1));
+  velocity_extremes_.resize(value_extremes_.size());
   high_.assign(static_cast<std::size_t>(values_per_segment_), 0.0);
 }
 
@@ -325,9 +327,25 @@ void IncrementalPyramid::follow_window()
       // Central differences exist for window positions 1 .. T-2.
       move_range(have_core_[k], {start_ + std::max(b, 1), start_ + std::min(e, T - 1)}, rebuild, vwidth_,
         [&](long t) {return velocity(t);}, &vmean_[k * vwidth_], &vm2_[k * vwidth_]);
+      if (i >= first_finest && queued_extremes()) {
+        const auto q = static_cast<std::size_t>(i - first_finest);
+        value_extremes_[q].move_to(have_[k].begin, have_[k].end, width_, [&](long t) {return values(t);});
+        velocity_extremes_[q].move_to(have_core_[k].begin, have_core_[k].end, vwidth_, [&](long t) {return velocity(t);});
+      }
     }
   }
+  if (recipe_.extremes && !queued_extremes()) {
+    // Segments that share frames (a window shorter than the finest level) are scanned when read.
+    for (auto & q : value_extremes_) {q.clear();}
+    for (auto & q : velocity_extremes_) {q.clear();}
+  }
   statistics_current_ = true;
+}
+
+bool IncrementalPyramid::queued_extremes() const
+{
+  // From this length on the finest segments are disjoint and their ends only move forwards.
+  return recipe_.extremes && size() >= (1 << (recipe_.levels - 1));
 }
 
 namespace
@@ -465,25 +483,44 @@ void IncrementalPyramid::unordered_features(Out * out, bool coarse_means)
       }
       continue;
     }
-    scan_extremes(i, head, tail);
+    segment_extremes(i, head, tail);
     read_extremes(scale, first, lo, hi);
   }
 }
 
-FABL_DISPATCH void IncrementalPyramid::scan_extremes(int i, const double * head, const double * tail)
+FABL_DISPATCH void IncrementalPyramid::segment_extremes(int i, const double * head, const double * tail)
 {
   const auto & r = have_[static_cast<std::size_t>(i)];
   const auto & c = have_core_[static_cast<std::size_t>(i)];
   const int w = width_, vw = vwidth_;
   double * __restrict lo = low_.data();
   double * __restrict hi = high_.data();
-  std::fill(lo, lo + w + vw, std::numeric_limits<double>::infinity());
-  std::fill(hi, hi + w + vw, -std::numeric_limits<double>::infinity());
-  for (long t = r.begin; t < r.end; ++t) {
-    const double * __restrict row = values(t);
-    for (int k = 0; k < w; ++k) {
-      lo[k] = std::min(lo[k], row[k]);
-      hi[k] = std::max(hi[k], row[k]);
+  const int finest = i - coarse_segments(recipe_);
+  if (finest >= 0 && queued_extremes()) {
+    const auto q = static_cast<std::size_t>(finest);
+    value_extremes_[q].read(lo, hi);
+    if (velocity_extremes_[q].size() > 0) {
+      velocity_extremes_[q].read(lo + w, hi + w);
+    } else {
+      std::fill(lo + w, lo + w + vw, std::numeric_limits<double>::infinity());
+      std::fill(hi + w, hi + w + vw, -std::numeric_limits<double>::infinity());
+    }
+  } else {
+    std::fill(lo, lo + w + vw, std::numeric_limits<double>::infinity());
+    std::fill(hi, hi + w + vw, -std::numeric_limits<double>::infinity());
+    for (long t = r.begin; t < r.end; ++t) {
+      const double * __restrict row = values(t);
+      for (int k = 0; k < w; ++k) {
+        lo[k] = std::min(lo[k], row[k]);
+        hi[k] = std::max(hi[k], row[k]);
+      }
+    }
+    for (long t = c.begin; t < c.end; ++t) {
+      const double * __restrict v = velocity(t);
+      for (int k = 0; k < vw; ++k) {
+        lo[w + k] = std::min(lo[w + k], v[k]);
+        hi[w + k] = std::max(hi[w + k], v[k]);
+      }
     }
   }
   // Velocities: the central differences of the core, and the one-sided value at a window end the segment
@@ -494,7 +531,6 @@ FABL_DISPATCH void IncrementalPyramid::scan_extremes(int i, const double * head,
         hi[w + k] = std::max(hi[w + k], v[k]);
       }
     };
-  for (long t = c.begin; t < c.end; ++t) {take(velocity(t));}
   if (r.begin == start_) {take(head);}
   if (r.end == frames_) {take(tail);}
 }

@@ -25,11 +25,10 @@
 ///  - once the window has at least as many frames as the finest level has segments, every coarser segment
 ///    is exactly the union of two finer ones: only the finest are followed frame by frame, and the others
 ///    are combined from them (Chan et al.'s pairwise formula) when the features are read;
-///  - the extremes (PyramidRecipe::extremes), a segment's minimum and maximum of each value, are not
-///    followed frame by frame: each read makes one pass over the finest segments' frames in the ring
-///    (O(window x coordinates), vectorised), the coarser segments' taken as the extremes of their halves.
-///    Minima cannot be updated when a frame leaves without keeping more per segment than this pass costs
-///    at the window lengths used (tens of frames).
+///  - the extremes (PyramidRecipe::extremes), a segment's minimum and maximum of each value: a minimum
+///    cannot be updated when its frame leaves, so each finest segment keeps a queue of two stacks
+///    (extremes_queue.hpp), O(coordinates) per frame amortised; the coarser segments' are the extremes of
+///    their halves; a window shorter than the finest level (whose segments share frames) is scanned.
 /// The features equal pyramid_features() of the same frames up to rounding (see the tests' tolerance).
 
 #include <vector>
@@ -37,6 +36,7 @@
 #include <Eigen/Core>
 
 #include "fabl_core/features/pyramid_features.hpp"
+#include "streaming/extremes_queue.hpp"
 
 namespace fabl_core
 {
@@ -118,8 +118,12 @@ private:
     Out * mean, Out * deviation) const;
   /// With PyramidRecipe::extremes: segment i's minima and maxima of the values kept per frame and of the
   /// velocities (the core's, and the one-sided value of a window end the segment touches), unscaled, into
-  /// low_ and high_ [values_per_segment_], by a pass over the segment's frames in the ring.
-  void scan_extremes(int i, const double * head, const double * tail);
+  /// low_ and high_ [values_per_segment_]: from its queues (a finest segment, queued_extremes()) or by a
+  /// pass over its frames in the ring.
+  void segment_extremes(int i, const double * head, const double * tail);
+  /// Whether the finest segments' extremes are followed by their queues: windows at least as long as the
+  /// finest level has segments (shorter ones share frames between segments and are scanned).
+  bool queued_extremes() const;
   /// low_ and high_, scaled as read_segment() scales the means, into @p minimum and @p maximum.
   template<typename Out>
   void read_extremes(double scale, const double * first, Out * minimum, Out * maximum) const;
@@ -147,7 +151,9 @@ private:
   std::vector<double> vmean_, vm2_; // [segments x vwidth], of the central-difference velocities inside the window
   int since_rebuild_{0};           // frames since the statistics were last computed from scratch
   std::vector<double> ends_, unordered_;   // ends_: [head vwidth | tail vwidth]
-  std::vector<double> low_, high_;   // [values_per_segment_] scan_extremes()' minima and maxima
+  std::vector<double> low_, high_;   // [values_per_segment_] segment_extremes()' minima and maxima
+  /// Per finest segment: the extremes of its frames' values (have_) and of its core's velocities (have_core_).
+  std::vector<ExtremesQueue> value_extremes_, velocity_extremes_;
   /// The statistics describe the window as it is (set by follow_window(), cleared
   /// by push() and pop_oldest()): push() then need not follow it again.
   bool statistics_current_{false};
