@@ -225,7 +225,14 @@ std::optional<fabl_core::HyperparameterGrid> selection_grid(const ModelOptions &
     grid.other_recipes.push_back(make_training_options(paper, fabl_core::JointLayout{}));
     grid.other_recipes.back().fixed_ranges = t.fixed_ranges;
   }
-  if (select) {return grid;}
+  if (select) {
+    // The depth is --levels' (2 unless given): when 3 levels were candidates too, the selection chose 2 in
+    // all 16 outer folds of the four data sets before the extremes and in all 11 that took the pyramid
+    // after, and the 3-level fits (twice the features with the extremes) took MSR Action3D cs20's
+    // selection past its minute.
+    grid.levels = {o.levels};
+    return grid;
+  }
   if (t.kind != fabl_core::FeatureKind::pyramid || (o.second_moments && o.mirror != "auto")) {return std::nullopt;}
   grid.gamma_modality = {t.solver.gamma_modality};
   grid.gamma_joint = {t.solver.gamma_joint};

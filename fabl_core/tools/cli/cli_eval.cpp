@@ -285,10 +285,10 @@ void add_eval_command(CLI::App & app)
     "skeleton, modality importance");
   cmd->add_flag("--json", args->json, "Print one JSON object (accuracies in percent, confusion, per-fold figures)");
   cmd->add_flag("--select", args->select,
-    "Choose gamma_modality, gamma_joint (0.01, 0.1, 1, 10) and the pyramid levels (2, 3) per fold by "
-    "cross-validation inside its training subjects (at most 5 inner folds by subject; one subject: by sequence); "
-    "of the candidates within one standard error of the best inner accuracy, the simplest wins (fewest levels, "
-    "then the largest gamma_joint, then gamma_modality); then, with those fixed, the second moments, the mirror "
+    "Choose gamma_modality and gamma_joint (0.01, 0.1, 1, 10) per fold by cross-validation inside its "
+    "training subjects (at most 5 inner folds by subject; one subject: by sequence), at the pyramid depth of "
+    "--levels; of the candidates within one standard error of the best inner accuracy, the simplest wins (the "
+    "largest gamma_joint, then gamma_modality); then, with those fixed, the second moments, the mirror "
     "augmentation (--mirror auto), the paper's histograms instead (default recipe) and the body-part selection. "
     "Without --select the default recipe still chooses the second moments and between its features and the "
     "paper's histograms so, each kept only if better by more than the standard error of the fold-by-fold "

@@ -66,7 +66,7 @@ void add_train_command(CLI::App & app)
   add_model_options(*cmd, args->model);
   cmd->add_option("-o,--output", args->output, "Model file to write")->required();
   cmd->add_flag("--select", args->select,
-    "Choose gamma_modality, gamma_joint, the pyramid levels, the second moments, the mirror augmentation "
+    "Choose gamma_modality, gamma_joint (at the depth of --levels), the second moments, the mirror augmentation "
     "(--mirror auto), the recipe and the body-part selection by cross-validation on "
     "these sequences (by subject, at most 5 folds; one subject: 4 folds of its sequences), the simplest candidate "
     "within one standard error of the best, as eval --select does per fold");
