@@ -376,6 +376,9 @@ int main(int argc, char ** argv)
   // What `fabl train` makes with no flags where the second moments are not chosen: 2 levels, extremes.
   benchmark::RegisterBenchmark("Streaming/frame_20_joints_pyramid_model_cli_default", BM_StreamingFramePyramidModel,
     std::vector<int>{}, false, true, 2)->Arg(1)->Arg(3)->Arg(1000000)->Unit(benchmark::kNanosecond);
+  // The same where the second moments are chosen too (as on MSR Action3D).
+  benchmark::RegisterBenchmark("Streaming/frame_20_joints_pyramid_model_cli_default_second_moments",
+    BM_StreamingFramePyramidModel, std::vector<int>{}, true, true, 2)->Arg(1)->Arg(3)->Unit(benchmark::kNanosecond);
   // The 10 joints (of 20) that `fabl train --dataset msr --subjects 1,3,5,7,9 --gamma-joint 10 --keep-joints 10`
   // keeps: right shoulder, spine (the torso), hip centre, both elbows, wrists and hands, head.
   benchmark::RegisterBenchmark("Streaming/frame_20_joints_pyramid_model_10_joints", BM_StreamingFramePyramidModel,
