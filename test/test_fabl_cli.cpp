@@ -176,8 +176,9 @@ TEST_F(FablCli, train_select_chooses_on_the_training_data_and_the_model_recognis
   const auto model = (scratch_ / "selected.yaml").string();
   const auto t = run("train --data " + data_.string() + " --select -o " + model);
   ASSERT_EQ(t.exit_code, 0) << t.err;
-  // 4 x 4 gammas x 2 depths, then with second moments, the paper's histograms, then 3 body-part selections.
-  EXPECT_NE(t.out.find("selected by cross-validation (37 candidates)"), std::string::npos) << t.out;
+  // 4 x 4 gammas at the depth of --levels, then with second moments, the paper's histograms, then 3
+  // body-part selections.
+  EXPECT_NE(t.out.find("selected by cross-validation (21 candidates)"), std::string::npos) << t.out;
   // Only the right and left hands move in these recordings: the fewest joints tried (8) do as well as all
   // (ties go to fewer joints), and they include both hands.
   EXPECT_NE(t.out.find("joints 8 "), std::string::npos) << t.out;

@@ -216,65 +216,50 @@ TEST(PyramidFeatures, model_round_trips_with_its_standardisation)
   for (int c = 0; c < 3; ++c) {EXPECT_EQ(back.classify(fabl_core::testing::synthetic_skeleton(c, 4, 6)).label, c);}
 }
 
-TEST(PyramidFeatures, second_moments_round_trip_and_older_model_files_have_none)
+/// A flag of the pyramid recipe stored in model files under @p key: a model with it round-trips; a file
+/// written before the key existed loads with it false (and its weights must fit that); the key set on
+/// weights that do not fit it, or a value that is not a bool, is refused.
+void expect_optional_recipe_flag(const std::string & key, bool fabl_core::PyramidRecipe::* flag)
 {
+  SCOPED_TRACE(key);
   fabl_core::TrainingOptions o;
   o.kind = fabl_core::FeatureKind::pyramid;
   o.recipe.name = "pyramid";
   o.standardize = true;
-  o.pyramid.second_moments = true;
+  o.pyramid.*flag = true;
   const auto m = fabl_core::testing::synthetic_model(o);
-  const std::string text = fabl_core::model_to_yaml(m);
-  const auto back = fabl_core::parse_model(text, "second_moments.yaml");
-  EXPECT_TRUE(back.pyramid.second_moments);
+  const auto back = fabl_core::parse_model(fabl_core::model_to_yaml(m), key + ".yaml");
+  EXPECT_TRUE(back.pyramid.*flag);
   EXPECT_EQ(back.feature_dimension(), m.feature_dimension());
   for (int c = 0; c < 3; ++c) {EXPECT_EQ(back.classify(fabl_core::testing::synthetic_skeleton(c, 4, 6)).label, c);}
-  // A file written before the key existed: first-order features (and its weights must fit them).
   const auto plain = fabl_core::model_to_yaml(pyramid_model());
-  const auto key = plain.find("second_moments: false");
-  ASSERT_NE(key, std::string::npos);
+  const std::string off = key + ": false";
+  const auto at = plain.find(off);
+  ASSERT_NE(at, std::string::npos);
   std::string old = plain;
-  const auto line = old.rfind('\n', key) + 1;   // with its indentation
-  old.erase(line, old.find('\n', key) - line + 1);
-  EXPECT_FALSE(fabl_core::parse_model(old, "old.yaml").pyramid.second_moments);
-  // A second-moments key on a model whose weights are first-order is refused.
+  const auto line = old.rfind('\n', at) + 1;   // with its indentation
+  old.erase(line, old.find('\n', at) - line + 1);
+  EXPECT_FALSE(fabl_core::parse_model(old, "old.yaml").pyramid.*flag);
   std::string wrong = plain;
-  wrong.replace(key, std::string("second_moments: false").size(), "second_moments: true");
+  wrong.replace(at, off.size(), key + ": true");
   EXPECT_THROW(fabl_core::parse_model(wrong, "wrong.yaml"), fabl_core::ParseError);
   std::string bad = plain;
-  bad.replace(key, std::string("second_moments: false").size(), "second_moments: maybe");
+  bad.replace(at, off.size(), key + ": maybe");
   EXPECT_THROW(fabl_core::parse_model(bad, "bad.yaml"), fabl_core::ParseError);
+}
+
+TEST(PyramidFeatures, second_moments_round_trip_and_older_model_files_have_none)
+{
+  expect_optional_recipe_flag("second_moments", &fabl_core::PyramidRecipe::second_moments);
 }
 
 TEST(PyramidFeatures, extremes_round_trip_and_older_model_files_have_none)
 {
-  fabl_core::TrainingOptions o;
-  o.kind = fabl_core::FeatureKind::pyramid;
-  o.recipe.name = "pyramid";
-  o.standardize = true;
-  o.pyramid.extremes = true;
-  const auto m = fabl_core::testing::synthetic_model(o);
-  ASSERT_EQ(m.feature_dimension(), 2 * pyramid_model().feature_dimension());
-  const std::string text = fabl_core::model_to_yaml(m);
-  const auto back = fabl_core::parse_model(text, "extremes.yaml");
-  EXPECT_TRUE(back.pyramid.extremes);
-  EXPECT_EQ(back.feature_dimension(), m.feature_dimension());
-  for (int c = 0; c < 3; ++c) {EXPECT_EQ(back.classify(fabl_core::testing::synthetic_skeleton(c, 4, 6)).label, c);}
-  // A file written before the key existed: mean and deviation only.
-  const auto plain = fabl_core::model_to_yaml(pyramid_model());
-  const auto key = plain.find("extremes: false");
-  ASSERT_NE(key, std::string::npos);
-  std::string old = plain;
-  const auto line = old.rfind('\n', key) + 1;
-  old.erase(line, old.find('\n', key) - line + 1);
-  EXPECT_FALSE(fabl_core::parse_model(old, "old.yaml").pyramid.extremes);
-  // The key on a model whose weights have no extremes is refused, as is a value that is not a bool.
-  std::string wrong = plain;
-  wrong.replace(key, std::string("extremes: false").size(), "extremes: true");
-  EXPECT_THROW(fabl_core::parse_model(wrong, "wrong.yaml"), fabl_core::ParseError);
-  std::string bad = plain;
-  bad.replace(key, std::string("extremes: false").size(), "extremes: maybe");
-  EXPECT_THROW(fabl_core::parse_model(bad, "bad.yaml"), fabl_core::ParseError);
+  expect_optional_recipe_flag("extremes", &fabl_core::PyramidRecipe::extremes);
+  fabl_core::PyramidRecipe r;
+  const int plain = r.dimension(15);
+  r.extremes = true;
+  EXPECT_EQ(r.dimension(15), 2 * plain);
 }
 
 TEST(PyramidFeatures, streaming_window_matches_batch)

@@ -96,9 +96,9 @@ IncrementalPyramid::IncrementalPyramid(int joints, int torso, const PyramidRecip
   vmean_.assign(S * vwidth_, 0.0);
   vm2_.assign(S * vwidth_, 0.0);
   low_.assign(static_cast<std::size_t>(values_per_segment_), 0.0);
+  high_.assign(static_cast<std::size_t>(values_per_segment_), 0.0);
   value_extremes_.resize(static_cast<std::size_t>(1) << (recipe.levels - 1));
   velocity_extremes_.resize(value_extremes_.size());
-  high_.assign(static_cast<std::size_t>(values_per_segment_), 0.0);
 }
 
 FABL_DISPATCH void IncrementalPyramid::frame_values(const double * x, double * row, double & body) const
@@ -488,51 +488,29 @@ void IncrementalPyramid::unordered_features(Out * out, bool coarse_means)
   }
 }
 
-FABL_DISPATCH void IncrementalPyramid::segment_extremes(int i, const double * head, const double * tail)
+void IncrementalPyramid::segment_extremes(int i, const double * head, const double * tail)
 {
   const auto & r = have_[static_cast<std::size_t>(i)];
   const auto & c = have_core_[static_cast<std::size_t>(i)];
   const int w = width_, vw = vwidth_;
-  double * __restrict lo = low_.data();
-  double * __restrict hi = high_.data();
+  double * lo = low_.data();
+  double * hi = high_.data();
+  std::fill(lo + w, lo + w + vw, std::numeric_limits<double>::infinity());
+  std::fill(hi + w, hi + w + vw, -std::numeric_limits<double>::infinity());
   const int finest = i - coarse_segments(recipe_);
   if (finest >= 0 && queued_extremes()) {
     const auto q = static_cast<std::size_t>(finest);
     value_extremes_[q].read(lo, hi);
-    if (velocity_extremes_[q].size() > 0) {
-      velocity_extremes_[q].read(lo + w, hi + w);
-    } else {
-      std::fill(lo + w, lo + w + vw, std::numeric_limits<double>::infinity());
-      std::fill(hi + w, hi + w + vw, -std::numeric_limits<double>::infinity());
-    }
+    if (velocity_extremes_[q].size() > 0) {velocity_extremes_[q].read(lo + w, hi + w);}
   } else {
-    std::fill(lo, lo + w + vw, std::numeric_limits<double>::infinity());
-    std::fill(hi, hi + w + vw, -std::numeric_limits<double>::infinity());
-    for (long t = r.begin; t < r.end; ++t) {
-      const double * __restrict row = values(t);
-      for (int k = 0; k < w; ++k) {
-        lo[k] = std::min(lo[k], row[k]);
-        hi[k] = std::max(hi[k], row[k]);
-      }
-    }
-    for (long t = c.begin; t < c.end; ++t) {
-      const double * __restrict v = velocity(t);
-      for (int k = 0; k < vw; ++k) {
-        lo[w + k] = std::min(lo[w + k], v[k]);
-        hi[w + k] = std::max(hi[w + k], v[k]);
-      }
-    }
+    std::fill(lo, lo + w, std::numeric_limits<double>::infinity());
+    std::fill(hi, hi + w, -std::numeric_limits<double>::infinity());
+    for (long t = r.begin; t < r.end; ++t) {extend_extremes(values(t), w, lo, hi);}
+    for (long t = c.begin; t < c.end; ++t) {extend_extremes(velocity(t), vw, lo + w, hi + w);}
   }
-  // Velocities: the central differences of the core, and the one-sided value at a window end the segment
-  // touches (as pyramid_features() has them).
-  const auto take = [&](const double * __restrict v) {
-      for (int k = 0; k < vw; ++k) {
-        lo[w + k] = std::min(lo[w + k], v[k]);
-        hi[w + k] = std::max(hi[w + k], v[k]);
-      }
-    };
-  if (r.begin == start_) {take(head);}
-  if (r.end == frames_) {take(tail);}
+  // Velocities at a window end the segment touches are one-sided (as pyramid_features() has them).
+  if (r.begin == start_) {extend_extremes(head, vw, lo + w, hi + w);}
+  if (r.end == frames_) {extend_extremes(tail, vw, lo + w, hi + w);}
 }
 
 template<typename Out>
