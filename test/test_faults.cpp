@@ -256,6 +256,10 @@ TEST_F(FaultTest, a_restarted_bridge_starts_the_task_afresh_and_commands_nothing
   // The person moves on while no bridge runs: the trigger decisions still in flight (the node's queue and
   // window) are delivered before the new bridge exists, which must not inherit them.
   perform(SyntheticGesture::idle);
+  // Once the node has let the person go, every decision of those frames has been made and sent: a node
+  // that lags behind its frames (a loaded machine) would otherwise still be deciding, with windows that
+  // hold the trigger, when the new bridge comes.
+  ASSERT_TRUE(statistics_.wait_for([](const auto & m) {return !m.empty() && m.back().persons_tracked() == 0;}, 20s));
   status_.clear();
   const auto commands_before = joints_.count();
   bridge = start_bridge();
