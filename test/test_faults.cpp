@@ -77,6 +77,9 @@ private:
   std::atomic<std::uint64_t> count_{0}, out_of_limits_{0};
 };
 
+/// How long a freshly started bridge may take to be seen (process start and DDS discovery).
+constexpr std::chrono::seconds kBridgeAppears{60};
+
 class FaultTest : public ::testing::Test
 {
 protected:
@@ -250,7 +253,9 @@ TEST_F(FaultTest, a_restarted_bridge_starts_the_task_afresh_and_commands_nothing
   auto sim = start_sim();
   auto node = start_node();
   auto bridge = start_bridge();
-  ASSERT_TRUE(wait_status([](const auto & s) {return s.phase() == "waiting";}));
+  // A new participant can take long to be discovered on a loaded machine: the waits for a bridge to
+  // appear allow for it (kBridgeAppears); what it does once there is what is tested.
+  ASSERT_TRUE(wait_status([](const auto & s) {return s.phase() == "waiting";}, kBridgeAppears)) << bridge->log();
   ASSERT_TRUE(perform_until(kTriggers[0], [&] {return step_done(1);}));
   bridge->kill(SIGKILL);
   // The person moves on while no bridge runs: the trigger decisions still in flight (the node's queue and
@@ -265,7 +270,8 @@ TEST_F(FaultTest, a_restarted_bridge_starts_the_task_afresh_and_commands_nothing
   bridge = start_bridge();
   // The documented policy: a new bridge knows nothing of the old one's task; it starts at step 1, waiting,
   // and its first motion starts from where the arm is measured to be.
-  ASSERT_TRUE(wait_status([](const auto & s) {return s.step() == 0 && s.phase() == "waiting";})) << bridge->log();
+  ASSERT_TRUE(wait_status([](const auto & s) {return s.step() == 0 && s.phase() == "waiting";}, kBridgeAppears))
+    << bridge->log();
   perform(SyntheticGesture::idle);
   perform(kTriggers[1]);   // not step 1's trigger: a wrong trigger, no motion
   perform(SyntheticGesture::idle);
