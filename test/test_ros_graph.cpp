@@ -24,6 +24,7 @@
 #include <dds/dds.h>
 
 #include "rmw_dds_common/msg/ParticipantEntitiesInfo.h"   // Cyclone's C types (idlc)
+#include "fabl_dds_node/testing/cyclone_loopback.hpp"
 #include "fabl_dds_node/testing/test_domain.hpp"
 
 extern char ** environ;
@@ -66,11 +67,7 @@ protected:
   void SetUp() override
   {
     domain_ = fabl_dds_node::testing::reserve_test_domain();
-    setenv("CYCLONEDDS_URI",
-      "<CycloneDDS><Domain id=\"any\"><General><Interfaces><NetworkInterface address=\"127.0.0.1\"/></Interfaces>"
-      "<AllowMulticast>false</AllowMulticast></General><Discovery><ParticipantIndex>auto</ParticipantIndex>"
-      "<MaxAutoParticipantIndex>30</MaxAutoParticipantIndex><Peers><Peer address=\"127.0.0.1\"/></Peers>"
-      "</Discovery></Domain></CycloneDDS>", 1);
+    setenv("CYCLONEDDS_URI", fabl_dds_node::testing::kCycloneLoopbackUri, 1);
     dir_ = ::testing::TempDir() + "ros_graph_" + std::to_string(::getpid());
     ::mkdir(dir_.c_str(), 0755);
     // A recording of three frames of 15 joints (Baxter format) for fabl_replay, and a model for the node.

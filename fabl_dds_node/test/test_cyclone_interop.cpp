@@ -21,6 +21,7 @@
 #include "fabl_core/learning/training.hpp"
 #include "fabl_idl/msg/Behavior.h"        // Cyclone's C types (idlc), not Fast DDS's
 #include "fabl_idl/msg/SkeletonArray.h"
+#include "fabl_dds_node/testing/cyclone_loopback.hpp"
 #include "fabl_dds_node/testing/test_domain.hpp"
 
 extern char ** environ;
@@ -47,12 +48,7 @@ protected:
   void SetUp() override
   {
     domain_ = fabl_dds_node::testing::reserve_test_domain();
-    // Loopback only, no multicast; Fast DDS participants sit at the well-known unicast ports.
-    setenv("CYCLONEDDS_URI",
-      "<CycloneDDS><Domain id=\"any\"><General><Interfaces><NetworkInterface address=\"127.0.0.1\"/></Interfaces>"
-      "<AllowMulticast>false</AllowMulticast></General><Discovery><ParticipantIndex>auto</ParticipantIndex>"
-      "<MaxAutoParticipantIndex>30</MaxAutoParticipantIndex><Peers><Peer address=\"127.0.0.1\"/></Peers>"
-      "</Discovery></Domain></CycloneDDS>", 1);
+    setenv("CYCLONEDDS_URI", fabl_dds_node::testing::kCycloneLoopbackUri, 1);
     model_path_ = ::testing::TempDir() + "cyclone_interop_model_" + std::to_string(::getpid()) + ".yaml";
     fabl_core::save_model(fabl_core::testing::synthetic_model(), model_path_);
   }
