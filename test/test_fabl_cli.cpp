@@ -161,6 +161,11 @@ TEST_F(FablCli, train_then_predict_recognises_a_new_recording)
   const auto bad = run("-q train --data " + data_.string() + " --mirror maybe -o " + model);
   EXPECT_NE(bad.exit_code, 0);
   EXPECT_NE(bad.err.find("--mirror"), std::string::npos) << bad.err;
+  for (const char * flag : {"--second-moments", "--extremes"}) {
+    const auto not_a_bool = run("-q train --data " + data_.string() + " " + flag + " maybe -o " + model);
+    EXPECT_NE(not_a_bool.exit_code, 0) << flag;
+    EXPECT_NE(not_a_bool.err.find(std::string(flag) + ": maybe not in {true,false}"), std::string::npos) << not_a_bool.err;
+  }
   const auto probe = scratch_ / "probe.txt";
   std::ofstream(probe) << recording(3, 2, 9);   // another person, action 2
   const auto p = run("predict --model " + model + " " + probe.string() + " --json");

@@ -67,11 +67,12 @@ void add_model_options(CLI::App & app, ModelOptions & o)
     "(xy, xz, yz) of its pose and of its velocity, as two more modalities, whose means are the joint's second "
     "moments: the direction of a movement, which the per-axis statistics miss (true or false). Default: chosen "
     "by an inner cross-validation on the training subjects, one fit with and one without per inner fold, kept "
-    "if better by more than the standard error of the fold-by-fold differences");
+    "if better by more than the standard error of the fold-by-fold differences")
+  ->check(CLI::IsMember({"true", "false"}));
   app.add_option("--extremes", o.extremes, "Pyramid recipe: each temporal segment's minimum and maximum of every "
     "value besides its mean and standard deviation (how high a hand rises, how far a foot reaches; doubles the "
     "features). true or false")
-  ->capture_default_str();
+  ->check(CLI::IsMember({"true", "false"}))->capture_default_str();
   app.add_option("--keep-joints", o.keep_joints,
     "Body-part selection (pyramid recipe): keep the torso and the K-1 joints FABL's joint norms rank highest, "
     "retrain on them; the model then ignores the others (faster streaming). 0: all joints")
