@@ -257,6 +257,15 @@ TEST_F(FablCli, bad_option_values_are_refused)
   const auto r = run("eval --data " + data_.string() + " --ranges " + csv.string());
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.err.find("ranges.csv:2"), std::string::npos) << r.err;
+  // A model that could not be written is refused before the data are read, not after training.
+  const auto missing = scratch_ / "no_such_folder" / "model.yaml";
+  const auto no_folder = run("train --data " + data_.string() + " -o " + missing.string());
+  EXPECT_NE(no_folder.exit_code, 0);
+  EXPECT_NE(no_folder.err.find("no_such_folder' does not exist"), std::string::npos) << no_folder.err;
+  EXPECT_EQ(no_folder.err.find("fabl: reading "), std::string::npos) << "the data were read first:\n" << no_folder.err;
+  const auto folder = run("train --data " + data_.string() + " -o " + scratch_.string());
+  EXPECT_NE(folder.exit_code, 0);
+  EXPECT_NE(folder.err.find("is a folder, not a model file"), std::string::npos) << folder.err;
 }
 
 }  // namespace

@@ -1,6 +1,9 @@
 #include <fmt/format.h>
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <filesystem>
 #include <memory>
 
 #include "cli_common.hpp"
@@ -24,8 +27,26 @@ struct TrainArgs
   bool select{false};
 };
 
+/// Refuses an output path whose model could not be written, before the data are read and the model
+/// trained (minutes on a large data set); an existing file is left as it is until the new model is saved.
+void check_output_path(const std::string & output)
+{
+  namespace fs = std::filesystem;
+  const fs::path path(output);
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) {throw fabl_core::ConfigError("-o " + output + ": is a folder, not a model file");}
+  const fs::path folder = path.has_parent_path() ? path.parent_path() : fs::path(".");
+  if (!fs::is_directory(folder, ec)) {
+    throw fabl_core::ConfigError("-o " + output + ": the folder '" + folder.string() + "' does not exist");
+  }
+  if (::access(folder.c_str(), W_OK) != 0 || (fs::exists(path, ec) && ::access(path.c_str(), W_OK) != 0)) {
+    throw fabl_core::ConfigError("-o " + output + ": not writable");
+  }
+}
+
 void run_train(const TrainArgs & a)
 {
+  check_output_path(a.output);
   const auto ds = load_dataset(a.data);
   auto options = make_training_options(a.model, ds.layout);
   std::vector<const fabl_core::LabeledSequence *> train;
