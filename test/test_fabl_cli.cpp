@@ -266,6 +266,13 @@ TEST_F(FablCli, bad_option_values_are_refused)
   const auto folder = run("train --data " + data_.string() + " -o " + scratch_.string());
   EXPECT_NE(folder.exit_code, 0);
   EXPECT_NE(folder.err.find("is a folder, not a model file"), std::string::npos) << folder.err;
+  // Likewise a report folder that cannot be made (a file is in its way): before the evaluation.
+  const auto in_the_way = scratch_ / "a_file";
+  std::ofstream(in_the_way) << "not a folder\n";
+  const auto report = run("eval --data " + data_.string() + " --report " + (in_the_way / "report").string());
+  EXPECT_NE(report.exit_code, 0);
+  EXPECT_NE(report.err.find("cannot create report folder"), std::string::npos) << report.err;
+  EXPECT_EQ(report.err.find("fabl: reading "), std::string::npos) << "the data were read first:\n" << report.err;
 }
 
 }  // namespace

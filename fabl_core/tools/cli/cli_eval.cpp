@@ -173,6 +173,7 @@ fabl_core::EvaluationResult evaluate(const Run & run, const fabl_core::TrainingO
 
 void run_eval(const EvalArgs & a)
 {
+  if (!a.report.empty()) {prepare_report_folder(a.report);}
   const auto ds = load_dataset(a.data);
   const auto options = make_training_options(a.model, ds.layout);
   const std::string protocol = a.protocol.empty() ?

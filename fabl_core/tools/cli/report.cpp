@@ -1,6 +1,8 @@
 #include "report.hpp"
 #include "selection_text.hpp"
 
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
 
@@ -25,12 +27,21 @@ void write_file(const std::filesystem::path & p, const std::string & text)
 
 }  // namespace
 
-void write_report(const std::string & dir, const std::string & heading, const std::vector<ReportRun> & runs)
+void prepare_report_folder(const std::string & dir)
 {
   namespace fs = std::filesystem;
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) {throw fabl_core::FablError("cannot create report folder " + dir + ": " + ec.message());}
+  if (!fs::is_directory(dir, ec) || ::access(dir.c_str(), W_OK) != 0) {
+    throw fabl_core::FablError("report folder " + dir + " is not a writable folder");
+  }
+}
+
+void write_report(const std::string & dir, const std::string & heading, const std::vector<ReportRun> & runs)
+{
+  namespace fs = std::filesystem;
+  prepare_report_folder(dir);
   std::string md = "# " + heading + "\n\n| run | mean class accuracy | overall accuracy | sequences |\n|---|---|---|---|\n";
   for (const auto & r : runs) {
     md += fmt::format("| {} | {:.2f} % | {:.2f} % | {} |\n", r.name, r.result.confusion.mean_class_accuracy(),
