@@ -43,8 +43,9 @@ inline std::shared_ptr<const fabl_core::FablModel> model()
 
 /// The default recipe: temporal-pyramid statistics, standardised; @p levels as `fabl train --levels`,
 /// @p second_moments and @p extremes as PyramidRecipe's.
+/// With @p second_moments, the angular momentum too unless @p angular_momentum is false (as the CLI's models).
 inline std::shared_ptr<const fabl_core::FablModel> make_pyramid_model(int levels, bool second_moments = false,
-  bool extremes = false)
+  bool extremes = false, bool angular_momentum = true)
 {
   fabl_core::TrainingOptions o;
   o.kind = fabl_core::FeatureKind::pyramid;
@@ -52,6 +53,7 @@ inline std::shared_ptr<const fabl_core::FablModel> make_pyramid_model(int levels
   o.pyramid.levels = levels;
   o.pyramid.second_moments = second_moments;
   o.pyramid.extremes = extremes;
+  o.pyramid.angular_momentum = angular_momentum;
   o.standardize = true;
   return std::make_shared<const fabl_core::FablModel>(fabl_core::testing::synthetic_model(o));
 }

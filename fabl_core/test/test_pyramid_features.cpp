@@ -122,6 +122,62 @@ TEST(PyramidFeatures, second_moments_are_the_products_of_each_joints_axes_by_han
   EXPECT_STREQ(fabl_core::modality_name(g.modality_of[static_cast<std::size_t>(pose1)]), "pose_products");
 }
 
+TEST(PyramidFeatures, angular_momentum_of_a_circle_and_of_a_line_by_hand)
+{
+  // Joint 1 goes once round a circle of radius 0.3 about (0.2, 0.4, 0.5) in the plane z = 0.5, in 40 frames
+  // at angle w = 2 pi / 40 per frame; joint 2 goes to and fro along a line. Torso at the origin, 1 level.
+  // (p - mean p) x velocity is r^2 sin(w) along z in every frame, the one-sided ends too (their step is
+  // a chord of the same circle); along a line the two are parallel: 0.
+  constexpr int T = 40;
+  constexpr double r = 0.3, w = 2 * M_PI / T;
+  fabl_core::SkeletonSequence s;
+  s.joint_count = 3;
+  s.positions = fabl_core::FrameMatrix::Zero(T, 9);
+  for (int t = 0; t < T; ++t) {
+    s.positions.block<1, 3>(t, 3) << 0.2 + r * std::cos(w * t), 0.4 + r * std::sin(w * t), 0.5;
+    const double u = std::sin(3 * w * t);
+    s.positions.block<1, 3>(t, 6) << 0.1 + 0.2 * u, -0.3 + 0.1 * u, 0.4 - 0.05 * u;
+    s.timestamps.push_back(t);
+  }
+  fabl_core::PyramidRecipe am;
+  am.levels = 1;
+  am.second_moments = am.angular_momentum = true;
+  fabl_core::PyramidRecipe products = am;
+  products.angular_momentum = false;
+  const auto f = fabl_core::pyramid_features(s, 0, am);
+  const int d = products.dimension(3);
+  ASSERT_EQ(am.dimension(3), d + 3 * 3 * 1);
+  ASSERT_EQ(f.size(), am.dimension(3));
+  // The rest of the vector is that of the second moments alone: the angular momentum only follows it.
+  EXPECT_LT((f.head(d) - fabl_core::pyramid_features(s, 0, products)).cwiseAbs().maxCoeff(), kTight);
+  std::vector<double> sizes;
+  for (int t = 0; t < T; ++t) {
+    sizes.push_back((s.positions.block<1, 3>(t, 3).norm() + s.positions.block<1, 3>(t, 6).norm()) / 3);
+  }
+  std::nth_element(sizes.begin(), sizes.begin() + T / 2, sizes.end());
+  const double b = sizes[T / 2];
+  // Joint j, axis a: d + 3 j + a (one segment).
+  EXPECT_NEAR(f(d + 3 * 1 + 0), 0.0, kTight);
+  EXPECT_NEAR(f(d + 3 * 1 + 1), 0.0, kTight);
+  EXPECT_NEAR(f(d + 3 * 1 + 2), r * r * std::sin(w) / (b * b), kTight);
+  for (int a = 0; a < 3; ++a) {EXPECT_NEAR(f(d + 3 * 2 + a), 0.0, kTight) << "axis " << a;}
+  // Turning the other way turns the sign.
+  fabl_core::SkeletonSequence back = s;
+  back.positions = s.positions.colwise().reverse();
+  EXPECT_NEAR(fabl_core::pyramid_features(back, 0, am)(d + 3 * 1 + 2), -f(d + 3 * 1 + 2), kTight);
+  const auto g = fabl_core::pyramid_feature_groups(am, 3);
+  ASSERT_EQ(g.dimension(), f.size());
+  EXPECT_EQ(g.modality_count, fabl_core::kAngularMomentumModality + 1);
+  EXPECT_EQ(g.modality_of[static_cast<std::size_t>(d + 3 * 1 + 2)], fabl_core::kAngularMomentumModality);
+  EXPECT_EQ(g.joint_of[static_cast<std::size_t>(d + 3 * 1 + 2)], 1);
+  EXPECT_STREQ(fabl_core::modality_name(fabl_core::kAngularMomentumModality), "angular_momentum");
+  // Without the second moments it is not there: it is one of them.
+  fabl_core::PyramidRecipe alone;
+  alone.levels = 1;
+  alone.angular_momentum = true;
+  EXPECT_EQ(alone.dimension(3), fabl_core::PyramidRecipe{1}.dimension(3));
+}
+
 TEST(PyramidFeatures, extremes_are_each_segments_minimum_and_maximum_by_hand)
 {
   // Torso at the origin; joint 1 rises (y = 0.1, 0.3, 0.9, 0.5, 0.2: up and back) at x = 0.4; 2 levels.
@@ -251,6 +307,51 @@ void expect_optional_recipe_flag(const std::string & key, bool fabl_core::Pyrami
 TEST(PyramidFeatures, second_moments_round_trip_and_older_model_files_have_none)
 {
   expect_optional_recipe_flag("second_moments", &fabl_core::PyramidRecipe::second_moments);
+}
+
+TEST(PyramidFeatures, angular_momentum_round_trips_and_older_model_files_have_none)
+{
+  fabl_core::TrainingOptions o;
+  o.kind = fabl_core::FeatureKind::pyramid;
+  o.recipe.name = "pyramid";
+  o.standardize = true;
+  o.pyramid.second_moments = o.pyramid.angular_momentum = true;
+  const auto with = fabl_core::testing::synthetic_model(o);
+  const auto back = fabl_core::parse_model(fabl_core::model_to_yaml(with), "with.yaml");
+  EXPECT_TRUE(back.pyramid.has_angular_momentum());
+  EXPECT_EQ(back.feature_dimension(), with.feature_dimension());
+  for (int c = 0; c < 3; ++c) {EXPECT_EQ(back.classify(fabl_core::testing::synthetic_skeleton(c, 4, 6)).label, c);}
+  // A model with the products alone, as every file before the key: without the key it has none.
+  o.pyramid.angular_momentum = false;
+  const auto products = fabl_core::model_to_yaml(fabl_core::testing::synthetic_model(o));
+  const std::string off = "angular_momentum: false";
+  const auto at = products.find(off);
+  ASSERT_NE(at, std::string::npos);
+  std::string old = products;
+  const auto line = old.rfind('\n', at) + 1;
+  old.erase(line, old.find('\n', at) - line + 1);
+  const auto old_model = fabl_core::parse_model(old, "old.yaml");
+  EXPECT_FALSE(old_model.pyramid.has_angular_momentum());
+  // Claimed where the weights do not have it: refused, as is a value that is not true or false.
+  std::string wrong = products;
+  wrong.replace(at, off.size(), "angular_momentum: true");
+  EXPECT_THROW(fabl_core::parse_model(wrong, "wrong.yaml"), fabl_core::ParseError);
+  std::string bad = products;
+  bad.replace(at, off.size(), "angular_momentum: 2");
+  EXPECT_THROW(fabl_core::parse_model(bad, "bad.yaml"), fabl_core::ParseError);
+  // Without the second moments the key may not say true (it would mean nothing).
+  const auto plain = fabl_core::model_to_yaml(pyramid_model());
+  std::string lone = plain;
+  const auto p = lone.find(off);
+  ASSERT_NE(p, std::string::npos);
+  lone.replace(p, off.size(), "angular_momentum: true");
+  try {
+    fabl_core::parse_model(lone, "lone.yaml");
+    ADD_FAILURE() << "angular_momentum without second_moments was taken";
+  } catch (const fabl_core::ParseError & e) {
+    EXPECT_NE(std::string(e.what()).find("second_moments"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("lone.yaml"), std::string::npos) << e.what();
+  }
 }
 
 TEST(PyramidFeatures, extremes_round_trip_and_older_model_files_have_none)

@@ -13,16 +13,19 @@ namespace
 
 using namespace streaming_test;
 
-/// The pyramid recipe's optional statistics, every combination: second moments, extremes.
+/// The pyramid recipe's optional statistics, every combination: second moments (with or without the
+/// angular momentum), extremes.
 struct Variant
 {
-  bool second_moments, extremes;
+  bool second_moments, extremes, angular_momentum;
   std::string name() const
   {
-    return std::string(second_moments ? "second moments, " : "") + (extremes ? "extremes, " : "");
+    return std::string(second_moments ? (angular_momentum ? "second moments, angular momentum, " : "second moments, ") : "") +
+           (extremes ? "extremes, " : "");
   }
 };
-const Variant kVariants[] = {{false, false}, {true, false}, {false, true}, {true, true}};
+const Variant kVariants[] = {{false, false, false}, {true, false, false}, {true, false, true}, {false, true, false},
+  {true, true, false}, {true, true, true}};
 
 TEST(StreamingRecognizer, pyramid_windows_equal_the_batch_features)
 {
@@ -41,6 +44,9 @@ TEST(StreamingRecognizer, pyramid_windows_equal_the_batch_features)
   // The extremes are read by a pass over the window, not followed: the same frames, far past any rebuild.
   StreamingRecognizer e(make_pyramid_model(3, false, true), s);
   expect_matches_batch(e, 8, seq, seq.timestamps, s);
+  // The angular momentum's running means too (with the second moments and extremes, as the CLI's models).
+  StreamingRecognizer a(make_pyramid_model(3, true, true), s);
+  expect_matches_batch(a, 9, seq, seq.timestamps, s);
 }
 
 TEST(StreamingRecognizer, pyramid_windows_of_every_short_length_equal_the_batch_features)
@@ -53,7 +59,7 @@ TEST(StreamingRecognizer, pyramid_windows_of_every_short_length_equal_the_batch_
       StreamingSettings s;
       s.window_frames = window;
       s.stride = window % 2 + 1;
-      StreamingRecognizer r(make_pyramid_model(3, v.second_moments, v.extremes), s);
+      StreamingRecognizer r(make_pyramid_model(3, v.second_moments, v.extremes, v.angular_momentum), s);
       const auto seq = stream(2);
       expect_matches_batch(r, 1, seq, seq.timestamps, s);
     }
@@ -70,7 +76,7 @@ TEST(StreamingRecognizer, pyramids_of_every_depth_equal_the_batch_features)
       for (int window : {3, 20}) {
         StreamingSettings s;
         s.window_frames = window;
-        StreamingRecognizer r(make_pyramid_model(levels, v.second_moments, v.extremes), s);
+        StreamingRecognizer r(make_pyramid_model(levels, v.second_moments, v.extremes, v.angular_momentum), s);
         const auto seq = stream(2);
         expect_matches_batch(r, 1, seq, seq.timestamps, s);
       }
@@ -100,6 +106,7 @@ std::shared_ptr<const fabl_core::FablModel> random_pyramid_model(int joints, int
   m->kind = fabl_core::FeatureKind::pyramid;
   m->pyramid.second_moments = v.second_moments;
   m->pyramid.extremes = v.extremes;
+  m->pyramid.angular_momentum = v.angular_momentum;
   m->recipe.name = "pyramid";
   m->layout.name = "random";
   for (int j = 0; j < joints; ++j) {m->layout.joints.push_back({"j" + std::to_string(j), j == 0 ? -1 : 0});}

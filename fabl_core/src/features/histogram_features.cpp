@@ -13,10 +13,10 @@ namespace fabl_core
 const char * modality_name(int m)
 {
   // The pyramid recipe's second moments follow FABL's four.
-  static const char * const names[kModalityCount + 2] = {
+  static const char * const names[kModalityCount + 3] = {
     "torso_displacement", "frame_displacement", "first_frame_displacement", "torso_distance",
-    "pose_products", "velocity_products"};
-  return (m >= 0 && m < kModalityCount + 2) ? names[m] : "unknown";
+    "pose_products", "velocity_products", "angular_momentum"};
+  return (m >= 0 && m < kModalityCount + 3) ? names[m] : "unknown";
 }
 
 void HistogramRecipe::validate() const

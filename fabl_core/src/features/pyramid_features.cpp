@@ -17,7 +17,7 @@ namespace
 constexpr int kValuesPerJoint = 3 + 3 + 3 + 1;
 constexpr int kProductsPerJoint = 3 + 3;
 
-/// Values per joint of pyramid modality @p m.
+/// Values per joint of pyramid modality @p m (the four of FABL and the products).
 int pyramid_axes_of(int m) {return m < kModalityCount ? axes_of(m) : 3;}
 
 /// The products xy, xz, yz of each joint's three values in @p v [T x 3J].
@@ -50,16 +50,25 @@ double body_size(const SkeletonSequence & s, int torso)
 
 }  // namespace
 
+void pyramid_segment(int frames, int level, int part, int & begin, int & end)
+{
+  const int parts = 1 << level;
+  begin = std::min(frames - 1, part * frames / parts);
+  end = std::max(begin + 1, (part + 1) * frames / parts);
+}
+
 void PyramidRecipe::validate() const
 {
   if (levels < 1 || levels > kMaxLevels) {
     throw ConfigError("pyramid recipe: levels = " + std::to_string(levels) + ", expected 1.." + std::to_string(kMaxLevels));
   }
+
 }
 
 int PyramidRecipe::dimension(int joints) const
 {
-  return joints * (kValuesPerJoint + (second_moments ? kProductsPerJoint : 0)) * segments() * statistics();
+  return joints * (kValuesPerJoint + (second_moments ? kProductsPerJoint : 0)) * segments() * statistics() +
+         angular_momentum_dimension(joints);
 }
 
 Eigen::VectorXd pyramid_features(const SkeletonSequence & s, int torso, const PyramidRecipe & recipe)
@@ -92,9 +101,8 @@ Eigen::VectorXd pyramid_features(const SkeletonSequence & s, int torso, const Py
       for (int level = 0; level < recipe.levels; ++level) {
         const int parts = 1 << level;
         for (int p = 0; p < parts; ++p) {
-          // Segment p of 2^level; a short sequence repeats frames rather than leaving a segment empty.
-          const int begin = std::min(T - 1, p * T / parts);
-          const int end = std::max(begin + 1, (p + 1) * T / parts);
+          int begin = 0, end = 0;
+          pyramid_segment(T, level, p, begin, end);
           const auto seg = values.col(col).segment(begin, end - begin);
           const double mean = seg.mean();
           const double var = (seg.array() - mean).square().mean();
@@ -108,6 +116,33 @@ Eigen::VectorXd pyramid_features(const SkeletonSequence & s, int torso, const Py
       }
     }
   }
+  if (recipe.has_angular_momentum()) {
+    // (pose - its mean over the sequence) x velocity, segment means: the sequence's mean, not the
+    // torso, is the centre, so that a joint far from the torso does not turn a straight track into one.
+    const Eigen::MatrixXd & pose = v[0];
+    const Eigen::MatrixXd & velocity = v[1];
+    const Eigen::RowVectorXd centre = pose.colwise().mean();
+    Eigen::MatrixXd turning(T, 3 * J);
+    for (int j = 0; j < J; ++j) {
+      for (int t = 0; t < T; ++t) {
+        const double px = pose(t, 3 * j) - centre(3 * j), py = pose(t, 3 * j + 1) - centre(3 * j + 1),
+          pz = pose(t, 3 * j + 2) - centre(3 * j + 2);
+        const double vx = velocity(t, 3 * j), vy = velocity(t, 3 * j + 1), vz = velocity(t, 3 * j + 2);
+        turning(t, 3 * j) = py * vz - pz * vy;
+        turning(t, 3 * j + 1) = pz * vx - px * vz;
+        turning(t, 3 * j + 2) = px * vy - py * vx;
+      }
+    }
+    for (int col = 0; col < turning.cols(); ++col) {
+      for (int level = 0; level < recipe.levels; ++level) {
+        for (int p = 0; p < (1 << level); ++p) {
+          int begin = 0, end = 0;
+          pyramid_segment(T, level, p, begin, end);
+          f(offset++) = turning.col(col).segment(begin, end - begin).mean();
+        }
+      }
+    }
+  }
   return f;
 }
 
@@ -117,10 +152,20 @@ GroupStructure pyramid_feature_groups(const PyramidRecipe & recipe, int joints)
   g.modality_count = recipe.modalities();
   g.joint_count = joints;
   const int per_value = recipe.segments() * recipe.statistics();
-  for (int m = 0; m < g.modality_count; ++m) {
+  // The modalities with every statistic of every segment; the angular momentum's means follow.
+  const int summarised = recipe.second_moments ? kPyramidModalityCount : kModalityCount;
+  for (int m = 0; m < summarised; ++m) {
     for (int j = 0; j < joints; ++j) {
       for (int k = 0; k < pyramid_axes_of(m) * per_value; ++k) {
         g.modality_of.push_back(m);
+        g.joint_of.push_back(j);
+      }
+    }
+  }
+  if (recipe.has_angular_momentum()) {   // means only, after every other modality
+    for (int j = 0; j < joints; ++j) {
+      for (int k = 0; k < 3 * recipe.segments(); ++k) {
+        g.modality_of.push_back(kAngularMomentumModality);
         g.joint_of.push_back(j);
       }
     }

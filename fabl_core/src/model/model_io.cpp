@@ -66,6 +66,7 @@ std::string model_to_yaml(const FablModel & m)
     out << YAML::Key << "levels" << YAML::Value << m.pyramid.levels;
     out << YAML::Key << "second_moments" << YAML::Value << m.pyramid.second_moments;
     out << YAML::Key << "extremes" << YAML::Value << m.pyramid.extremes;
+    out << YAML::Key << "angular_momentum" << YAML::Value << m.pyramid.has_angular_momentum();
   }
   out << YAML::EndMap;
   if (!m.feature_joints.empty()) {
@@ -152,7 +153,8 @@ FablModel parse_model_unguarded(const std::string & text, const std::string & sr
   const int J = m.layout.size();
 
   const YAML::Node recipe = require(src, root, "recipe");
-  reject_unknown_keys(src, recipe, {"name", "kind", "bins", "shrink_bins", "levels", "second_moments", "extremes"}, "recipe");
+  reject_unknown_keys(src, recipe, {"name", "kind", "bins", "shrink_bins", "levels", "second_moments", "extremes",
+    "angular_momentum"}, "recipe");
   m.recipe.name = get<std::string>(src, recipe, "name", "a string");
   if (recipe["kind"]) {
     const auto kind = get<std::string>(src, recipe, "kind", "histogram or pyramid");
@@ -166,6 +168,10 @@ FablModel parse_model_unguarded(const std::string & text, const std::string & sr
     // Absent in the files of models trained before the key existed, which had none.
     m.pyramid.second_moments = recipe["second_moments"] && get<bool>(src, recipe, "second_moments", "true or false");
     m.pyramid.extremes = recipe["extremes"] && get<bool>(src, recipe, "extremes", "true or false");
+    m.pyramid.angular_momentum = recipe["angular_momentum"] && get<bool>(src, recipe, "angular_momentum", "true or false");
+    if (m.pyramid.angular_momentum && !m.pyramid.second_moments) {
+      fail(src, recipe["angular_momentum"], "key 'recipe.angular_momentum': true needs 'second_moments: true' (it is one of the second moments)");
+    }
     try {
       m.pyramid.validate();
     } catch (const ConfigError & e) {fail(src, recipe, e.what());}

@@ -57,6 +57,19 @@ inline void replace_value(double x_in, double x_out, double inv_count, double & 
   m2 += delta * ((x_in - mean) + (x_out - old_mean));
 }
 
+/// The cross products a x b of each joint's three values @p a, @p b [3J] into @p out [3J].
+inline void joint_cross_products(const double * __restrict a, const double * __restrict b, int joints,
+  double * __restrict out)
+{
+  for (int j = 0; j < joints; ++j) {
+    const double * p = a + 3 * j;
+    const double * v = b + 3 * j;
+    out[3 * j] = p[1] * v[2] - p[2] * v[1];
+    out[3 * j + 1] = p[2] * v[0] - p[0] * v[2];
+    out[3 * j + 2] = p[0] * v[1] - p[1] * v[0];
+  }
+}
+
 /// The products xy, xz, yz of each joint's three values @p v [3J] into @p out [3J].
 inline void axis_products(const double * __restrict v, int joints, double * __restrict out)
 {
@@ -82,7 +95,8 @@ int IncrementalPyramid::velocity_width(int joints, const PyramidRecipe & recipe)
 IncrementalPyramid::IncrementalPyramid(int joints, int torso, const PyramidRecipe & recipe, int rebuild_interval)
 : joints_(joints), torso_(torso), j3_(3 * joints), width_(frame_width(joints, recipe)),
   vwidth_(velocity_width(joints, recipe)), values_per_segment_(width_ + vwidth_),
-  recipe_(recipe), rebuild_interval_(rebuild_interval), segment_count_(recipe.segments()), capacity_(kInitialCapacity)
+  recipe_(recipe), rebuild_interval_(rebuild_interval), segment_count_(recipe.segments()), capacity_(kInitialCapacity),
+  turning_on_(recipe.has_angular_momentum())
 {
   const auto S = static_cast<std::size_t>(segment_count_);
   values_.assign(static_cast<std::size_t>(capacity_) * width_, 0.0);
@@ -95,6 +109,12 @@ IncrementalPyramid::IncrementalPyramid(int joints, int torso, const PyramidRecip
   m2_.assign(S * width_, 0.0);
   vmean_.assign(S * vwidth_, 0.0);
   vm2_.assign(S * vwidth_, 0.0);
+  if (turning_on_) {
+    turning_.assign(static_cast<std::size_t>(capacity_) * j3_, 0.0);
+    have_turning_.resize(S);
+    tmean_.assign(S * j3_, 0.0);
+    tm2_.assign(S * j3_, 0.0);
+  }
   low_.assign(static_cast<std::size_t>(values_per_segment_), 0.0);
   high_.assign(static_cast<std::size_t>(values_per_segment_), 0.0);
   value_extremes_.resize(static_cast<std::size_t>(1) << (recipe.levels - 1));
@@ -142,6 +162,7 @@ long IncrementalPyramid::oldest_needed() const
   // The window and any frame the statistics have not let go of yet (cores lie inside their segments).
   long oldest = start_;
   for (const auto & r : have_) {if (r.end > r.begin) {oldest = std::min(oldest, r.begin);}}
+  for (const auto & r : have_turning_) {if (r.end > r.begin) {oldest = std::min(oldest, r.begin);}}
   return oldest;
 }
 
@@ -152,15 +173,18 @@ void IncrementalPyramid::grow()
   std::vector<double> values(static_cast<std::size_t>(cap) * width_);
   std::vector<double> velocity(static_cast<std::size_t>(cap) * vwidth_);
   std::vector<double> body(static_cast<std::size_t>(cap)), stamp(static_cast<std::size_t>(cap));
+  std::vector<double> turning(turning_on_ ? static_cast<std::size_t>(cap) * j3_ : 0);
   for (long f = oldest; f < frames_; ++f) {
     const auto from = static_cast<std::size_t>(slot(f)), to = static_cast<std::size_t>(f % cap);
     std::copy_n(&values_[from * width_], width_, &values[to * width_]);
     std::copy_n(&velocity_[from * vwidth_], vwidth_, &velocity[to * vwidth_]);
+    if (turning_on_) {std::copy_n(&turning_[from * j3_], j3_, &turning[to * j3_]);}
     body[to] = body_[from];
     stamp[to] = stamp_[from];
   }
   values_.swap(values);
   velocity_.swap(velocity);
+  turning_.swap(turning);
   body_.swap(body);
   stamp_.swap(stamp);
   capacity_ = cap;
@@ -185,6 +209,9 @@ void IncrementalPyramid::push(double stamp, const double * x)
     double * v = &velocity_[static_cast<std::size_t>(slot(f - 1)) * vwidth_];
     for (int k = 0; k < j3_; ++k) {v[k] = (x[k] - before[k]) / 2;}
     if (recipe_.second_moments) {axis_products(v, joints_, v + j3_);}
+    if (turning_on_) {
+      joint_cross_products(values(f - 1), v, joints_, &turning_[static_cast<std::size_t>(slot(f - 1)) * j3_]);
+    }
   }
   body_[s] = body;
   stamp_[s] = stamp;
@@ -317,6 +344,7 @@ void IncrementalPyramid::follow_window()
         // Combined from the finest segments when read (combine_coarse_segments()); an empty range here
         // holds no frame in the ring and makes a later direct update start from scratch.
         have_[static_cast<std::size_t>(i)] = have_core_[static_cast<std::size_t>(i)] = Range{};
+        if (turning_on_) {have_turning_[static_cast<std::size_t>(i)] = Range{};}
         continue;
       }
       int b = 0, e = 0;
@@ -327,6 +355,10 @@ void IncrementalPyramid::follow_window()
       // Central differences exist for window positions 1 .. T-2.
       move_range(have_core_[k], {start_ + std::max(b, 1), start_ + std::min(e, T - 1)}, rebuild, vwidth_,
         [&](long t) {return velocity(t);}, &vmean_[k * vwidth_], &vm2_[k * vwidth_]);
+      if (turning_on_) {
+        move_range(have_turning_[k], have_core_[k], rebuild, j3_, [&](long t) {return turning(t);},
+          &tmean_[k * j3_], &tm2_[k * j3_]);
+      }
       if (i >= first_finest && queued_extremes()) {
         const auto q = static_cast<std::size_t>(i - first_finest);
         value_extremes_[q].move_to(have_[k].begin, have_[k].end, width_, [&](long t) {return values(t);});
@@ -391,7 +423,12 @@ void IncrementalPyramid::combine_coarse_segments()
       combine_statistics(ca, &vmean_[a * cs], &vm2_[a * cs], cb, &vmean_[b * cs], &vm2_[b * cs], vwidth_,
         &vmean_[k * cs], &vm2_[k * cs]);
     }
+    if (turning_on_ && ca + cb > 0) {
+      combine_statistics(ca, &tmean_[a * j3_], &tm2_[a * j3_], cb, &tmean_[b * j3_], &tm2_[b * j3_], j3_,
+        &tmean_[k * j3_], &tm2_[k * j3_]);
+    }
     have_core_[k] = join(have_core_[a], have_core_[b]);
+    if (turning_on_) {have_turning_[k] = have_core_[k];}
   }
 }
 
@@ -423,6 +460,11 @@ std::vector<int> IncrementalPyramid::feature_order(int joints, const PyramidReci
         *k++ = base + column * per + stats * i + stat;
       }
     }
+  }
+  // The angular momentum's means, segment by segment here, coordinate by coordinate there; last in both.
+  const int uniform = static_cast<int>(order.size()), S_ = recipe.has_angular_momentum() ? S : 0;
+  for (int i = 0; i < S_; ++i) {
+    for (int o = 0; o < j3; ++o) {order.push_back(uniform + o * S + i);}
   }
   return order;
 }
@@ -466,6 +508,7 @@ void IncrementalPyramid::unordered_features(Out * out, bool coarse_means)
   for (int i = 0; i < segment_count_; ++i) {
     read_segment(i, scale, first, head, tail, i < unread ? nullptr : out + i * F, out + all + i * F);
   }
+  if (turning_on_) {read_angular_momentum(scale, head, tail, out + recipe_.statistics() * all);}
   if (!recipe_.extremes) {return;}
   Out * minimum = out + 2 * all;
   Out * maximum = out + 3 * all;
@@ -529,6 +572,48 @@ void IncrementalPyramid::read_extremes(double scale, const double * first, Out *
   for (int k = products; k < w; ++k) {put(k, scale2, 0.0);}
   for (int k = 0; k < j3; ++k) {put(w + k, scale, 0.0);}
   for (int k = j3; k < vw; ++k) {put(w + k, scale2, 0.0);}
+}
+
+template<typename Out>
+void IncrementalPyramid::read_angular_momentum(double scale, const double * head, const double * tail, Out * out)
+{
+  // mean((p - p_mean) x v) = mean(p x v) - p_mean x mean(v) over each segment, the velocity and p x v of
+  // its core joined with the one-sided values of a window end it touches (read_segment()'s joining).
+  const int j3 = j3_;
+  const double scale2 = scale * scale;
+  const double * centre = mean_.data();   // segment 0 (the whole window): the mean pose, its first 3J
+  const double * first_pose = values(start_);
+  const double * last_pose = values(frames_ - 1);
+  turning_scratch_.resize(static_cast<std::size_t>(5 * j3));
+  double * head_turn = turning_scratch_.data();
+  double * tail_turn = head_turn + j3;
+  double * pv = tail_turn + j3;
+  double * v = pv + j3;
+  double * cross = v + j3;
+  joint_cross_products(first_pose, head, joints_, head_turn);
+  joint_cross_products(last_pose, tail, joints_, tail_turn);
+  for (int i = 0; i < segment_count_; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const auto & r = have_[k];
+    const auto & c = have_core_[k];
+    const long n = r.end - r.begin, nc = std::max(0L, c.end - c.begin);
+    const double use_head = r.begin == start_ ? 1.0 : 0.0, use_tail = r.end == frames_ ? 1.0 : 0.0;
+    if (n == 1) {   // one frame: its own value (a window end's one-sided one)
+      const double * pose = values(r.begin);
+      const double * one = use_head > 0 ? head : use_tail > 0 ? tail : velocity(r.begin);
+      std::copy_n(one, j3, v);
+      joint_cross_products(pose, one, joints_, pv);
+    } else {
+      const double inv_n = 1.0 / static_cast<double>(n), dnc = static_cast<double>(nc);
+      for (int q = 0; q < j3; ++q) {
+        const double core_v = nc > 0 ? vmean_[k * vwidth_ + q] : 0.0, core_pv = nc > 0 ? tmean_[k * j3 + q] : 0.0;
+        v[q] = (dnc * core_v + use_head * head[q] + use_tail * tail[q]) * inv_n;
+        pv[q] = (dnc * core_pv + use_head * head_turn[q] + use_tail * tail_turn[q]) * inv_n;
+      }
+    }
+    joint_cross_products(centre, v, joints_, cross);
+    for (int q = 0; q < j3; ++q) {out[i * j3 + q] = static_cast<Out>(scale2 * (pv[q] - cross[q]));}
+  }
 }
 
 template void IncrementalPyramid::unordered_features<double>(double * out, bool coarse_means);

@@ -25,6 +25,10 @@
 ///  - once the window has at least as many frames as the finest level has segments, every coarser segment
 ///    is exactly the union of two finer ones: only the finest are followed frame by frame, and the others
 ///    are combined from them (Chan et al.'s pairwise formula) when the features are read;
+///  - the angular momentum (PyramidRecipe::has_angular_momentum()), (pose - the window's mean pose) x
+///    velocity: its segment mean is mean(pose x velocity) - mean pose x mean(velocity), so the frames keep
+///    pose x velocity (with the velocities' timing and one-sided ends) and the window's mean pose (the
+///    whole window's pose mean) enters only when the features are read;
 ///  - the extremes (PyramidRecipe::extremes), a segment's minimum and maximum of each value: a minimum
 ///    cannot be updated when its frame leaves, so each finest segment keeps a queue of two stacks
 ///    (extremes_queue.hpp), O(coordinates) per frame amortised; the coarser segments' are the extremes of
@@ -91,6 +95,10 @@ private:
   int slot(long frame) const {return static_cast<int>(frame % capacity_);}
   const double * values(long frame) const {return &values_[static_cast<std::size_t>(slot(frame)) * width_];}
   const double * velocity(long frame) const {return &velocity_[static_cast<std::size_t>(slot(frame)) * vwidth_];}
+  const double * turning(long frame) const {return &turning_[static_cast<std::size_t>(slot(frame)) * j3_];}
+  /// The angular momentum's segment means, scaled, [segments x 3J] segment by segment, into @p out.
+  template<typename Out>
+  void read_angular_momentum(double scale, const double * head, const double * tail, Out * out);
   void frame_values(const double * x, double * row, double & body) const;
   /// The oldest frame the window or the statistics still need.
   long oldest_needed() const;
@@ -149,6 +157,11 @@ private:
   std::vector<Range> have_, have_core_;   // [segments] frames the statistics below describe
   std::vector<double> mean_, m2_;   // [segments x width] mean and sum of squared deviations (Welford)
   std::vector<double> vmean_, vm2_; // [segments x vwidth], of the central-difference velocities inside the window
+  bool turning_on_;                 // recipe_.has_angular_momentum()
+  std::vector<double> turning_;     // [cap x 3J], pose x central-difference velocity, with velocity_
+  std::vector<Range> have_turning_; // [segments], always the cores (have_core_)
+  std::vector<double> tmean_, tm2_; // [segments x 3J], of turning_ over the cores (tm2_ unused when read)
+  std::vector<double> turning_scratch_;   // read_angular_momentum()'s [5 x 3J]
   int since_rebuild_{0};           // frames since the statistics were last computed from scratch
   std::vector<double> ends_, unordered_;   // ends_: [head vwidth | tail vwidth]
   std::vector<double> low_, high_;   // [values_per_segment_] segment_extremes()' minima and maxima

@@ -253,6 +253,7 @@ fabl_core::TrainingOptions make_training_options(const ModelOptions & o, const f
     // Unset: the first-order features, the simpler candidate of the choice selection_grid() asks for.
     t.pyramid.second_moments = o.second_moments.value_or(false);
     t.pyramid.extremes = o.extremes;
+    t.pyramid.angular_momentum = true;   // with the second moments, whenever they are in
     t.standardize = true;
   }
   t.keep_joints = o.keep_joints;

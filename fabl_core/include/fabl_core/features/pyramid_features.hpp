@@ -14,7 +14,13 @@
 ///  (5) pose products     pose_x pose_y, pose_x pose_z, pose_y pose_z
 ///  (6) velocity products velocity_x velocity_y, ... (of the central differences)
 /// whose segment means are the joint's second moments: the direction of a movement (a diagonal, a
-/// circle, a wave in one plane), which the per-axis means and deviations of a linear model do not see.
+/// circle, a wave in one plane), which the per-axis means and deviations of a linear model do not see;
+/// and with angular_momentum as well, the one mixed moment of pose and velocity they lack,
+///  (7) angular momentum  (pose(t) - mean pose) x velocity(t), about the joint's mean pose over the
+///                        sequence: each segment's mean only (twice the area its track sweeps per frame)
+/// A circle sweeps area in one sense all the time; a line drawn to and fro, an X or a wave sweeps almost
+/// none: the products see the plane of a movement, this its turning. It follows all the others in the
+/// vector: joint, axis (yz - zy, zx - xz, xy - yx), segment, means only.
 /// With extremes, each segment's minimum and maximum of every value follow its mean and deviation: how
 /// high a hand rises, how far a foot reaches, which a mean and a spread blur when the movement is brief.
 /// Layout: modality, joint, axis, segment (level by level), then mean and standard deviation (then
@@ -34,22 +40,39 @@ constexpr double kPyramidMinBodySize = 1e-6;
 
 /// Modalities of the pyramid recipe with second moments: the four of FABL, then the products.
 constexpr int kPyramidModalityCount = kModalityCount + 2;
+/// The angular momentum's modality (PyramidRecipe::angular_momentum), after the products.
+constexpr int kAngularMomentumModality = kPyramidModalityCount;
 
 struct PyramidRecipe
 {
   int levels{3};   ///< 3: 1 + 2 + 4 = 7 segments
   bool second_moments{false};   ///< modalities (5) and (6)
   bool extremes{false};         ///< each segment's minimum and maximum too (the CLI's default recipe has them)
+  /// With second_moments, modality (7) too, the segment means of the angular momentum (no effect without
+  /// them: it is one of the second moments, chosen with them). True in the CLI's recipes; false in the
+  /// struct and in model files without the key.
+  bool angular_momentum{false};
 
   /// @throws ConfigError naming the setting.
   void validate() const;
   int segments() const {return (1 << levels) - 1;}
-  int modalities() const {return second_moments ? kPyramidModalityCount : kModalityCount;}
+  int modalities() const
+  {
+    return has_angular_momentum() ? kAngularMomentumModality + 1 : second_moments ? kPyramidModalityCount : kModalityCount;
+  }
+  /// Whether modality (7) is in the features: angular_momentum and second_moments.
+  bool has_angular_momentum() const {return second_moments && angular_momentum;}
   /// Statistics per value and segment: mean and deviation (and minimum and maximum).
   int statistics() const {return extremes ? 4 : 2;}
-  /// joints * (3 + 3 + 3 + 1 [+ 3 + 3]) * segments * statistics
+  /// joints * (3 + 3 + 3 + 1 [+ 3 + 3]) * segments * statistics [+ joints * 3 * segments]
   int dimension(int joints) const;
+  /// The angular momentum's features, [joints * 3 * segments] (0 without it); they come last.
+  int angular_momentum_dimension(int joints) const {return has_angular_momentum() ? joints * 3 * segments() : 0;}
 };
+
+/// Window positions [begin, end) of segment @p part of 2^@p level of @p frames frames: a short sequence
+/// repeats frames rather than leaving a segment empty. The one cut of the batch and streaming features.
+void pyramid_segment(int frames, int level, int part, int & begin, int & end);
 
 /// @throws InvalidInput for an empty or invalid sequence.
 Eigen::VectorXd pyramid_features(const SkeletonSequence & sequence, int torso, const PyramidRecipe & recipe);
