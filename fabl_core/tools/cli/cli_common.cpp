@@ -65,10 +65,15 @@ void add_model_options(CLI::App & app, ModelOptions & o)
   ->check(CLI::Range(1, 6))->capture_default_str();
   app.add_option("--second-moments", o.second_moments, "Pyramid recipe: also the products of each joint's axes "
     "(xy, xz, yz) of its pose and of its velocity, as two more modalities, whose means are the joint's second "
-    "moments: the direction of a movement, which the per-axis statistics miss (true or false). Default: chosen "
+    "moments: the direction of a movement, which the per-axis statistics miss; and a third, the angular momentum "
+    "(pose - its mean) x velocity, segment means only: whether a joint turns (a circle) or goes to and fro (see "
+    "--angular-momentum; true or false). Default: chosen "
     "by an inner cross-validation on the training subjects, one fit with and one without per inner fold, kept "
     "if better by more than the standard error of the fold-by-fold differences")
   ->check(CLI::IsMember({"true", "false"}));
+  app.add_option("--angular-momentum", o.angular_momentum, "Pyramid recipe: whether the second moments include "
+    "the angular momentum (false: the products alone, as models before 2026-12-22). true or false")
+  ->check(CLI::IsMember({"true", "false"}))->capture_default_str();
   app.add_option("--extremes", o.extremes, "Pyramid recipe: each temporal segment's minimum and maximum of every "
     "value besides its mean and standard deviation (how high a hand rises, how far a foot reaches; doubles the "
     "features). true or false")
@@ -253,7 +258,7 @@ fabl_core::TrainingOptions make_training_options(const ModelOptions & o, const f
     // Unset: the first-order features, the simpler candidate of the choice selection_grid() asks for.
     t.pyramid.second_moments = o.second_moments.value_or(false);
     t.pyramid.extremes = o.extremes;
-    t.pyramid.angular_momentum = true;   // with the second moments, whenever they are in
+    t.pyramid.angular_momentum = o.angular_momentum;   // with the second moments, whenever they are in
     t.standardize = true;
   }
   t.keep_joints = o.keep_joints;
