@@ -575,40 +575,46 @@ void IncrementalPyramid::read_extremes(double scale, const double * first, Out *
 }
 
 template<typename Out>
-void IncrementalPyramid::read_angular_momentum(double scale, const double * head, const double * tail, Out * out)
+FABL_DISPATCH void IncrementalPyramid::read_angular_momentum(double scale, const double * head, const double * tail, Out * out)
 {
   // mean((p - p_mean) x v) = mean(p x v) - p_mean x mean(v) over each segment, the velocity and p x v of
   // its core joined with the one-sided values of a window end it touches (read_segment()'s joining).
   const int j3 = j3_;
   const double scale2 = scale * scale;
   const double * centre = mean_.data();   // segment 0 (the whole window): the mean pose, its first 3J
-  const double * first_pose = values(start_);
-  const double * last_pose = values(frames_ - 1);
   turning_scratch_.resize(static_cast<std::size_t>(5 * j3));
-  double * head_turn = turning_scratch_.data();
-  double * tail_turn = head_turn + j3;
-  double * pv = tail_turn + j3;
-  double * v = pv + j3;
-  double * cross = v + j3;
-  joint_cross_products(first_pose, head, joints_, head_turn);
-  joint_cross_products(last_pose, tail, joints_, tail_turn);
+  double * __restrict head_turn = turning_scratch_.data();
+  double * __restrict tail_turn = head_turn + j3;
+  double * __restrict pv = tail_turn + j3;
+  double * __restrict v = pv + j3;
+  double * __restrict cross = v + j3;
+  joint_cross_products(values(start_), head, joints_, head_turn);
+  joint_cross_products(values(frames_ - 1), tail, joints_, tail_turn);
   for (int i = 0; i < segment_count_; ++i) {
     const auto k = static_cast<std::size_t>(i);
     const auto & r = have_[k];
     const auto & c = have_core_[k];
     const long n = r.end - r.begin, nc = std::max(0L, c.end - c.begin);
-    const double use_head = r.begin == start_ ? 1.0 : 0.0, use_tail = r.end == frames_ ? 1.0 : 0.0;
+    const bool at_head = r.begin == start_, at_tail = r.end == frames_;
     if (n == 1) {   // one frame: its own value (a window end's one-sided one)
-      const double * pose = values(r.begin);
-      const double * one = use_head > 0 ? head : use_tail > 0 ? tail : velocity(r.begin);
+      const double * one = at_head ? head : at_tail ? tail : velocity(r.begin);
       std::copy_n(one, j3, v);
-      joint_cross_products(pose, one, joints_, pv);
+      joint_cross_products(values(r.begin), one, joints_, pv);
     } else {
-      const double inv_n = 1.0 / static_cast<double>(n), dnc = static_cast<double>(nc);
+      // Shares of the core and of each end in the segment's n frames (a core of no frames has share 0;
+      // its statistics are then stale but finite).
+      const double inv_n = 1.0 / static_cast<double>(n), wc = static_cast<double>(nc) * inv_n;
+      const double wh = at_head ? inv_n : 0.0, wt = at_tail ? inv_n : 0.0;
+      const double * __restrict cv = &vmean_[k * vwidth_];
+      const double * __restrict cpv = &tmean_[k * j3];
+      const double * __restrict h = head;
+      const double * __restrict t = tail;
+      const double * __restrict ht = head_turn;
+      const double * __restrict tt = tail_turn;
+#pragma GCC ivdep
       for (int q = 0; q < j3; ++q) {
-        const double core_v = nc > 0 ? vmean_[k * vwidth_ + q] : 0.0, core_pv = nc > 0 ? tmean_[k * j3 + q] : 0.0;
-        v[q] = (dnc * core_v + use_head * head[q] + use_tail * tail[q]) * inv_n;
-        pv[q] = (dnc * core_pv + use_head * head_turn[q] + use_tail * tail_turn[q]) * inv_n;
+        v[q] = wc * cv[q] + wh * h[q] + wt * t[q];
+        pv[q] = wc * cpv[q] + wh * ht[q] + wt * tt[q];
       }
     }
     joint_cross_products(centre, v, joints_, cross);
