@@ -62,7 +62,6 @@ void PyramidRecipe::validate() const
   if (levels < 1 || levels > kMaxLevels) {
     throw ConfigError("pyramid recipe: levels = " + std::to_string(levels) + ", expected 1.." + std::to_string(kMaxLevels));
   }
-
 }
 
 int PyramidRecipe::dimension(int joints) const

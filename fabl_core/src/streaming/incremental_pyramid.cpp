@@ -24,14 +24,8 @@ namespace
 /// statistics) would not fit.
 constexpr int kInitialCapacity = 16;
 
-/// Segment p of 2^level of a window of T frames, in window positions, as pyramid_features() cuts it
-/// (a short window repeats frames rather than leaving a segment empty).
-void segment_bounds(int T, int level, int p, int & begin, int & end)
-{
-  const int parts = 1 << level;
-  begin = std::min(T - 1, p * T / parts);
-  end = std::max(begin + 1, (p + 1) * T / parts);
-}
+/// Segment p of 2^level of a window of T frames, in window positions, as pyramid_features() cuts it.
+void segment_bounds(int T, int level, int p, int & begin, int & end) {pyramid_segment(T, level, p, begin, end);}
 
 /// Welford's update of a mean and a sum of squared deviations by one value in or out of n.
 inline void add_value(double x, double inv_count, double & mean, double & m2)
