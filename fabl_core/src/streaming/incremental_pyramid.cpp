@@ -105,7 +105,6 @@ IncrementalPyramid::IncrementalPyramid(int joints, int torso, const PyramidRecip
   vm2_.assign(S * vwidth_, 0.0);
   if (turning_on_) {
     turning_.assign(static_cast<std::size_t>(capacity_) * j3_, 0.0);
-    have_turning_.resize(S);
     tmean_.assign(S * j3_, 0.0);
     tm2_.assign(S * j3_, 0.0);
   }
@@ -156,7 +155,6 @@ long IncrementalPyramid::oldest_needed() const
   // The window and any frame the statistics have not let go of yet (cores lie inside their segments).
   long oldest = start_;
   for (const auto & r : have_) {if (r.end > r.begin) {oldest = std::min(oldest, r.begin);}}
-  for (const auto & r : have_turning_) {if (r.end > r.begin) {oldest = std::min(oldest, r.begin);}}
   return oldest;
 }
 
@@ -338,7 +336,6 @@ void IncrementalPyramid::follow_window()
         // Combined from the finest segments when read (combine_coarse_segments()); an empty range here
         // holds no frame in the ring and makes a later direct update start from scratch.
         have_[static_cast<std::size_t>(i)] = have_core_[static_cast<std::size_t>(i)] = Range{};
-        if (turning_on_) {have_turning_[static_cast<std::size_t>(i)] = Range{};}
         continue;
       }
       int b = 0, e = 0;
@@ -346,11 +343,12 @@ void IncrementalPyramid::follow_window()
       const auto k = static_cast<std::size_t>(i);
       move_range(have_[k], {start_ + b, start_ + e}, rebuild, width_, [&](long t) {return values(t);},
         &mean_[k * width_], &m2_[k * width_]);
-      // Central differences exist for window positions 1 .. T-2.
+      // Central differences exist for window positions 1 .. T-2. Pose x velocity follows the same frames.
+      Range turning_had = have_core_[k];
       move_range(have_core_[k], {start_ + std::max(b, 1), start_ + std::min(e, T - 1)}, rebuild, vwidth_,
         [&](long t) {return velocity(t);}, &vmean_[k * vwidth_], &vm2_[k * vwidth_]);
       if (turning_on_) {
-        move_range(have_turning_[k], have_core_[k], rebuild, j3_, [&](long t) {return turning(t);},
+        move_range(turning_had, have_core_[k], rebuild, j3_, [&](long t) {return turning(t);},
           &tmean_[k * j3_], &tm2_[k * j3_]);
       }
       if (i >= first_finest && queued_extremes()) {
@@ -422,7 +420,6 @@ void IncrementalPyramid::combine_coarse_segments()
         &tmean_[k * j3_], &tm2_[k * j3_]);
     }
     have_core_[k] = join(have_core_[a], have_core_[b]);
-    if (turning_on_) {have_turning_[k] = have_core_[k];}
   }
 }
 

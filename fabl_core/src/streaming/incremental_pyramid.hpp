@@ -159,8 +159,7 @@ private:
   std::vector<double> vmean_, vm2_; // [segments x vwidth], of the central-difference velocities inside the window
   bool turning_on_;                 // recipe_.has_angular_momentum()
   std::vector<double> turning_;     // [cap x 3J], pose x central-difference velocity, with velocity_
-  std::vector<Range> have_turning_; // [segments], always the cores (have_core_)
-  std::vector<double> tmean_, tm2_; // [segments x 3J], of turning_ over the cores (tm2_ unused when read)
+  std::vector<double> tmean_, tm2_; // [segments x 3J], of turning_ over the cores, have_core_ (tm2_ unused when read)
   std::vector<double> turning_scratch_;   // read_angular_momentum()'s [5 x 3J]
   int since_rebuild_{0};           // frames since the statistics were last computed from scratch
   std::vector<double> ends_, unordered_;   // ends_: [head vwidth | tail vwidth]
