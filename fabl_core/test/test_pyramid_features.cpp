@@ -175,7 +175,7 @@ TEST(PyramidFeatures, angular_momentum_of_a_circle_and_of_a_line_by_hand)
   fabl_core::PyramidRecipe alone;
   alone.levels = 1;
   alone.angular_momentum = true;
-  EXPECT_EQ(alone.dimension(3), fabl_core::PyramidRecipe{1}.dimension(3));
+  EXPECT_EQ(alone.dimension(3), fabl_core::PyramidRecipe{1, false, false, false, {}}.dimension(3));
 }
 
 TEST(PyramidFeatures, extremes_are_each_segments_minimum_and_maximum_by_hand)

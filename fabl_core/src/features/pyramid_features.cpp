@@ -31,6 +31,18 @@ Eigen::MatrixXd axis_products(const Eigen::MatrixXd & v)
   }
   return p;
 }
+/// The products r_a l_a of each pair's joints' values @p v [T x 3J], axis by axis: [T x 3 pairs].
+Eigen::MatrixXd left_right_couplings(const Eigen::MatrixXd & v, const std::vector<JointPair> & pairs)
+{
+  Eigen::MatrixXd c(v.rows(), 3 * static_cast<Eigen::Index>(pairs.size()));
+  for (std::size_t q = 0; q < pairs.size(); ++q) {
+    for (int a = 0; a < 3; ++a) {
+      c.col(static_cast<Eigen::Index>(3 * q) + a) = v.col(3 * pairs[q].first + a).cwiseProduct(v.col(3 * pairs[q].second + a));
+    }
+  }
+  return c;
+}
+
 constexpr int kMaxLevels = 6;
 
 double body_size(const SkeletonSequence & s, int torso)
@@ -67,7 +79,28 @@ void PyramidRecipe::validate() const
 int PyramidRecipe::dimension(int joints) const
 {
   return joints * (kValuesPerJoint + (second_moments ? kProductsPerJoint : 0)) * segments() * statistics() +
-         angular_momentum_dimension(joints);
+         angular_momentum_dimension(joints) + coupling_dimension();
+}
+
+std::string PyramidRecipe::modality_name(int m) const
+{
+  return has_couplings() && m == coupling_modality() ? "left_right_couplings" : fabl_core::modality_name(m);
+}
+
+std::vector<JointPair> mirrored_joint_pairs(const JointLayout & layout, const std::vector<int> & joints)
+{
+  std::vector<int> index(static_cast<std::size_t>(layout.size()), -1);   // layout joint -> position in joints
+  for (std::size_t k = 0; k < (joints.empty() ? index.size() : joints.size()); ++k) {
+    index[static_cast<std::size_t>(joints.empty() ? static_cast<int>(k) : joints[k])] = static_cast<int>(k);
+  }
+  std::vector<JointPair> pairs;
+  for (int j = 0; j < layout.size(); ++j) {
+    const auto & joint = layout.joints[static_cast<std::size_t>(j)];
+    if (joint.side != BodySide::right || joint.mirror < 0) {continue;}
+    const int r = index[static_cast<std::size_t>(j)], l = index[static_cast<std::size_t>(joint.mirror)];
+    if (r >= 0 && l >= 0) {pairs.emplace_back(r, l);}
+  }
+  return pairs;
 }
 
 Eigen::VectorXd pyramid_features(const SkeletonSequence & s, int torso, const PyramidRecipe & recipe)
@@ -75,6 +108,12 @@ Eigen::VectorXd pyramid_features(const SkeletonSequence & s, int torso, const Py
   s.validate();
   if (s.frames() == 0) {throw InvalidInput("cannot compute features of a sequence without frames");}
   if (torso < 0 || torso >= s.joint_count) {throw InvalidInput("torso index out of range");}
+  for (const auto & [r, l] : recipe.couplings) {
+    if (r < 0 || l < 0 || r >= s.joint_count || l >= s.joint_count || r == l) {
+      throw InvalidInput("left-right coupling (" + std::to_string(r) + ", " + std::to_string(l) +
+              ") is not a pair of two of the sequence's " + std::to_string(s.joint_count) + " joints");
+    }
+  }
   const int T = s.frames(), J = s.joint_count;
   const double scale = 1.0 / body_size(s, torso);
 
@@ -95,26 +134,27 @@ Eigen::VectorXd pyramid_features(const SkeletonSequence & s, int torso, const Py
 
   Eigen::VectorXd f(recipe.dimension(J));
   int offset = 0;
-  for (const auto & values : v) {
-    for (int col = 0; col < values.cols(); ++col) {
-      for (int level = 0; level < recipe.levels; ++level) {
-        const int parts = 1 << level;
-        for (int p = 0; p < parts; ++p) {
-          int begin = 0, end = 0;
-          pyramid_segment(T, level, p, begin, end);
-          const auto seg = values.col(col).segment(begin, end - begin);
-          const double mean = seg.mean();
-          const double var = (seg.array() - mean).square().mean();
-          f(offset++) = mean;
-          f(offset++) = std::sqrt(var);
-          if (recipe.extremes) {
-            f(offset++) = seg.minCoeff();
-            f(offset++) = seg.maxCoeff();
+  // Every statistic of every segment of each column of @p values, column by column.
+  const auto summarise = [&](const Eigen::MatrixXd & values) {
+      for (int col = 0; col < values.cols(); ++col) {
+        for (int level = 0; level < recipe.levels; ++level) {
+          for (int p = 0; p < (1 << level); ++p) {
+            int begin = 0, end = 0;
+            pyramid_segment(T, level, p, begin, end);
+            const auto seg = values.col(col).segment(begin, end - begin);
+            const double mean = seg.mean();
+            const double var = (seg.array() - mean).square().mean();
+            f(offset++) = mean;
+            f(offset++) = std::sqrt(var);
+            if (recipe.extremes) {
+              f(offset++) = seg.minCoeff();
+              f(offset++) = seg.maxCoeff();
+            }
           }
         }
       }
-    }
-  }
+    };
+  for (const auto & values : v) {summarise(values);}
   if (recipe.has_angular_momentum()) {
     // (pose - its mean over the sequence) x velocity, segment means: the sequence's mean, not the
     // torso, is the centre, so that a joint far from the torso does not turn a straight track into one.
@@ -142,6 +182,10 @@ Eigen::VectorXd pyramid_features(const SkeletonSequence & s, int torso, const Py
       }
     }
   }
+  if (recipe.has_couplings()) {
+    summarise(left_right_couplings(v[0], recipe.couplings));
+    summarise(left_right_couplings(v[1], recipe.couplings));
+  }
   return f;
 }
 
@@ -166,6 +210,14 @@ GroupStructure pyramid_feature_groups(const PyramidRecipe & recipe, int joints)
       for (int k = 0; k < 3 * recipe.segments(); ++k) {
         g.modality_of.push_back(kAngularMomentumModality);
         g.joint_of.push_back(j);
+      }
+    }
+  }
+  for (int source = 0; source < (recipe.has_couplings() ? 2 : 0); ++source) {   // pose, then velocity
+    for (const auto & pair : recipe.couplings) {
+      for (int k = 0; k < 3 * per_value; ++k) {
+        g.modality_of.push_back(recipe.coupling_modality());
+        g.joint_of.push_back(pair.first);
       }
     }
   }

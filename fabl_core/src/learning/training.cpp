@@ -132,6 +132,10 @@ FablModel untrained_model(
   model.class_names = class_names;
   model.feature_joints = options.selected_joints;
   model.validate_feature_joints();
+  model.pyramid.couplings.clear();
+  if (options.kind == FeatureKind::pyramid && options.couplings) {
+    model.pyramid.couplings = mirrored_joint_pairs(layout, model.feature_joints);
+  }
   if (options.kind == FeatureKind::pyramid) {
     model.ranges.joint_count = layout.size();   // unused by this kind
   } else if (options.fixed_ranges) {

@@ -42,6 +42,11 @@ int FablModel::expected_dimension() const
   return kind == FeatureKind::pyramid ? pyramid.dimension(J) : recipe.dimension(J);
 }
 
+std::string FablModel::modality_name(int m) const
+{
+  return kind == FeatureKind::pyramid ? pyramid.modality_name(m) : fabl_core::modality_name(m);
+}
+
 GroupStructure FablModel::feature_groups() const
 {
   const int J = feature_joint_count();
@@ -79,6 +84,10 @@ void FablModel::validate() const
     pyramid.validate();
   }
   validate_feature_joints();
+  if (pyramid.has_couplings() && (kind != FeatureKind::pyramid || pyramid.couplings != mirrored_joint_pairs(layout, feature_joints))) {
+    throw InvalidInput("model: the left-right couplings must be the mirrored joint pairs of layout '" + layout.name +
+            "' among the feature joints (what a model file's 'couplings: true' stands for)");
+  }
   if (class_names.size() < 2) {throw InvalidInput("model: needs at least 2 classes");}
   const int d = expected_dimension();
   if (feature_mean.size() != feature_scale.size() || (feature_mean.size() != 0 && feature_mean.size() != d)) {

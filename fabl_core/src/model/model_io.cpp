@@ -67,6 +67,7 @@ std::string model_to_yaml(const FablModel & m)
     out << YAML::Key << "second_moments" << YAML::Value << m.pyramid.second_moments;
     out << YAML::Key << "extremes" << YAML::Value << m.pyramid.extremes;
     out << YAML::Key << "angular_momentum" << YAML::Value << m.pyramid.has_angular_momentum();
+    out << YAML::Key << "couplings" << YAML::Value << m.pyramid.has_couplings();   // of the layout's mirrored pairs
   }
   out << YAML::EndMap;
   if (!m.feature_joints.empty()) {
@@ -154,7 +155,7 @@ FablModel parse_model_unguarded(const std::string & text, const std::string & sr
 
   const YAML::Node recipe = require(src, root, "recipe");
   reject_unknown_keys(src, recipe, {"name", "kind", "bins", "shrink_bins", "levels", "second_moments", "extremes",
-    "angular_momentum"}, "recipe");
+    "angular_momentum", "couplings"}, "recipe");
   m.recipe.name = get<std::string>(src, recipe, "name", "a string");
   if (recipe["kind"]) {
     const auto kind = get<std::string>(src, recipe, "kind", "histogram or pyramid");
@@ -214,6 +215,15 @@ FablModel parse_model_unguarded(const std::string & text, const std::string & sr
       m.feature_joints.push_back(j);
     }
     if (m.kind != FeatureKind::pyramid) {fail(src, fj, "key 'feature_joints': a joint selection needs the pyramid recipe");}
+  }
+  // Absent in files of models before the key existed, which had none.
+  if (recipe["couplings"] && get<bool>(src, recipe, "couplings", "true or false")) {
+    if (m.kind != FeatureKind::pyramid) {fail(src, recipe["couplings"], "key 'recipe.couplings': true needs the pyramid recipe");}
+    m.pyramid.couplings = mirrored_joint_pairs(m.layout, m.feature_joints);
+    if (m.pyramid.couplings.empty()) {
+      fail(src, recipe["couplings"], "key 'recipe.couplings': true, but layout '" + m.layout.name +
+        "' has no mirrored pair of joints among the feature joints");
+    }
   }
   if (const YAML::Node st = root["standardization"]) {
     reject_unknown_keys(src, st, {"mean", "scale"}, "standardization");

@@ -74,16 +74,29 @@ inline void axis_products(const double * __restrict v, int joints, double * __re
   }
 }
 
+/// The products r_a l_a of each pair's values in @p v [3J], axis by axis, into @p out [3 pairs].
+inline void left_right_couplings(const double * __restrict v, const std::vector<JointPair> & pairs, double * __restrict out)
+{
+  for (std::size_t q = 0; q < pairs.size(); ++q) {
+    const double * r = v + 3 * pairs[q].first;
+    const double * l = v + 3 * pairs[q].second;
+    for (int a = 0; a < 3; ++a) {out[3 * q + a] = r[a] * l[a];}
+  }
+}
+
+/// The couplings' values per frame, of pose or of velocity: 3 per pair.
+int coupling_width(const PyramidRecipe & recipe) {return 3 * static_cast<int>(recipe.couplings.size());}
+
 }  // namespace
 
 int IncrementalPyramid::frame_width(int joints, const PyramidRecipe & recipe)
 {
-  return (recipe.second_moments ? 10 : 7) * joints;
+  return (recipe.second_moments ? 10 : 7) * joints + coupling_width(recipe);
 }
 
 int IncrementalPyramid::velocity_width(int joints, const PyramidRecipe & recipe)
 {
-  return (recipe.second_moments ? 6 : 3) * joints;
+  return (recipe.second_moments ? 6 : 3) * joints + coupling_width(recipe);
 }
 
 IncrementalPyramid::IncrementalPyramid(int joints, int torso, const PyramidRecipe & recipe, int rebuild_interval)
@@ -131,6 +144,7 @@ FABL_DISPATCH void IncrementalPyramid::frame_values(const double * x, double * r
   std::copy_n(x, j3_, row + j3_);
   for (int j = 0; j < joints_; ++j) {distance[j] = std::sqrt(distance[j]);}
   if (recipe_.second_moments) {axis_products(rel, joints_, distance + joints_);}
+  if (recipe_.has_couplings()) {left_right_couplings(rel, recipe_.couplings, row + width_ - coupling_width(recipe_));}
   double sum = 0.0;
   for (int j = 0; j < joints_; ++j) {sum += distance[j];}
   body = sum / joints_;
@@ -201,6 +215,7 @@ void IncrementalPyramid::push(double stamp, const double * x)
     double * v = &velocity_[static_cast<std::size_t>(slot(f - 1)) * vwidth_];
     for (int k = 0; k < j3_; ++k) {v[k] = (x[k] - before[k]) / 2;}
     if (recipe_.second_moments) {axis_products(v, joints_, v + j3_);}
+    if (recipe_.has_couplings()) {left_right_couplings(v, recipe_.couplings, v + vwidth_ - coupling_width(recipe_));}
     if (turning_on_) {
       joint_cross_products(values(f - 1), v, joints_, &turning_[static_cast<std::size_t>(slot(f - 1)) * j3_]);
     }
@@ -426,10 +441,13 @@ void IncrementalPyramid::combine_coarse_segments()
 std::vector<int> IncrementalPyramid::feature_order(int joints, const PyramidRecipe & recipe)
 {
   // pyramid_features(): modality (pose, velocity, displacement, reach, pose products, velocity products),
-  // coordinate, segment, then mean and deviation (then minimum and maximum). Here: the statistic, segment, then [pose 3J |
-  // displacement 3J | reach J (| pose products 3J) | velocity 3J (| velocity products 3J)].
+  // coordinate, segment, then mean and deviation (then minimum and maximum); the angular momentum's means
+  // and the couplings (pose, velocity) last. Here: the statistic, segment, then [pose 3J | displacement 3J |
+  // reach J (| pose products 3J) (| pose couplings 3P) | velocity 3J (| velocity products 3J) (| velocity
+  // couplings 3P)], then the angular momentum's means.
   const int S = recipe.segments(), J = joints, j3 = 3 * J, stats = recipe.statistics(), per = stats * S;
-  const int w = frame_width(J, recipe), F = w + velocity_width(J, recipe);
+  const int w = frame_width(J, recipe), F = w + velocity_width(J, recipe), c3 = coupling_width(recipe);
+  const int couplings = recipe.dimension(J) - recipe.coupling_dimension();   // their first feature there
   std::vector<int> order(static_cast<std::size_t>(stats * S * F));
   auto k = order.begin();
   for (int stat = 0; stat < stats; ++stat) {
@@ -441,21 +459,25 @@ std::vector<int> IncrementalPyramid::feature_order(int joints, const PyramidReci
           base = 6 * J * per, column = o - j3;
         } else if (o < 7 * J) {
           base = 9 * J * per, column = o - 2 * j3;
-        } else if (o < w) {
+        } else if (o < w - c3) {
           base = 10 * J * per, column = o - 7 * J;
+        } else if (o < w) {
+          base = couplings, column = o - (w - c3);
         } else if (o < w + j3) {
           base = 3 * J * per, column = o - w;
-        } else {
+        } else if (o < F - c3) {
           base = 13 * J * per, column = o - w - j3;
+        } else {
+          base = couplings, column = c3 + o - (F - c3);
         }
         *k++ = base + column * per + stats * i + stat;
       }
     }
   }
-  // The angular momentum's means, segment by segment here, coordinate by coordinate there; last in both.
-  const int uniform = static_cast<int>(order.size()), S_ = recipe.has_angular_momentum() ? S : 0;
+  // The angular momentum's means, segment by segment here, coordinate by coordinate there; last here.
+  const int turning = couplings - recipe.angular_momentum_dimension(J), S_ = recipe.has_angular_momentum() ? S : 0;
   for (int i = 0; i < S_; ++i) {
-    for (int o = 0; o < j3; ++o) {order.push_back(uniform + o * S + i);}
+    for (int o = 0; o < j3; ++o) {order.push_back(turning + o * S + i);}
   }
   return order;
 }
@@ -491,6 +513,10 @@ void IncrementalPyramid::unordered_features(Out * out, bool coarse_means)
   if (recipe_.second_moments) {
     axis_products(head, joints_, head + j3_);
     axis_products(tail, joints_, tail + j3_);
+  }
+  if (recipe_.has_couplings()) {
+    left_right_couplings(head, recipe_.couplings, head + vwidth_ - coupling_width(recipe_));
+    left_right_couplings(tail, recipe_.couplings, tail + vwidth_ - coupling_width(recipe_));
   }
   // (The coarse ranges set here are let go at the next push(), before any slot of the ring is reused.)
   if (finest_only()) {combine_coarse_segments();}

@@ -8,11 +8,11 @@
 /// covers window positions [p T / parts, (p + 1) T / parts); when the window slides (or grows, or shrinks)
 /// a segment's ends move by a frame or so, and only the frames that enter or leave it change its running
 /// statistics. O(segments x coordinates) per frame, no pass over the window:
-///  - torso displacement, torso distance and the products of the torso displacement's axes (second
-///    moments): per-frame values;
+///  - torso displacement, torso distance, the products of the torso displacement's axes (second
+///    moments) and its left-right couplings (PyramidRecipe::couplings): per-frame values;
 ///  - first-frame displacement p(t) - p(first): its mean is the mean of p minus p(first) and its standard
 ///    deviation that of p, so the statistics are of positions and the first frame enters only at the end;
-///  - velocity (central differences) and the products of its axes: a frame's values are known once the
+///  - velocity (central differences), the products of its axes and its left-right couplings: a frame's values are known once the
 ///    next frame is there; the two one-sided values at the window's ends are joined when the features are
 ///    read;
 ///  - every value is kept unscaled: the body size scales a segment's statistics of first-order values by
@@ -136,14 +136,16 @@ private:
   template<typename Out>
   void read_extremes(double scale, const double * first, Out * minimum, Out * maximum) const;
 
-  /// Values kept per frame for @p recipe: [rel 3J | position 3J | distance J (| rel products 3J)].
+  /// Values kept per frame for @p recipe: [rel 3J | position 3J | distance J (| rel products 3J)
+  /// (| rel couplings 3 pairs)].
   static int frame_width(int joints, const PyramidRecipe & recipe);
-  /// Velocity values kept per frame: [velocity 3J (| velocity products 3J)].
+  /// Velocity values kept per frame: [velocity 3J (| velocity products 3J) (| velocity couplings 3 pairs)].
   static int velocity_width(int joints, const PyramidRecipe & recipe);
 
   int joints_, torso_, j3_, width_, vwidth_;   // width_, vwidth_: frame_width(), velocity_width()
   int values_per_segment_;          // width_ + vwidth_: a segment's means, [rel | position - first | distance
-                                    // (| rel products) | velocity (| velocity products)]
+                                    // (| rel products) (| rel couplings) | velocity (| velocity products)
+                                    // (| velocity couplings)]
   PyramidRecipe recipe_;
   int rebuild_interval_;
   int segment_count_;

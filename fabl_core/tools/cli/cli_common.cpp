@@ -74,6 +74,12 @@ void add_model_options(CLI::App & app, ModelOptions & o)
   app.add_option("--angular-momentum", o.angular_momentum, "Pyramid recipe: whether the second moments include "
     "the angular momentum (false: the products alone, as models before 2026-12-22). true or false")
   ->check(CLI::IsMember({"true", "false"}))->capture_default_str();
+  app.add_option("--couplings", o.couplings, "Pyramid recipe: the left-right couplings, one more modality: per "
+    "pair of mirrored joints (the layout's), the products of the right and left joints' pose (about the torso) "
+    "and of their velocities, axis by axis, with every statistic of every segment: whether two limbs move "
+    "together (a clap, a two-handed push) or against each other (walking, a throw). None for a layout without "
+    "mirrored joints. true or false (false: the recipe of models before 2026-12-22's afternoon)")
+  ->check(CLI::IsMember({"true", "false"}))->capture_default_str();
   app.add_option("--extremes", o.extremes, "Pyramid recipe: each temporal segment's minimum and maximum of every "
     "value besides its mean and standard deviation (how high a hand rises, how far a foot reaches; doubles the "
     "features). true or false")
@@ -259,6 +265,7 @@ fabl_core::TrainingOptions make_training_options(const ModelOptions & o, const f
     t.pyramid.second_moments = o.second_moments.value_or(false);
     t.pyramid.extremes = o.extremes;
     t.pyramid.angular_momentum = o.angular_momentum;   // with the second moments, whenever they are in
+    t.couplings = o.couplings;
     t.standardize = true;
   }
   t.keep_joints = o.keep_joints;

@@ -67,7 +67,7 @@ void write_report(const std::string & dir, const std::string & heading, const st
     for (int k = 0; k < r.model.feature_joint_count(); ++k) {jn.row(r.model.layout_joint(k)) = feature_jn.row(k);}
     const Eigen::MatrixXd mn = fabl_core::modality_norms(r.model.weights, groups);
     std::vector<std::string> modalities;
-    for (int m = 0; m < groups.modality_count; ++m) {modalities.push_back(fabl_core::modality_name(m));}
+    for (int m = 0; m < groups.modality_count; ++m) {modalities.push_back(r.model.modality_name(m));}
     write_file(fs::path(dir) / ("confusion_" + r.name + ".svg"),
       fabl_core::confusion_matrix_svg(r.result.confusion, r.result.class_names, "Confusion matrix, " + r.name));
     write_file(fs::path(dir) / ("joints_" + r.name + ".svg"),

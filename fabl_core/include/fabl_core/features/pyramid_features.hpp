@@ -21,15 +21,27 @@
 /// A circle sweeps area in one sense all the time; a line drawn to and fro, an X or a wave sweeps almost
 /// none: the products see the plane of a movement, this its turning. It follows all the others in the
 /// vector: joint, axis (yz - zy, zx - xz, xy - yx), segment, means only.
+/// With couplings (pairs of mirrored joints, right and left), one more, after all of these:
+///  (8) left-right couplings  pose_r,a pose_l,a and velocity_r,a velocity_l,a per axis a of each pair
+///                        (about the torso, scaled by 1 / s^2), every statistic of every segment
+/// Their means are the second moments between the two sides: whether two limbs move together (a clap, a
+/// push with both hands, a jump) or against each other (walking, jogging, a throw), which the per-joint
+/// values of a linear model do not see. The modality's features group with the pair's right joint. Layout:
+/// the pose couplings of every pair, then the velocity couplings, each by pair, axis, segment, statistic.
 /// With extremes, each segment's minimum and maximum of every value follow its mean and deviation: how
 /// high a hand rises, how far a foot reaches, which a mean and a spread blur when the movement is brief.
 /// Layout: modality, joint, axis, segment (level by level), then mean and standard deviation (then
 /// minimum and maximum).
 
+#include <string>
+#include <utility>
+#include <vector>
+
 #include <Eigen/Core>
 
 #include "fabl_core/features/group_structure.hpp"
 #include "fabl_core/features/histogram_features.hpp"
+#include "fabl_core/skeleton/joint_layout.hpp"
 #include "fabl_core/skeleton/skeleton_sequence.hpp"
 
 namespace fabl_core
@@ -43,6 +55,9 @@ constexpr int kPyramidModalityCount = kModalityCount + 2;
 /// The angular momentum's modality (PyramidRecipe::angular_momentum), after the products.
 constexpr int kAngularMomentumModality = kPyramidModalityCount;
 
+/// A joint and its mirror image (right, left), indices of the sequence's joints.
+using JointPair = std::pair<int, int>;
+
 struct PyramidRecipe
 {
   int levels{3};   ///< 3: 1 + 2 + 4 = 7 segments
@@ -52,29 +67,47 @@ struct PyramidRecipe
   /// them: it is one of the second moments, chosen with them). True in the CLI's recipes; false in the
   /// struct and in model files without the key.
   bool angular_momentum{false};
+  /// Modality (8), the left-right couplings of these pairs of mirrored joints (empty: none). FablModel fills
+  /// it from its layout's mirrors (mirrored_joint_pairs()); model files say only whether it is there.
+  std::vector<JointPair> couplings;
 
   /// @throws ConfigError naming the setting.
   void validate() const;
   int segments() const {return (1 << levels) - 1;}
-  int modalities() const
-  {
-    return has_angular_momentum() ? kAngularMomentumModality + 1 : second_moments ? kPyramidModalityCount : kModalityCount;
-  }
+  int modalities() const {return modalities_before_couplings() + (has_couplings() ? 1 : 0);}
+  bool has_couplings() const {return !couplings.empty();}
+  /// The left-right couplings' modality, the last (when has_couplings()).
+  int coupling_modality() const {return modalities_before_couplings();}
+  /// Name of modality @p m in reports (modality_name() of the four and the second moments).
+  std::string modality_name(int m) const;
   /// Whether modality (7) is in the features: angular_momentum and second_moments.
   bool has_angular_momentum() const {return second_moments && angular_momentum;}
   /// Statistics per value and segment: mean and deviation (and minimum and maximum).
   int statistics() const {return extremes ? 4 : 2;}
   /// joints * (3 + 3 + 3 + 1 [+ 3 + 3]) * segments * statistics [+ joints * 3 * segments]
+  /// [+ pairs * (3 + 3) * segments * statistics]
   int dimension(int joints) const;
-  /// The angular momentum's features, [joints * 3 * segments] (0 without it); they come last.
+  /// The angular momentum's features, [joints * 3 * segments] (0 without it); they follow the uniform ones.
   int angular_momentum_dimension(int joints) const {return has_angular_momentum() ? joints * 3 * segments() : 0;}
+  /// The left-right couplings' features (0 without them); they come last.
+  int coupling_dimension() const {return static_cast<int>(couplings.size()) * 6 * segments() * statistics();}
+
+private:
+  int modalities_before_couplings() const
+  {
+    return has_angular_momentum() ? kAngularMomentumModality + 1 : second_moments ? kPyramidModalityCount : kModalityCount;
+  }
 };
 
 /// Window positions [begin, end) of segment @p part of 2^@p level of @p frames frames: a short sequence
 /// repeats frames rather than leaving a segment empty. The one cut of the batch and streaming features.
 void pyramid_segment(int frames, int level, int part, int & begin, int & end);
 
-/// @throws InvalidInput for an empty or invalid sequence.
+/// The mirrored pairs (right, left) among @p joints (ascending layout indices; empty: all of @p layout's),
+/// as indices into @p joints, by right joint: PyramidRecipe::couplings of a model on those joints.
+std::vector<JointPair> mirrored_joint_pairs(const JointLayout & layout, const std::vector<int> & joints);
+
+/// @throws InvalidInput for an empty or invalid sequence, or a coupling pair that is not two of its joints.
 Eigen::VectorXd pyramid_features(const SkeletonSequence & sequence, int torso, const PyramidRecipe & recipe);
 
 GroupStructure pyramid_feature_groups(const PyramidRecipe & recipe, int joints);

@@ -18,7 +18,10 @@ struct TrainingOptions
 {
   FeatureKind kind{FeatureKind::histogram};
   HistogramRecipe recipe;             ///< histogram kind; recipe.name names the recipe of either kind
-  PyramidRecipe pyramid;              ///< pyramid kind
+  PyramidRecipe pyramid;              ///< pyramid kind (its couplings are set by `couplings` below)
+  /// Pyramid kind: the left-right couplings (PyramidRecipe::couplings) of the layout's mirrored joint pairs
+  /// among the joints trained on; none when the layout has no mirrored joints.
+  bool couplings{false};
   /// Standardise every feature with the training mean and standard deviation (pyramid features mix
   /// scales; the authors' histograms are already normalised and are left as they are by default).
   bool standardize{false};

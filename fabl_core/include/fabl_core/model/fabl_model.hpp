@@ -70,6 +70,8 @@ struct FablModel
   SkeletonSequence feature_sequence(const SkeletonSequence & sequence) const;
   /// The modality and joint of every feature.
   GroupStructure feature_groups() const;
+  /// Name of modality @p m of feature_groups(), for reports.
+  std::string modality_name(int m) const;
 
   /// The feature vector of @p sequence, [feature_dimension()].
   /// @throws InvalidInput when the sequence does not fit the layout or is empty.
