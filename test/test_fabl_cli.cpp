@@ -158,6 +158,11 @@ TEST_F(FablCli, train_then_predict_recognises_a_new_recording)
     "--angular-momentum false -o " + model);
   ASSERT_EQ(products.exit_code, 0) << products.err;
   EXPECT_NE(slurp(model).find("angular_momentum: false"), std::string::npos);
+  EXPECT_NE(slurp(model).find("couplings: true"), std::string::npos);   // the layout's mirrored pairs, by default
+  const auto uncoupled = run("-q train --data " + data_.string() + " --subjects 1 --second-moments false "
+    "--couplings false -o " + model);
+  ASSERT_EQ(uncoupled.exit_code, 0) << uncoupled.err;
+  EXPECT_NE(slurp(model).find("couplings: false"), std::string::npos);
   // The mirror augmentation when asked, and a value it does not know.
   const auto mirrored = run("-q train --data " + data_.string() + " --subjects 1 --second-moments false --mirror true -o " + model);
   ASSERT_EQ(mirrored.exit_code, 0) << mirrored.err;
@@ -166,7 +171,7 @@ TEST_F(FablCli, train_then_predict_recognises_a_new_recording)
   const auto bad = run("-q train --data " + data_.string() + " --mirror maybe -o " + model);
   EXPECT_NE(bad.exit_code, 0);
   EXPECT_NE(bad.err.find("--mirror"), std::string::npos) << bad.err;
-  for (const char * flag : {"--second-moments", "--extremes", "--angular-momentum"}) {
+  for (const char * flag : {"--second-moments", "--extremes", "--angular-momentum", "--couplings"}) {
     const auto not_a_bool = run("-q train --data " + data_.string() + " " + flag + " maybe -o " + model);
     EXPECT_NE(not_a_bool.exit_code, 0) << flag;
     EXPECT_NE(not_a_bool.err.find(std::string(flag) + ": maybe not in {true,false}"), std::string::npos) << not_a_bool.err;

@@ -44,8 +44,10 @@ inline std::shared_ptr<const fabl_core::FablModel> model()
 /// The default recipe: temporal-pyramid statistics, standardised; @p levels as `fabl train --levels`,
 /// @p second_moments and @p extremes as PyramidRecipe's.
 /// With @p second_moments, the angular momentum too unless @p angular_momentum is false (as the CLI's models).
+/// With @p couplings, the left-right couplings of the hand and the foot, made mirror images of each other
+/// for the purpose (the synthetic layout has no sides).
 inline std::shared_ptr<const fabl_core::FablModel> make_pyramid_model(int levels, bool second_moments = false,
-  bool extremes = false, bool angular_momentum = true)
+  bool extremes = false, bool angular_momentum = true, bool couplings = false)
 {
   fabl_core::TrainingOptions o;
   o.kind = fabl_core::FeatureKind::pyramid;
@@ -54,8 +56,13 @@ inline std::shared_ptr<const fabl_core::FablModel> make_pyramid_model(int levels
   o.pyramid.second_moments = second_moments;
   o.pyramid.extremes = extremes;
   o.pyramid.angular_momentum = angular_momentum;
+  o.couplings = couplings;
   o.standardize = true;
-  return std::make_shared<const fabl_core::FablModel>(fabl_core::testing::synthetic_model(o));
+  auto ds = fabl_core::testing::synthetic_dataset(2, 4);
+  if (couplings) {ds.layout = fabl_core::testing::three_joint_layout_with_sides();}
+  std::vector<const fabl_core::LabeledSequence *> train;
+  for (const auto & s : ds.sequences) {train.push_back(&s);}
+  return std::make_shared<const fabl_core::FablModel>(fabl_core::train_model(train, ds.layout, ds.class_names, o));
 }
 
 inline std::shared_ptr<const fabl_core::FablModel> pyramid_model()

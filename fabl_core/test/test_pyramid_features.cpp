@@ -175,7 +175,109 @@ TEST(PyramidFeatures, angular_momentum_of_a_circle_and_of_a_line_by_hand)
   fabl_core::PyramidRecipe alone;
   alone.levels = 1;
   alone.angular_momentum = true;
-  EXPECT_EQ(alone.dimension(3), fabl_core::PyramidRecipe{1, false, false, false, {}}.dimension(3));
+  EXPECT_EQ(alone.dimension(3), (fabl_core::PyramidRecipe{1, false, false, false, {}}.dimension(3)));
+}
+
+TEST(PyramidFeatures, left_right_couplings_by_hand)
+{
+  // Torso at the origin; joints 1 and 2 a right and left hand, 3 and 4 a right and left foot. The hands
+  // swing out and in together (x mirrored, y equal: a clap), the feet against each other (walking).
+  constexpr int T = 30;
+  fabl_core::JointLayout layout;
+  layout.name = "five";
+  layout.joints = {{"torso", -1, fabl_core::BodySide::center, -1}, {"r_hand", 0, fabl_core::BodySide::right, 2},
+    {"l_hand", 0, fabl_core::BodySide::left, 1}, {"r_foot", 0, fabl_core::BodySide::right, 4},
+    {"l_foot", 0, fabl_core::BodySide::left, 3}};
+  layout.torso = 0;
+  layout.validate();
+  const auto pairs = fabl_core::mirrored_joint_pairs(layout, {});
+  ASSERT_EQ(pairs, (std::vector<fabl_core::JointPair>{{1, 2}, {3, 4}}));
+  // Of the joints 0, 2, 3, 4 only the feet are a pair: positions 2 and 3 of those.
+  EXPECT_EQ(fabl_core::mirrored_joint_pairs(layout, {0, 2, 3, 4}), (std::vector<fabl_core::JointPair>{{2, 3}}));
+  fabl_core::SkeletonSequence s;
+  s.joint_count = 5;
+  s.positions = fabl_core::FrameMatrix::Zero(T, 15);
+  for (int t = 0; t < T; ++t) {
+    const double u = 0.2 + 0.1 * std::sin(0.4 * t), v = 0.15 * std::sin(0.3 * t);
+    s.positions.block<1, 3>(t, 3) << u, 0.5, 0.1;
+    s.positions.block<1, 3>(t, 6) << -u, 0.5, 0.1;
+    s.positions.block<1, 3>(t, 9) << 0.15, -0.8, v;
+    s.positions.block<1, 3>(t, 12) << -0.15, -0.8, -v;
+    s.timestamps.push_back(t);
+  }
+  fabl_core::PyramidRecipe plain;
+  plain.levels = 1;
+  fabl_core::PyramidRecipe r = plain;
+  r.couplings = pairs;
+  const auto f = fabl_core::pyramid_features(s, 0, r);
+  const int d = plain.dimension(5);
+  ASSERT_EQ(r.coupling_dimension(), 2 * 6 * 1 * 2);
+  ASSERT_EQ(f.size(), d + r.coupling_dimension());
+  EXPECT_LT((f.head(d) - fabl_core::pyramid_features(s, 0, plain)).cwiseAbs().maxCoeff(), kTight);
+  std::vector<double> sizes;
+  for (int t = 0; t < T; ++t) {
+    double sum = 0.0;
+    for (int j = 1; j < 5; ++j) {sum += s.positions.block<1, 3>(t, 3 * j).norm();}
+    sizes.push_back(sum / 5);
+  }
+  std::nth_element(sizes.begin(), sizes.begin() + T / 2, sizes.end());
+  const double b2 = sizes[T / 2] * sizes[T / 2];
+  // The mean and deviation over the frames of x(t) / b^2: x the product of two joints' coordinates.
+  const auto expect_statistics = [&](int at, const std::vector<double> & x, const std::string & what) {
+      double mean = 0.0, var = 0.0;
+      for (double e : x) {mean += e / b2;}
+      mean /= T;
+      for (double e : x) {var += (e / b2 - mean) * (e / b2 - mean);}
+      EXPECT_NEAR(f(at), mean, kTight) << what;
+      EXPECT_NEAR(f(at + 1), std::sqrt(var / T), kTight) << what;
+    };
+  // Pose couplings: pair, axis, (one segment) mean, deviation; then the velocity couplings.
+  const auto column = [&](int j, int a, bool velocity) {
+      std::vector<double> x;
+      for (int t = 0; t < T; ++t) {
+        const int p = std::max(0, t - 1), n = std::min(T - 1, t + 1);
+        x.push_back(velocity ? (s.positions(n, 3 * j + a) - s.positions(p, 3 * j + a)) / (n - p) : s.positions(t, 3 * j + a));
+      }
+      return x;
+    };
+  for (int q = 0; q < 2; ++q) {
+    for (int a = 0; a < 3; ++a) {
+      for (const bool velocity : {false, true}) {
+        const auto right = column(pairs[static_cast<std::size_t>(q)].first, a, velocity);
+        const auto left = column(pairs[static_cast<std::size_t>(q)].second, a, velocity);
+        std::vector<double> x;
+        for (int t = 0; t < T; ++t) {x.push_back(right[static_cast<std::size_t>(t)] * left[static_cast<std::size_t>(t)]);}
+        expect_statistics(d + (velocity ? 12 : 0) + 2 * (3 * q + a), x,
+          (velocity ? "velocity" : "pose") + std::string(" pair ") + std::to_string(q) + " axis " + std::to_string(a));
+      }
+    }
+  }
+  // Hands moving mirror-wise: their x velocities are opposite (coupling < 0); feet in z likewise; a clap
+  // with the y axis swapped for the feet's z would be > 0. The feet's pose coupling in z is -v^2 <= 0.
+  EXPECT_LT(f(d + 12 + 2 * 0), 0.0);
+  EXPECT_LT(f(d + 2 * (3 + 2)), 0.0);
+  const auto g = fabl_core::pyramid_feature_groups(r, 5);
+  ASSERT_EQ(g.dimension(), f.size());
+  EXPECT_EQ(g.modality_count, fabl_core::kModalityCount + 1);
+  EXPECT_EQ(r.coupling_modality(), fabl_core::kModalityCount);
+  // Grouped with the pair's right joint: the feet's velocity couplings with joint 3.
+  EXPECT_EQ(g.modality_of[static_cast<std::size_t>(d + 12 + 6)], fabl_core::kModalityCount);
+  EXPECT_EQ(g.joint_of[static_cast<std::size_t>(d + 12 + 6)], 3);
+  EXPECT_EQ(g.joint_of[static_cast<std::size_t>(d)], 1);
+  EXPECT_EQ(r.modality_name(r.coupling_modality()), "left_right_couplings");
+  EXPECT_EQ(r.modality_name(1), "frame_displacement");
+  // After the second moments and the angular momentum, they are still last.
+  fabl_core::PyramidRecipe all = r;
+  all.second_moments = all.angular_momentum = true;
+  EXPECT_EQ(all.coupling_modality(), fabl_core::kAngularMomentumModality + 1);
+  const auto fa = fabl_core::pyramid_features(s, 0, all);
+  EXPECT_LT((fa.tail(r.coupling_dimension()) - f.tail(r.coupling_dimension())).cwiseAbs().maxCoeff(), kTight);
+  // A pair that is not two of the sequence's joints is refused.
+  fabl_core::PyramidRecipe bad = plain;
+  bad.couplings = {{1, 5}};
+  EXPECT_THROW(fabl_core::pyramid_features(s, 0, bad), fabl_core::InvalidInput);
+  bad.couplings = {{2, 2}};
+  EXPECT_THROW(fabl_core::pyramid_features(s, 0, bad), fabl_core::InvalidInput);
 }
 
 TEST(PyramidFeatures, extremes_are_each_segments_minimum_and_maximum_by_hand)
@@ -352,6 +454,62 @@ TEST(PyramidFeatures, angular_momentum_round_trips_and_older_model_files_have_no
     EXPECT_NE(std::string(e.what()).find("second_moments"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("lone.yaml"), std::string::npos) << e.what();
   }
+}
+
+TEST(PyramidFeatures, couplings_round_trip_and_older_model_files_have_none)
+{
+  auto ds = fabl_core::testing::synthetic_dataset(2, 4);
+  ds.layout = fabl_core::testing::three_joint_layout_with_sides();
+  std::vector<const fabl_core::LabeledSequence *> train;
+  for (const auto & s : ds.sequences) {train.push_back(&s);}
+  fabl_core::TrainingOptions o;
+  o.kind = fabl_core::FeatureKind::pyramid;
+  o.recipe.name = "pyramid";
+  o.standardize = true;
+  o.couplings = true;
+  const auto with = fabl_core::train_model(train, ds.layout, ds.class_names, o);
+  ASSERT_EQ(with.pyramid.couplings, (std::vector<fabl_core::JointPair>{{1, 2}}));
+  EXPECT_EQ(with.feature_groups().modality_count, fabl_core::kModalityCount + 1);
+  EXPECT_EQ(with.modality_name(fabl_core::kModalityCount), "left_right_couplings");
+  const auto text = fabl_core::model_to_yaml(with);
+  const auto back = fabl_core::parse_model(text, "with.yaml");
+  EXPECT_EQ(back.pyramid.couplings, with.pyramid.couplings);
+  for (int c = 0; c < 3; ++c) {EXPECT_EQ(back.classify(fabl_core::testing::synthetic_skeleton(c, 4, 6)).label, c);}
+  // A layout without mirrored joints has none to couple: the option changes nothing there.
+  const auto none = fabl_core::testing::synthetic_model(o);
+  EXPECT_FALSE(none.pyramid.has_couplings());
+  const auto plain = fabl_core::model_to_yaml(none);
+  const std::string off = "couplings: false";
+  const auto at = plain.find(off);
+  ASSERT_NE(at, std::string::npos);
+  std::string old = plain;   // a file from before the key: none
+  const auto line = old.rfind('\n', at) + 1;
+  old.erase(line, old.find('\n', at) - line + 1);
+  EXPECT_FALSE(fabl_core::parse_model(old, "old.yaml").pyramid.has_couplings());
+  // true on a layout with no mirrored pair: refused, naming the key, the layout and the file.
+  std::string lone = plain;
+  lone.replace(at, off.size(), "couplings: true");
+  try {
+    fabl_core::parse_model(lone, "lone.yaml");
+    ADD_FAILURE() << "couplings without mirrored joints were taken";
+  } catch (const fabl_core::ParseError & e) {
+    EXPECT_NE(std::string(e.what()).find("recipe.couplings"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("three_joints"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("lone.yaml"), std::string::npos) << e.what();
+  }
+  // false where the weights have them, or a value that is not a bool: refused.
+  std::string wrong = text;
+  const auto on = wrong.find("couplings: true");
+  ASSERT_NE(on, std::string::npos);
+  wrong.replace(on, std::string("couplings: true").size(), "couplings: false");
+  EXPECT_THROW(fabl_core::parse_model(wrong, "wrong.yaml"), fabl_core::ParseError);
+  std::string bad = text;
+  bad.replace(on, std::string("couplings: true").size(), "couplings: 2");
+  EXPECT_THROW(fabl_core::parse_model(bad, "bad.yaml"), fabl_core::ParseError);
+  // A model whose pairs are not its layout's (what the file's key stands for) does not validate.
+  auto odd = with;
+  odd.pyramid.couplings = {{2, 1}};
+  EXPECT_THROW(odd.validate(), fabl_core::InvalidInput);
 }
 
 TEST(PyramidFeatures, extremes_round_trip_and_older_model_files_have_none)

@@ -14,18 +14,19 @@ namespace
 using namespace streaming_test;
 
 /// The pyramid recipe's optional statistics, every combination: second moments (with or without the
-/// angular momentum), extremes.
+/// angular momentum), extremes; and the left-right couplings alone, with the extremes, and with everything.
 struct Variant
 {
-  bool second_moments, extremes, angular_momentum;
+  bool second_moments, extremes, angular_momentum, couplings;
   std::string name() const
   {
     return std::string(second_moments ? (angular_momentum ? "second moments, angular momentum, " : "second moments, ") : "") +
-           (extremes ? "extremes, " : "");
+           (extremes ? "extremes, " : "") + (couplings ? "couplings, " : "");
   }
 };
-const Variant kVariants[] = {{false, false, false}, {true, false, false}, {true, false, true}, {false, true, false},
-  {true, true, false}, {true, true, true}};
+const Variant kVariants[] = {{false, false, false, false}, {true, false, false, false}, {true, false, true, false},
+  {false, true, false, false}, {true, true, false, false}, {true, true, true, false}, {false, false, false, true},
+  {false, true, false, true}, {true, true, true, true}};
 
 TEST(StreamingRecognizer, pyramid_windows_equal_the_batch_features)
 {
@@ -47,6 +48,9 @@ TEST(StreamingRecognizer, pyramid_windows_equal_the_batch_features)
   // The angular momentum's running means too (with the second moments and extremes, as the CLI's models).
   StreamingRecognizer a(make_pyramid_model(3, true, true), s);
   expect_matches_batch(a, 9, seq, seq.timestamps, s);
+  // And the left-right couplings' per-frame values (the CLI's models have them too).
+  StreamingRecognizer c(make_pyramid_model(3, true, true, true, true), s);
+  expect_matches_batch(c, 10, seq, seq.timestamps, s);
 }
 
 TEST(StreamingRecognizer, pyramid_windows_of_every_short_length_equal_the_batch_features)
@@ -59,7 +63,7 @@ TEST(StreamingRecognizer, pyramid_windows_of_every_short_length_equal_the_batch_
       StreamingSettings s;
       s.window_frames = window;
       s.stride = window % 2 + 1;
-      StreamingRecognizer r(make_pyramid_model(3, v.second_moments, v.extremes, v.angular_momentum), s);
+      StreamingRecognizer r(make_pyramid_model(3, v.second_moments, v.extremes, v.angular_momentum, v.couplings), s);
       const auto seq = stream(2);
       expect_matches_batch(r, 1, seq, seq.timestamps, s);
     }
@@ -76,7 +80,7 @@ TEST(StreamingRecognizer, pyramids_of_every_depth_equal_the_batch_features)
       for (int window : {3, 20}) {
         StreamingSettings s;
         s.window_frames = window;
-        StreamingRecognizer r(make_pyramid_model(levels, v.second_moments, v.extremes, v.angular_momentum), s);
+        StreamingRecognizer r(make_pyramid_model(levels, v.second_moments, v.extremes, v.angular_momentum, v.couplings), s);
         const auto seq = stream(2);
         expect_matches_batch(r, 1, seq, seq.timestamps, s);
       }
@@ -111,6 +115,15 @@ std::shared_ptr<const fabl_core::FablModel> random_pyramid_model(int joints, int
   m->layout.name = "random";
   for (int j = 0; j < joints; ++j) {m->layout.joints.push_back({"j" + std::to_string(j), j == 0 ? -1 : 0});}
   m->layout.torso = 0;
+  if (v.couplings) {   // j1 and j2, j3 and j4, ... are mirror images (a last odd joint has none)
+    for (int j = 1; j + 1 < joints; j += 2) {
+      m->layout.joints[static_cast<std::size_t>(j)].side = fabl_core::BodySide::right;
+      m->layout.joints[static_cast<std::size_t>(j)].mirror = j + 1;
+      m->layout.joints[static_cast<std::size_t>(j + 1)].side = fabl_core::BodySide::left;
+      m->layout.joints[static_cast<std::size_t>(j + 1)].mirror = j;
+    }
+    m->pyramid.couplings = fabl_core::mirrored_joint_pairs(m->layout, {});
+  }
   for (int c = 0; c < classes; ++c) {m->class_names.push_back("c" + std::to_string(c));}
   std::mt19937 rng(static_cast<unsigned>(17 * joints + classes));
   std::uniform_real_distribution<double> w(-1.0, 1.0);

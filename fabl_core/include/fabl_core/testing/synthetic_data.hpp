@@ -91,6 +91,19 @@ inline fabl_core::JointLayout three_joint_layout()
   return l;
 }
 
+/// three_joint_layout() with the hand on the subject's right and the foot, its mirror image, on the left:
+/// a layout with one mirrored pair, for the left-right couplings and the mirror augmentation.
+inline fabl_core::JointLayout three_joint_layout_with_sides()
+{
+  auto l = three_joint_layout();
+  l.name = "three_joints_with_sides";
+  l.joints[1].side = fabl_core::BodySide::right;
+  l.joints[1].mirror = 2;
+  l.joints[2].side = fabl_core::BodySide::left;
+  l.joints[2].mirror = 1;
+  return l;
+}
+
 /// subjects x 3 classes x repetitions synthetic sequences.
 inline fabl_core::Dataset synthetic_dataset(int subjects, int repetitions)
 {
