@@ -24,9 +24,6 @@ namespace
 /// statistics) would not fit.
 constexpr int kInitialCapacity = 16;
 
-/// Segment p of 2^level of a window of T frames, in window positions, as pyramid_features() cuts it.
-void segment_bounds(int T, int level, int p, int & begin, int & end) {pyramid_segment(T, level, p, begin, end);}
-
 /// Welford's update of a mean and a sum of squared deviations by one value in or out of n.
 inline void add_value(double x, double inv_count, double & mean, double & m2)
 {
@@ -119,7 +116,6 @@ IncrementalPyramid::IncrementalPyramid(int joints, int torso, const PyramidRecip
   if (turning_on_) {
     turning_.assign(static_cast<std::size_t>(capacity_) * j3_, 0.0);
     tmean_.assign(S * j3_, 0.0);
-    tm2_.assign(S * j3_, 0.0);
   }
   low_.assign(static_cast<std::size_t>(values_per_segment_), 0.0);
   high_.assign(static_cast<std::size_t>(values_per_segment_), 0.0);
@@ -250,13 +246,15 @@ FABL_DISPATCH void IncrementalPyramid::move_range(
   if (rebuild || !overlap || steps >= want.end - want.begin) {
     // From scratch, two-pass as pyramid_features(): a new range, a jump, or a rebuild.
     std::fill(mean, mean + columns, 0.0);
-    std::fill(m2, m2 + columns, 0.0);
     for (long t = want.begin; t < want.end; ++t) {
       const double * __restrict row = row_of(t);
       for (int k = 0; k < columns; ++k) {mean[k] += row[k];}
     }
     const double inv = 1.0 / static_cast<double>(want.end - want.begin);
     for (int k = 0; k < columns; ++k) {mean[k] *= inv;}
+    have = want;
+    if (!m2) {return;}
+    std::fill(m2, m2 + columns, 0.0);
     for (long t = want.begin; t < want.end; ++t) {
       const double * __restrict row = row_of(t);
       for (int k = 0; k < columns; ++k) {
@@ -264,7 +262,6 @@ FABL_DISPATCH void IncrementalPyramid::move_range(
         m2[k] += d * d;
       }
     }
-    have = want;
     return;
   }
   long n = have.end - have.begin;
@@ -272,20 +269,33 @@ FABL_DISPATCH void IncrementalPyramid::move_range(
     const double * __restrict in = row_of(have.end);
     const double * __restrict out = row_of(have.begin);
     const double inv = 1.0 / static_cast<double>(n);
-    for (int k = 0; k < columns; ++k) {replace_value(in[k], out[k], inv, mean[k], m2[k]);}
+    if (m2) {
+      for (int k = 0; k < columns; ++k) {replace_value(in[k], out[k], inv, mean[k], m2[k]);}
+    } else {
+      for (int k = 0; k < columns; ++k) {mean[k] += (in[k] - out[k]) * inv;}   // replace_value()'s mean
+    }
     have = want;
     return;
   }
   // Values in before values out, so that the count never reaches zero.
+  // Without m2, add_value()'s and remove_value()'s means alone.
   const auto add = [&](long t) {
       const double * __restrict row = row_of(t);
       const double inv = 1.0 / static_cast<double>(++n);
-      for (int k = 0; k < columns; ++k) {add_value(row[k], inv, mean[k], m2[k]);}
+      if (m2) {
+        for (int k = 0; k < columns; ++k) {add_value(row[k], inv, mean[k], m2[k]);}
+      } else {
+        for (int k = 0; k < columns; ++k) {mean[k] += (row[k] - mean[k]) * inv;}
+      }
     };
   const auto remove = [&](long t) {
       const double * __restrict row = row_of(t);
       const double inv = 1.0 / static_cast<double>(--n);
-      for (int k = 0; k < columns; ++k) {remove_value(row[k], inv, mean[k], m2[k]);}
+      if (m2) {
+        for (int k = 0; k < columns; ++k) {remove_value(row[k], inv, mean[k], m2[k]);}
+      } else {
+        for (int k = 0; k < columns; ++k) {mean[k] -= (row[k] - mean[k]) * inv;}
+      }
     };
   while (have.end < want.end) {add(have.end++);}
   while (have.begin > want.begin) {add(--have.begin);}
@@ -320,14 +330,14 @@ Eigen::MatrixXd IncrementalPyramid::fold_coarse_means(
   const auto bounds = [&](int i, int & b, int & e) {
       int level = 0;
       while ((2 << level) - 1 <= i) {++level;}
-      segment_bounds(frames, level, i - ((1 << level) - 1), b, e);
+      pyramid_segment(frames, level, i - ((1 << level) - 1), b, e);
     };
   for (int i = 0; i < coarse; ++i) {
     int b = 0, e = 0;
     bounds(i, b, e);
     for (int p = 0; p < (1 << finest_level); ++p) {
       int fb = 0, fe = 0;
-      segment_bounds(frames, finest_level, p, fb, fe);
+      pyramid_segment(frames, finest_level, p, fb, fe);
       if (fb < b || fe > e) {continue;}
       // Row block of finest segment p's means in the folded rows: it follows the coarse segments' means.
       const double share = static_cast<double>(fe - fb) / static_cast<double>(e - b);
@@ -354,7 +364,7 @@ void IncrementalPyramid::follow_window()
         continue;
       }
       int b = 0, e = 0;
-      segment_bounds(T, level, p, b, e);
+      pyramid_segment(T, level, p, b, e);
       const auto k = static_cast<std::size_t>(i);
       move_range(have_[k], {start_ + b, start_ + e}, rebuild, width_, [&](long t) {return values(t);},
         &mean_[k * width_], &m2_[k * width_]);
@@ -364,7 +374,7 @@ void IncrementalPyramid::follow_window()
         [&](long t) {return velocity(t);}, &vmean_[k * vwidth_], &vm2_[k * vwidth_]);
       if (turning_on_) {
         move_range(turning_had, have_core_[k], rebuild, j3_, [&](long t) {return turning(t);},
-          &tmean_[k * j3_], &tm2_[k * j3_]);
+          &tmean_[k * j3_], nullptr);
       }
       if (i >= first_finest && queued_extremes()) {
         const auto q = static_cast<std::size_t>(i - first_finest);
@@ -391,7 +401,8 @@ namespace
 {
 
 /// Chan et al.'s pairwise combination of the means and sums of squared deviations of two disjoint samples
-/// of na and nb values (na + nb > 0; a sample of no values has no meaningful mean).
+/// of na and nb values (na + nb > 0; a sample of no values has no meaningful mean). @p m2_a, @p m2_b and
+/// @p m2 all null: the means alone.
 FABL_DISPATCH void combine_statistics(
   long na, const double * __restrict mean_a, const double * __restrict m2_a,
   long nb, const double * __restrict mean_b, const double * __restrict m2_b,
@@ -399,11 +410,15 @@ FABL_DISPATCH void combine_statistics(
 {
   if (na == 0 || nb == 0) {
     std::copy_n(na == 0 ? mean_b : mean_a, columns, mean);
-    std::copy_n(na == 0 ? m2_b : m2_a, columns, m2);
+    if (m2) {std::copy_n(na == 0 ? m2_b : m2_a, columns, m2);}
     return;
   }
   const double n = static_cast<double>(na + nb);
   const double wb = static_cast<double>(nb) / n, cross = static_cast<double>(na) * static_cast<double>(nb) / n;
+  if (!m2) {
+    for (int k = 0; k < columns; ++k) {mean[k] = mean_a[k] + (mean_b[k] - mean_a[k]) * wb;}
+    return;
+  }
   for (int k = 0; k < columns; ++k) {
     const double d = mean_b[k] - mean_a[k];
     mean[k] = mean_a[k] + d * wb;
@@ -431,8 +446,7 @@ void IncrementalPyramid::combine_coarse_segments()
         &vmean_[k * cs], &vm2_[k * cs]);
     }
     if (turning_on_ && ca + cb > 0) {
-      combine_statistics(ca, &tmean_[a * j3_], &tm2_[a * j3_], cb, &tmean_[b * j3_], &tm2_[b * j3_], j3_,
-        &tmean_[k * j3_], &tm2_[k * j3_]);
+      combine_statistics(ca, &tmean_[a * j3_], nullptr, cb, &tmean_[b * j3_], nullptr, j3_, &tmean_[k * j3_], nullptr);
     }
     have_core_[k] = join(have_core_[a], have_core_[b]);
   }

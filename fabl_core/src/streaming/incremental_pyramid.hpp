@@ -113,7 +113,7 @@ private:
   /// The coarser segments' statistics and ranges from their two halves each (finest_only() windows).
   void combine_coarse_segments();
   /// Moves statistics @p mean, @p m2 [columns] of frames @p have onto frames @p want (from scratch when
-  /// @p rebuild, when they do not overlap, or when that is less work).
+  /// @p rebuild, when they do not overlap, or when that is less work). @p m2 null: the means alone.
   template<typename RowOf>
   void move_range(Range & have, Range want, bool rebuild, int columns, const RowOf & row_of, double * mean, double * m2);
   /// Median body size of the window: the element body_size()'s nth_element selects.
@@ -161,7 +161,7 @@ private:
   std::vector<double> vmean_, vm2_; // [segments x vwidth], of the central-difference velocities inside the window
   bool turning_on_;                 // recipe_.has_angular_momentum()
   std::vector<double> turning_;     // [cap x 3J], pose x central-difference velocity, with velocity_
-  std::vector<double> tmean_, tm2_; // [segments x 3J], of turning_ over the cores, have_core_ (tm2_ unused when read)
+  std::vector<double> tmean_;       // [segments x 3J], mean of turning_ over the cores, have_core_
   std::vector<double> turning_scratch_;   // read_angular_momentum()'s [5 x 3J]
   int since_rebuild_{0};           // frames since the statistics were last computed from scratch
   std::vector<double> ends_, unordered_;   // ends_: [head vwidth | tail vwidth]
