@@ -272,6 +272,13 @@ TEST(PyramidFeatures, left_right_couplings_by_hand)
   EXPECT_EQ(all.coupling_modality(), fabl_core::kAngularMomentumModality + 1);
   const auto fa = fabl_core::pyramid_features(s, 0, all);
   EXPECT_LT((fa.tail(r.coupling_dimension()) - f.tail(r.coupling_dimension())).cwiseAbs().maxCoeff(), kTight);
+  // With the extremes, the couplings keep their mean and deviation alone.
+  fabl_core::PyramidRecipe extremes = r;
+  extremes.extremes = true;
+  EXPECT_EQ(extremes.coupling_dimension(), r.coupling_dimension());
+  const auto fe = fabl_core::pyramid_features(s, 0, extremes);
+  EXPECT_LT((fe.tail(r.coupling_dimension()) - f.tail(r.coupling_dimension())).cwiseAbs().maxCoeff(), kTight);
+  EXPECT_EQ(fabl_core::pyramid_feature_groups(extremes, 5).dimension(), fe.size());
   // A pair that is not two of the sequence's joints is refused.
   fabl_core::PyramidRecipe bad = plain;
   bad.couplings = {{1, 5}};

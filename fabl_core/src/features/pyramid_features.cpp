@@ -134,8 +134,9 @@ Eigen::VectorXd pyramid_features(const SkeletonSequence & s, int torso, const Py
 
   Eigen::VectorXd f(recipe.dimension(J));
   int offset = 0;
-  // Every statistic of every segment of each column of @p values, column by column.
-  const auto summarise = [&](const Eigen::MatrixXd & values) {
+  // Every statistic of every segment of each column of @p values, column by column (without the extremes
+  // when not @p extremes).
+  const auto summarise = [&](const Eigen::MatrixXd & values, bool extremes) {
       for (int col = 0; col < values.cols(); ++col) {
         for (int level = 0; level < recipe.levels; ++level) {
           for (int p = 0; p < (1 << level); ++p) {
@@ -146,7 +147,7 @@ Eigen::VectorXd pyramid_features(const SkeletonSequence & s, int torso, const Py
             const double var = (seg.array() - mean).square().mean();
             f(offset++) = mean;
             f(offset++) = std::sqrt(var);
-            if (recipe.extremes) {
+            if (extremes) {
               f(offset++) = seg.minCoeff();
               f(offset++) = seg.maxCoeff();
             }
@@ -154,7 +155,7 @@ Eigen::VectorXd pyramid_features(const SkeletonSequence & s, int torso, const Py
         }
       }
     };
-  for (const auto & values : v) {summarise(values);}
+  for (const auto & values : v) {summarise(values, recipe.extremes);}
   if (recipe.has_angular_momentum()) {
     // (pose - its mean over the sequence) x velocity, segment means: the sequence's mean, not the
     // torso, is the centre, so that a joint far from the torso does not turn a straight track into one.
@@ -183,8 +184,9 @@ Eigen::VectorXd pyramid_features(const SkeletonSequence & s, int torso, const Py
     }
   }
   if (recipe.has_couplings()) {
-    summarise(left_right_couplings(v[0], recipe.couplings));
-    summarise(left_right_couplings(v[1], recipe.couplings));
+    // Mean and deviation only: as good on the training subjects as all four statistics, and half the cost.
+    summarise(left_right_couplings(v[0], recipe.couplings), false);
+    summarise(left_right_couplings(v[1], recipe.couplings), false);
   }
   return f;
 }
@@ -215,7 +217,7 @@ GroupStructure pyramid_feature_groups(const PyramidRecipe & recipe, int joints)
   }
   for (int source = 0; source < (recipe.has_couplings() ? 2 : 0); ++source) {   // pose, then velocity
     for (const auto & pair : recipe.couplings) {
-      for (int k = 0; k < 3 * per_value; ++k) {
+      for (int k = 0; k < 3 * recipe.segments() * 2; ++k) {   // mean and deviation
         g.modality_of.push_back(recipe.coupling_modality());
         g.joint_of.push_back(pair.first);
       }

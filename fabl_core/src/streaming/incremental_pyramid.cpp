@@ -99,6 +99,8 @@ int IncrementalPyramid::velocity_width(int joints, const PyramidRecipe & recipe)
 IncrementalPyramid::IncrementalPyramid(int joints, int torso, const PyramidRecipe & recipe, int rebuild_interval)
 : joints_(joints), torso_(torso), j3_(3 * joints), width_(frame_width(joints, recipe)),
   vwidth_(velocity_width(joints, recipe)), values_per_segment_(width_ + vwidth_),
+  xwidth_(width_ - coupling_width(recipe)), xvwidth_(vwidth_ - coupling_width(recipe)),
+  extremes_per_segment_(xwidth_ + xvwidth_),
   recipe_(recipe), rebuild_interval_(rebuild_interval), segment_count_(recipe.segments()), capacity_(kInitialCapacity),
   turning_on_(recipe.has_angular_momentum())
 {
@@ -117,8 +119,8 @@ IncrementalPyramid::IncrementalPyramid(int joints, int torso, const PyramidRecip
     turning_.assign(static_cast<std::size_t>(capacity_) * j3_, 0.0);
     tmean_.assign(S * j3_, 0.0);
   }
-  low_.assign(static_cast<std::size_t>(values_per_segment_), 0.0);
-  high_.assign(static_cast<std::size_t>(values_per_segment_), 0.0);
+  low_.assign(static_cast<std::size_t>(extremes_per_segment_), 0.0);
+  high_.assign(static_cast<std::size_t>(extremes_per_segment_), 0.0);
   value_extremes_.resize(static_cast<std::size_t>(1) << (recipe.levels - 1));
   velocity_extremes_.resize(value_extremes_.size());
 }
@@ -378,8 +380,9 @@ void IncrementalPyramid::follow_window()
       }
       if (i >= first_finest && queued_extremes()) {
         const auto q = static_cast<std::size_t>(i - first_finest);
-        value_extremes_[q].move_to(have_[k].begin, have_[k].end, width_, [&](long t) {return values(t);});
-        velocity_extremes_[q].move_to(have_core_[k].begin, have_core_[k].end, vwidth_, [&](long t) {return velocity(t);});
+        // The couplings, last in each row, have no extremes.
+        value_extremes_[q].move_to(have_[k].begin, have_[k].end, xwidth_, [&](long t) {return values(t);});
+        velocity_extremes_[q].move_to(have_core_[k].begin, have_core_[k].end, xvwidth_, [&](long t) {return velocity(t);});
       }
     }
   }
@@ -456,35 +459,38 @@ std::vector<int> IncrementalPyramid::feature_order(int joints, const PyramidReci
 {
   // pyramid_features(): modality (pose, velocity, displacement, reach, pose products, velocity products),
   // coordinate, segment, then mean and deviation (then minimum and maximum); the angular momentum's means
-  // and the couplings (pose, velocity) last. Here: the statistic, segment, then [pose 3J | displacement 3J |
-  // reach J (| pose products 3J) (| pose couplings 3P) | velocity 3J (| velocity products 3J) (| velocity
-  // couplings 3P)], then the angular momentum's means.
+  // and the couplings (pose, velocity; mean and deviation) last. Here: the statistic, segment, then [pose 3J |
+  // displacement 3J | reach J (| pose products 3J) (| pose couplings 3P) | velocity 3J (| velocity products
+  // 3J) (| velocity couplings 3P)], the couplings only in the means and deviations; then the angular
+  // momentum's means.
   const int S = recipe.segments(), J = joints, j3 = 3 * J, stats = recipe.statistics(), per = stats * S;
-  const int w = frame_width(J, recipe), F = w + velocity_width(J, recipe), c3 = coupling_width(recipe);
+  const int c3 = coupling_width(recipe), w = frame_width(J, recipe), F = w + velocity_width(J, recipe);
   const int couplings = recipe.dimension(J) - recipe.coupling_dimension();   // their first feature there
-  std::vector<int> order(static_cast<std::size_t>(stats * S * F));
-  auto k = order.begin();
+  std::vector<int> order;
   for (int stat = 0; stat < stats; ++stat) {
+    // The extremes' rows hold no couplings: their velocities follow w - c3 values kept per frame.
+    const int cw = stat < 2 ? c3 : 0, wx = w - c3 + cw, Fx = F - 2 * c3 + 2 * cw;
     for (int i = 0; i < S; ++i) {
-      for (int o = 0; o < F; ++o) {
-        int base = 0, column = o;   // the modality's first feature in pyramid_features(), the coordinate in it
+      for (int o = 0; o < Fx; ++o) {
+        // The modality's first feature there, the coordinate in it, its features per coordinate and this one's.
+        int base = 0, column = o, stride = per, at = stats * i + stat;
         if (o < j3) {
         } else if (o < 2 * j3) {
           base = 6 * J * per, column = o - j3;
         } else if (o < 7 * J) {
           base = 9 * J * per, column = o - 2 * j3;
-        } else if (o < w - c3) {
+        } else if (o < wx - cw) {
           base = 10 * J * per, column = o - 7 * J;
-        } else if (o < w) {
-          base = couplings, column = o - (w - c3);
-        } else if (o < w + j3) {
-          base = 3 * J * per, column = o - w;
-        } else if (o < F - c3) {
-          base = 13 * J * per, column = o - w - j3;
+        } else if (o < wx) {
+          base = couplings, column = o - (wx - cw), stride = 2 * S, at = 2 * i + stat;
+        } else if (o < wx + j3) {
+          base = 3 * J * per, column = o - wx;
+        } else if (o < Fx - cw) {
+          base = 13 * J * per, column = o - wx - j3;
         } else {
-          base = couplings, column = c3 + o - (F - c3);
+          base = couplings, column = c3 + o - (Fx - cw), stride = 2 * S, at = 2 * i + stat;
         }
-        *k++ = base + column * per + stats * i + stat;
+        order.push_back(base + column * stride + at);
       }
     }
   }
@@ -539,19 +545,20 @@ void IncrementalPyramid::unordered_features(Out * out, bool coarse_means)
   for (int i = 0; i < segment_count_; ++i) {
     read_segment(i, scale, first, head, tail, i < unread ? nullptr : out + i * F, out + all + i * F);
   }
-  if (turning_on_) {read_angular_momentum(scale, head, tail, out + recipe_.statistics() * all);}
+  const int X = extremes_per_segment_, extremes = recipe_.extremes ? segment_count_ * X : 0;
+  if (turning_on_) {read_angular_momentum(scale, head, tail, out + 2 * all + 2 * extremes);}
   if (!recipe_.extremes) {return;}
   Out * minimum = out + 2 * all;
-  Out * maximum = out + 3 * all;
+  Out * maximum = minimum + extremes;
   const bool combined = finest_only();
   // Children before parents: a coarse segment of a combined window is the union of its two halves.
   for (int i = segment_count_ - 1; i >= 0; --i) {
-    Out * lo = minimum + i * F;
-    Out * hi = maximum + i * F;
+    Out * lo = minimum + i * X;
+    Out * hi = maximum + i * X;
     if (combined && i < coarse_segments(recipe_)) {
-      const Out * lo_a = minimum + (2 * i + 1) * F, * lo_b = minimum + (2 * i + 2) * F;
-      const Out * hi_a = maximum + (2 * i + 1) * F, * hi_b = maximum + (2 * i + 2) * F;
-      for (int k = 0; k < F; ++k) {
+      const Out * lo_a = minimum + (2 * i + 1) * X, * lo_b = minimum + (2 * i + 2) * X;
+      const Out * hi_a = maximum + (2 * i + 1) * X, * hi_b = maximum + (2 * i + 2) * X;
+      for (int k = 0; k < X; ++k) {
         lo[k] = std::min(lo_a[k], lo_b[k]);
         hi[k] = std::max(hi_a[k], hi_b[k]);
       }
@@ -566,7 +573,7 @@ void IncrementalPyramid::segment_extremes(int i, const double * head, const doub
 {
   const auto & r = have_[static_cast<std::size_t>(i)];
   const auto & c = have_core_[static_cast<std::size_t>(i)];
-  const int w = width_, vw = vwidth_;
+  const int w = xwidth_, vw = xvwidth_;   // the values with extremes: all but the couplings
   double * lo = low_.data();
   double * hi = high_.data();
   std::fill(lo + w, lo + w + vw, std::numeric_limits<double>::infinity());
@@ -591,7 +598,7 @@ template<typename Out>
 void IncrementalPyramid::read_extremes(double scale, const double * first, Out * minimum, Out * maximum) const
 {
   // The scalings of read_segment()'s means: positive factors, so they keep minima minima.
-  const int j3 = j3_, j6 = 2 * j3_, products = 7 * joints_, w = width_, vw = vwidth_;
+  const int j3 = j3_, j6 = 2 * j3_, products = 7 * joints_, w = xwidth_, vw = xvwidth_;
   const double scale2 = scale * scale;
   const auto put = [&](int k, double s, double offset) {
       minimum[k] = static_cast<Out>(s * (low_[static_cast<std::size_t>(k)] - offset));

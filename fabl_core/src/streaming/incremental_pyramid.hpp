@@ -29,7 +29,8 @@
 ///    velocity: its segment mean is mean(pose x velocity) - mean pose x mean(velocity), so the frames keep
 ///    pose x velocity (with the velocities' timing and one-sided ends) and the window's mean pose (the
 ///    whole window's pose mean) enters only when the features are read;
-///  - the extremes (PyramidRecipe::extremes), a segment's minimum and maximum of each value: a minimum
+///  - the extremes (PyramidRecipe::extremes), a segment's minimum and maximum of each value but the
+///    couplings (which have none): a minimum
 ///    cannot be updated when its frame leaves, so each finest segment keeps a queue of two stacks
 ///    (extremes_queue.hpp), O(coordinates) per frame amortised; the coarser segments' are the extremes of
 ///    their halves; a window shorter than the finest level (whose segments share frames) is scanned.
@@ -126,7 +127,7 @@ private:
     Out * mean, Out * deviation) const;
   /// With PyramidRecipe::extremes: segment i's minima and maxima of the values kept per frame and of the
   /// velocities (the core's, and the one-sided value of a window end the segment touches), unscaled, into
-  /// low_ and high_ [values_per_segment_]: from its queues (a finest segment, queued_extremes()) or by a
+  /// low_ and high_ [extremes_per_segment_]: from its queues (a finest segment, queued_extremes()) or by a
   /// pass over its frames in the ring.
   void segment_extremes(int i, const double * head, const double * tail);
   /// Whether the finest segments' extremes are followed by their queues: windows at least as long as the
@@ -146,6 +147,8 @@ private:
   int values_per_segment_;          // width_ + vwidth_: a segment's means, [rel | position - first | distance
                                     // (| rel products) (| rel couplings) | velocity (| velocity products)
                                     // (| velocity couplings)]
+  int xwidth_, xvwidth_;            // the values of each with extremes: all but the couplings (the last ones)
+  int extremes_per_segment_;        // xwidth_ + xvwidth_: a segment's minima (and maxima), in that order
   PyramidRecipe recipe_;
   int rebuild_interval_;
   int segment_count_;
@@ -165,7 +168,7 @@ private:
   std::vector<double> turning_scratch_;   // read_angular_momentum()'s [5 x 3J]
   int since_rebuild_{0};           // frames since the statistics were last computed from scratch
   std::vector<double> ends_, unordered_;   // ends_: [head vwidth | tail vwidth]
-  std::vector<double> low_, high_;   // [values_per_segment_] segment_extremes()' minima and maxima
+  std::vector<double> low_, high_;   // [extremes_per_segment_] segment_extremes()' minima and maxima
   /// Per finest segment: the extremes of its frames' values (have_) and of its core's velocities (have_core_).
   std::vector<ExtremesQueue> value_extremes_, velocity_extremes_;
   /// The statistics describe the window as it is (set by follow_window(), cleared

@@ -76,7 +76,7 @@ void add_model_options(CLI::App & app, ModelOptions & o)
   ->check(CLI::IsMember({"true", "false"}))->capture_default_str();
   app.add_option("--couplings", o.couplings, "Pyramid recipe: the left-right couplings, one more modality: per "
     "pair of mirrored joints (the layout's), the products of the right and left joints' pose (about the torso) "
-    "and of their velocities, axis by axis, with every statistic of every segment: whether two limbs move "
+    "and of their velocities, axis by axis, with each segment's mean and deviation: whether two limbs move "
     "together (a clap, a two-handed push) or against each other (walking, a throw). None for a layout without "
     "mirrored joints. true or false (false: the recipe before 2026-12-22, 11:00)")
   ->check(CLI::IsMember({"true", "false"}))->capture_default_str();

@@ -23,11 +23,13 @@
 /// vector: joint, axis (yz - zy, zx - xz, xy - yx), segment, means only.
 /// With couplings (pairs of mirrored joints, right and left), one more, after all of these:
 ///  (8) left-right couplings  pose_r,a pose_l,a and velocity_r,a velocity_l,a per axis a of each pair
-///                        (about the torso, scaled by 1 / s^2), every statistic of every segment
+///                        (about the torso, scaled by 1 / s^2), each segment's mean and deviation (no
+///                        extremes)
 /// Their means are the second moments between the two sides: whether two limbs move together (a clap, a
 /// push with both hands, a jump) or against each other (walking, jogging, a throw), which the per-joint
 /// values of a linear model do not see. The modality's features group with the pair's right joint. Layout:
-/// the pose couplings of every pair, then the velocity couplings, each by pair, axis, segment, statistic.
+/// the pose couplings of every pair, then the velocity couplings, each by pair, axis, segment, mean and
+/// deviation.
 /// With extremes, each segment's minimum and maximum of every value follow its mean and deviation: how
 /// high a hand rises, how far a foot reaches, which a mean and a spread blur when the movement is brief.
 /// Layout: modality, joint, axis, segment (level by level), then mean and standard deviation (then
@@ -85,12 +87,12 @@ struct PyramidRecipe
   /// Statistics per value and segment: mean and deviation (and minimum and maximum).
   int statistics() const {return extremes ? 4 : 2;}
   /// joints * (3 + 3 + 3 + 1 [+ 3 + 3]) * segments * statistics [+ joints * 3 * segments]
-  /// [+ pairs * (3 + 3) * segments * statistics]
+  /// [+ pairs * (3 + 3) * segments * 2]
   int dimension(int joints) const;
   /// The angular momentum's features, [joints * 3 * segments] (0 without it); they follow the uniform ones.
   int angular_momentum_dimension(int joints) const {return has_angular_momentum() ? joints * 3 * segments() : 0;}
   /// The left-right couplings' features (0 without them); they come last.
-  int coupling_dimension() const {return static_cast<int>(couplings.size()) * 6 * segments() * statistics();}
+  int coupling_dimension() const {return static_cast<int>(couplings.size()) * 6 * segments() * 2;}
 
 private:
   int modalities_before_couplings() const
