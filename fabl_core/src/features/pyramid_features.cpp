@@ -96,7 +96,7 @@ std::vector<JointPair> mirrored_joint_pairs(const JointLayout & layout, const st
   std::vector<JointPair> pairs;
   for (int j = 0; j < layout.size(); ++j) {
     const auto & joint = layout.joints[static_cast<std::size_t>(j)];
-    if (joint.side != BodySide::right || joint.mirror < 0) {continue;}
+    if (joint.side != BodySide::right || joint.mirror < 0 || joint.mirror >= layout.size()) {continue;}
     const int r = index[static_cast<std::size_t>(j)], l = index[static_cast<std::size_t>(joint.mirror)];
     if (r >= 0 && l >= 0) {pairs.emplace_back(r, l);}
   }
