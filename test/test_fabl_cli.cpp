@@ -124,6 +124,32 @@ TEST_F(FablCli, eval_json_reports_accuracies_confusion_and_folds)
   EXPECT_EQ(j["folds"][0]["test_samples"].get<int>(), 15);
 }
 
+TEST_F(FablCli, eval_actions_keeps_the_classes_given_in_their_order)
+{
+  const auto all = nlohmann::json::parse(run("-q eval --data " + data_.string() + " --json").out);
+  const auto names = all["classes"];
+  const auto r = run("-q eval --data " + data_.string() + " --actions '3," + names[0].get<std::string>() + "' --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["classes"].size(), 2u);
+  EXPECT_EQ(j["classes"][0], names[2]);
+  EXPECT_EQ(j["classes"][1], names[0]);
+  int total = 0;
+  for (const auto & row : j["confusion"]) {for (const auto & v : row) {total += v.get<int>();}}
+  EXPECT_EQ(total, 20);  // 2 subjects x 2 actions x 5 repetitions
+  const auto unknown = run("eval --data " + data_.string() + " --actions 2,waltz");
+  EXPECT_NE(unknown.exit_code, 0);
+  EXPECT_NE(unknown.err.find("--actions: 'waltz' is neither an action"), std::string::npos) << unknown.err;
+  EXPECT_NE(unknown.err.find("1 " + names[0].get<std::string>()), std::string::npos) << unknown.err;
+  const auto out_of_range = run("eval --data " + data_.string() + " --actions 0");
+  EXPECT_NE(out_of_range.err.find("'0' is neither"), std::string::npos) << out_of_range.err;
+  const auto twice = run("eval --data " + data_.string() + " --actions 2,2");
+  EXPECT_NE(twice.err.find("action '2' is given twice"), std::string::npos) << twice.err;
+  const auto none = run("eval --data " + data_.string() + " --actions 8");  // the idle class: no recordings here
+  EXPECT_NE(none.exit_code, 0);
+  EXPECT_NE(none.err.find("no recordings of these actions"), std::string::npos) << none.err;
+}
+
 TEST_F(FablCli, eval_paper_settings_and_ablations_run)
 {
   const auto r = run("-q eval --data " + data_.string() + " --recipe paper --intercept paper --gamma-joint 0.1 "

@@ -35,6 +35,9 @@ void add_data_options(CLI::App & app, DataOptions & o)
   ->check(CLI::IsMember({"baxter", "msr", "cad60", "utkinect", "generic"}))->capture_default_str();
   app.add_option("--subjects", o.subjects,
     "Use only these subjects' recordings, e.g. 1,3,5 (eval: a development protocol on training subjects only)");
+  app.add_option("--actions", o.actions,
+    "Use only these actions (classes), by name or 1-based number in the data set's list, e.g. 2,3,5 or "
+    "wave,clap; they are renumbered in the order given (eval: e.g. MSR's AS1 subset on training subjects only)");
   app.add_option("--map-to", o.map_to,
     "Down-sample every sequence onto this layout (e.g. openni15) by the recorded layout's maps_to entry");
   app.add_option("--data", o.data,
@@ -198,6 +201,10 @@ fabl_core::Dataset load_dataset(const DataOptions & o)
         return std::find(keep.begin(), keep.end(), s.subject) == keep.end();}), ds.sequences.end());
     if (ds.sequences.empty()) {throw fabl_core::ConfigError("--subjects " + o.subjects + ": no recordings of these subjects");}
   }
+  if (!o.actions.empty()) {
+    ds = subset(ds, parse_action_list(o.actions, ds, "--actions"));
+    if (ds.sequences.empty()) {throw fabl_core::ConfigError("--actions " + o.actions + ": no recordings of these actions");}
+  }
   if (!o.map_to.empty()) {
     const auto target = resolve_layout(o.map_to);
     for (auto & s : ds.sequences) {
@@ -300,6 +307,54 @@ std::vector<int> parse_subject_list(const std::string & text, const std::string 
     }
   }
   if (out.empty()) {throw fabl_core::ConfigError(option + ": no subjects given");}
+  return out;
+}
+
+fabl_core::Dataset subset(const fabl_core::Dataset & ds, const std::vector<int> & actions)
+{
+  fabl_core::Dataset out = ds;
+  out.sequences.clear();
+  out.class_names.clear();
+  for (int a : actions) {out.class_names.push_back(ds.class_names[static_cast<std::size_t>(a - 1)]);}
+  for (const auto & s : ds.sequences) {
+    const auto it = std::find(actions.begin(), actions.end(), s.label + 1);
+    if (it == actions.end()) {continue;}
+    auto copy = s;
+    copy.label = static_cast<int>(it - actions.begin());
+    out.sequences.push_back(std::move(copy));
+  }
+  return out;
+}
+
+std::vector<int> parse_action_list(const std::string & text, const fabl_core::Dataset & ds, const std::string & option)
+{
+  const auto & names = ds.class_names;
+  const auto listing = [&] {
+    std::string all;
+    for (std::size_t c = 0; c < names.size(); ++c) {all += fmt::format("{}{} {}", c ? ", " : "", c + 1, names[c]);}
+    return all;
+  };
+  std::vector<int> out;
+  std::stringstream ss(text);
+  for (std::string tok; std::getline(ss, tok, ','); ) {
+    int number = 0;
+    const auto named = std::find(names.begin(), names.end(), tok);
+    if (named != names.end()) {
+      number = static_cast<int>(named - names.begin()) + 1;
+    } else {
+      std::size_t used = 0;
+      try {number = std::stoi(tok, &used);} catch (const std::exception &) {used = 0;}
+      if (used == 0 || used != tok.size() || number < 1 || number > static_cast<int>(names.size())) {
+        throw fabl_core::ConfigError(option + ": '" + tok + "' is neither an action of the data set nor its number "
+                "(the actions: " + listing() + ")");
+      }
+    }
+    if (std::find(out.begin(), out.end(), number) != out.end()) {
+      throw fabl_core::ConfigError(option + ": action '" + tok + "' is given twice");
+    }
+    out.push_back(number);
+  }
+  if (out.empty()) {throw fabl_core::ConfigError(option + ": no actions given");}
   return out;
 }
 

@@ -23,6 +23,7 @@ struct DataOptions
   std::string sequences{"all"};   // msr: all, or 557 (the list most papers use)
   std::string map_to;             // empty: keep the recorded layout
   std::string subjects;           // empty: all; else keep only these subjects
+  std::string actions;            // empty: all; else keep only these classes (names or 1-based numbers)
   bool drop_nan_frames{false};    // generic: drop frames with NaN coordinates instead of refusing the file
 };
 
@@ -95,5 +96,12 @@ extern bool g_quiet;
 
 /// Parses "1,3,5" into subjects.
 std::vector<int> parse_subject_list(const std::string & text, const std::string & option);
+
+/// The classes of @p ds listed in @p actions (1-based, in that order), relabelled 0..k-1.
+fabl_core::Dataset subset(const fabl_core::Dataset & ds, const std::vector<int> & actions);
+
+/// The 1-based class numbers that @p text names (comma-separated class names or numbers) in @p ds; a name or
+/// number the data set does not have, or one given twice, is a ConfigError naming @p option.
+std::vector<int> parse_action_list(const std::string & text, const fabl_core::Dataset & ds, const std::string & option);
 
 }  // namespace fabl_cli

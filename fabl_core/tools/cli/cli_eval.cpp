@@ -52,23 +52,6 @@ const std::map<std::string, std::vector<int>> kMsrSubsets = {
   {"as3", {6, 14, 15, 16, 17, 18, 19, 20}},
 };
 
-/// The actions of @p ds listed in @p actions (1-based), relabelled 0..k-1.
-fabl_core::Dataset subset(const fabl_core::Dataset & ds, const std::vector<int> & actions)
-{
-  fabl_core::Dataset out = ds;
-  out.sequences.clear();
-  out.class_names.clear();
-  for (int a : actions) {out.class_names.push_back(ds.class_names[static_cast<std::size_t>(a - 1)]);}
-  for (const auto & s : ds.sequences) {
-    const auto it = std::find(actions.begin(), actions.end(), s.label + 1);
-    if (it == actions.end()) {continue;}
-    auto copy = s;
-    copy.label = static_cast<int>(it - actions.begin());
-    out.sequences.push_back(std::move(copy));
-  }
-  return out;
-}
-
 /// @p ds without the classes named in @p names, relabelled.
 fabl_core::Dataset without(const fabl_core::Dataset & ds, const std::vector<std::string> & names)
 {
@@ -178,6 +161,10 @@ void run_eval(const EvalArgs & a)
   const auto options = make_training_options(a.model, ds.layout);
   const std::string protocol = a.protocol.empty() ?
     (ds.name == "msr" ? "cs20" : ds.name == "generic" && !a.test_subjects.empty() ? "split" : "loso") : a.protocol;
+  if (!a.data.actions.empty() && protocol.rfind("as", 0) == 0) {
+    throw fabl_core::ConfigError("--actions with --protocol " + protocol + ": the protocol chooses MSR's actions itself "
+            "(use --protocol loso or cs20 with --actions)");
+  }
   const auto runs = runs_of(ds, protocol, a.test_subjects, a.data.data);
 
   // The paper's ablations: the full model, feature learning only (gamma_joint = 0) and body-part
