@@ -180,10 +180,17 @@ TEST_F(FablCli, train_then_predict_recognises_a_new_recording)
   EXPECT_EQ(given.out.find("selected by cross-validation"), std::string::npos) << given.out;
   EXPECT_NE(slurp(model).find("second_moments: true"), std::string::npos);
   EXPECT_NE(slurp(model).find("angular_momentum: true"), std::string::npos);   // with them, unless refused
+  EXPECT_NE(slurp(model).find("direction_histograms: true"), std::string::npos);   // likewise
   const auto products = run("-q train --data " + data_.string() + " --subjects 1 --second-moments true "
     "--angular-momentum false -o " + model);
   ASSERT_EQ(products.exit_code, 0) << products.err;
   EXPECT_NE(slurp(model).find("angular_momentum: false"), std::string::npos);
+  EXPECT_NE(slurp(model).find("direction_histograms: true"), std::string::npos);   // each refused on its own
+  const auto undirected = run("-q train --data " + data_.string() + " --subjects 1 --second-moments true "
+    "--direction-histograms false -o " + model);
+  ASSERT_EQ(undirected.exit_code, 0) << undirected.err;
+  EXPECT_NE(slurp(model).find("direction_histograms: false"), std::string::npos);
+  EXPECT_NE(slurp(model).find("angular_momentum: true"), std::string::npos);
   EXPECT_NE(slurp(model).find("couplings: true"), std::string::npos);   // the layout's mirrored pairs, by default
   const auto uncoupled = run("-q train --data " + data_.string() + " --subjects 1 --second-moments false "
     "--couplings false -o " + model);
@@ -197,7 +204,7 @@ TEST_F(FablCli, train_then_predict_recognises_a_new_recording)
   const auto bad = run("-q train --data " + data_.string() + " --mirror maybe -o " + model);
   EXPECT_NE(bad.exit_code, 0);
   EXPECT_NE(bad.err.find("--mirror"), std::string::npos) << bad.err;
-  for (const char * flag : {"--second-moments", "--extremes", "--angular-momentum", "--couplings"}) {
+  for (const char * flag : {"--second-moments", "--extremes", "--angular-momentum", "--direction-histograms", "--couplings"}) {
     const auto not_a_bool = run("-q train --data " + data_.string() + " " + flag + " maybe -o " + model);
     EXPECT_NE(not_a_bool.exit_code, 0) << flag;
     EXPECT_NE(not_a_bool.err.find(std::string(flag) + ": maybe not in {true,false}"), std::string::npos) << not_a_bool.err;

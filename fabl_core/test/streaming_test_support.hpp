@@ -43,11 +43,12 @@ inline std::shared_ptr<const fabl_core::FablModel> model()
 
 /// The default recipe: temporal-pyramid statistics, standardised; @p levels as `fabl train --levels`,
 /// @p second_moments and @p extremes as PyramidRecipe's.
-/// With @p second_moments, the angular momentum too unless @p angular_momentum is false (as the CLI's models).
+/// With @p second_moments, the angular momentum and the direction histograms too unless @p angular_momentum
+/// or @p direction_histograms is false (as the CLI's models).
 /// With @p couplings, the left-right couplings of the hand and the foot, made mirror images of each other
 /// for the purpose (the synthetic layout has no sides).
 inline std::shared_ptr<const fabl_core::FablModel> make_pyramid_model(int levels, bool second_moments = false,
-  bool extremes = false, bool angular_momentum = true, bool couplings = false)
+  bool extremes = false, bool angular_momentum = true, bool couplings = false, bool direction_histograms = true)
 {
   fabl_core::TrainingOptions o;
   o.kind = fabl_core::FeatureKind::pyramid;
@@ -56,6 +57,7 @@ inline std::shared_ptr<const fabl_core::FablModel> make_pyramid_model(int levels
   o.pyramid.second_moments = second_moments;
   o.pyramid.extremes = extremes;
   o.pyramid.angular_momentum = angular_momentum;
+  o.pyramid.direction_histograms = direction_histograms;
   o.couplings = couplings;
   o.standardize = true;
   auto ds = fabl_core::testing::synthetic_dataset(2, 4);

@@ -30,6 +30,17 @@ fabl_core::FablModel pyramid_model()
   return fabl_core::testing::synthetic_model(o);
 }
 
+/// parse_model(@p text, @p source) fails with a ParseError whose message names each of @p words.
+void expect_parse_error_naming(const std::string & text, const std::string & source, const std::vector<std::string> & words)
+{
+  try {
+    fabl_core::parse_model(text, source);
+    ADD_FAILURE() << source << " was taken";
+  } catch (const fabl_core::ParseError & e) {
+    for (const auto & w : words) {EXPECT_NE(std::string(e.what()).find(w), std::string::npos) << w << ": " << e.what();}
+  }
+}
+
 TEST(PyramidFeatures, layout_is_modality_joint_axis_segment_statistic)
 {
   const fabl_core::PyramidRecipe r;   // 3 levels: 7 segments, mean and spread
@@ -175,7 +186,7 @@ TEST(PyramidFeatures, angular_momentum_of_a_circle_and_of_a_line_by_hand)
   fabl_core::PyramidRecipe alone;
   alone.levels = 1;
   alone.angular_momentum = true;
-  EXPECT_EQ(alone.dimension(3), (fabl_core::PyramidRecipe{1, false, false, false, {}}.dimension(3)));
+  EXPECT_EQ(alone.dimension(3), (fabl_core::PyramidRecipe{1, false, false, false, false, {}}.dimension(3)));
 }
 
 TEST(PyramidFeatures, left_right_couplings_by_hand)
@@ -454,13 +465,145 @@ TEST(PyramidFeatures, angular_momentum_round_trips_and_older_model_files_have_no
   const auto p = lone.find(off);
   ASSERT_NE(p, std::string::npos);
   lone.replace(p, off.size(), "angular_momentum: true");
-  try {
-    fabl_core::parse_model(lone, "lone.yaml");
-    ADD_FAILURE() << "angular_momentum without second_moments was taken";
-  } catch (const fabl_core::ParseError & e) {
-    EXPECT_NE(std::string(e.what()).find("second_moments"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("lone.yaml"), std::string::npos) << e.what();
+  expect_parse_error_naming(lone, "lone.yaml", {"second_moments"});
+}
+
+TEST(PyramidFeatures, direction_histograms_by_hand)
+{
+  // One joint's velocity at a time, straight into direction_histograms(): along +x the xy and xz planes
+  // see angle 0, (atan2 + pi) / (2 pi / 8) = 4, all of its length in direction 4; the yz plane sees none.
+  constexpr int B = fabl_core::kDirectionBins;
+  ASSERT_EQ(B, 8);
+  double h[fabl_core::kDirectionsPerJoint];
+  const auto histogram = [&](double x, double y, double z) {
+      const double v[3] = {x, y, z};
+      fabl_core::direction_histograms(v, 1, h);
+    };
+  const auto sum = [&] {double s = 0; for (double x : h) {s += x;} return s;};
+  histogram(0.5, 0.0, 0.0);
+  EXPECT_DOUBLE_EQ(h[0 * B + 4], 0.5);   // xy
+  EXPECT_DOUBLE_EQ(h[1 * B + 4], 0.5);   // xz
+  EXPECT_DOUBLE_EQ(sum(), 1.0);
+  // 22.5 degrees in the xy plane, half way between directions 4 and 5; up along z only the planes with z.
+  histogram(std::cos(M_PI / 8), std::sin(M_PI / 8), 0.0);
+  EXPECT_NEAR(h[4], 0.5, kTight);
+  EXPECT_NEAR(h[5], 0.5, kTight);
+  histogram(0.0, 0.0, 2.0);
+  EXPECT_DOUBLE_EQ(h[1 * B + 6], 2.0);   // xz: atan2(2, 0) = pi / 2
+  EXPECT_DOUBLE_EQ(h[2 * B + 6], 2.0);   // yz
+  EXPECT_DOUBLE_EQ(sum(), 4.0);
+  // Either side of -x (atan2 = pi or -pi) is direction 0: no jump where the angle wraps round.
+  histogram(-1.0, 1e-12, 0.0);
+  EXPECT_NEAR(h[0], 1.0, 1e-9);
+  histogram(-1.0, -1e-12, 0.0);
+  EXPECT_NEAR(h[0], 1.0, 1e-9);
+  histogram(0.0, 0.0, 0.0);
+  EXPECT_DOUBLE_EQ(sum(), 0.0);
+
+  // In the features: joint 1 draws an L in 40 frames, 20 along +x then 20 along +y (torso still at the
+  // origin, 2 levels). Its xy histogram's first half is direction 4, its second direction 6 (atan2 = pi/2).
+  constexpr int T = 40;
+  fabl_core::SkeletonSequence s;
+  s.joint_count = 2;
+  s.positions = fabl_core::FrameMatrix::Zero(T, 6);
+  for (int t = 0; t < T; ++t) {
+    s.positions.block<1, 3>(t, 3) << 0.5 + 0.01 * std::min(t, 20), 0.3 + 0.01 * std::max(0, t - 20), 0.2;
+    s.timestamps.push_back(t);
   }
+  fabl_core::PyramidRecipe with;
+  with.levels = 2;
+  with.second_moments = with.angular_momentum = with.direction_histograms = true;
+  fabl_core::PyramidRecipe without = with;
+  without.direction_histograms = false;
+  const auto f = fabl_core::pyramid_features(s, 0, with);
+  const int d = without.dimension(2), S = 3;
+  ASSERT_EQ(with.direction_dimension(2), 2 * fabl_core::kDirectionsPerJoint * S);
+  ASSERT_EQ(f.size(), d + with.direction_dimension(2));
+  ASSERT_EQ(with.dimension(2), f.size());
+  // The rest is the vector without them: they follow the angular momentum's means.
+  EXPECT_LT((f.head(d) - fabl_core::pyramid_features(s, 0, without)).cwiseAbs().maxCoeff(), kTight);
+  std::vector<double> sizes;   // the body size: the median of the mean joint distance to the torso
+  for (int t = 0; t < T; ++t) {sizes.push_back(s.positions.block<1, 3>(t, 3).norm() / 2);}
+  std::nth_element(sizes.begin(), sizes.begin() + T / 2, sizes.end());
+  const double size = sizes[T / 2];
+  // Joint j, plane q, direction k, segment i: d + ((j * 3 + q) * B + k) * S + i. Segment 1 (frames 0-19)
+  // moves along +x at 0.01 a frame; segment 2 (20-39) along +y, but for frame 20, the corner, whose central
+  // difference (0.005, 0.005) is at 45 degrees: direction 5.
+  const auto at = [&](int j, int q, int k, int i) {return f(d + ((j * 3 + q) * B + k) * S + i);};
+  const double corner = 0.005 * std::sqrt(2.0);
+  EXPECT_NEAR(at(1, 0, 4, 1), 0.01 / size, 1e-12);
+  EXPECT_NEAR(at(1, 0, 6, 1), 0.0, 1e-12);
+  EXPECT_NEAR(at(1, 0, 6, 2), 0.01 * 19 / 20 / size, 1e-12);
+  EXPECT_NEAR(at(1, 0, 5, 2), corner / 20 / size, 1e-12);
+  EXPECT_NEAR(at(1, 0, 4, 2), 0.0, 1e-12);
+  EXPECT_NEAR(at(1, 0, 4, 0), 0.01 * 20 / 40 / size, 1e-12);   // the whole: both halves
+  EXPECT_NEAR(at(1, 0, 5, 0), corner / 40 / size, 1e-12);
+  EXPECT_NEAR(at(1, 0, 6, 0), 0.01 * 19 / 40 / size, 1e-12);
+  // In the yz plane +y is angle 0, direction 4, and the corner's projection (0.005, 0) is too.
+  EXPECT_NEAR(at(1, 2, 4, 2), (0.01 * 19 + 0.005) / 20 / size, 1e-12);
+  for (int k = 0; k < B; ++k) {EXPECT_EQ(at(0, 0, k, 0), 0.0) << "the torso does not move";}
+  // Their groups: a modality of their own after the angular momentum's, by joint; named in reports.
+  const auto g = fabl_core::pyramid_feature_groups(with, 2);
+  ASSERT_EQ(g.dimension(), f.size());
+  EXPECT_EQ(with.direction_modality(), fabl_core::kAngularMomentumModality + 1);
+  EXPECT_EQ(g.modality_count, with.direction_modality() + 1);
+  EXPECT_EQ(g.modality_of[static_cast<std::size_t>(d + 3 * B * S)], with.direction_modality());
+  EXPECT_EQ(g.joint_of[static_cast<std::size_t>(d + 3 * B * S)], 1);
+  EXPECT_EQ(g.joint_of[static_cast<std::size_t>(d + 3 * B * S - 1)], 0);
+  EXPECT_EQ(with.modality_name(with.direction_modality()), "direction_histograms");
+  // Without the angular momentum they take its place; without the second moments they are not there.
+  auto alone = with;
+  alone.angular_momentum = false;
+  EXPECT_EQ(alone.direction_modality(), fabl_core::kPyramidModalityCount);
+  EXPECT_EQ(alone.modality_name(fabl_core::kPyramidModalityCount), "direction_histograms");
+  EXPECT_EQ(pyramid_feature_groups(alone, 2).modality_count, fabl_core::kPyramidModalityCount + 1);
+  auto none = with;
+  none.second_moments = false;
+  EXPECT_EQ(none.dimension(2), (fabl_core::PyramidRecipe{2, false, false, false, false, {}}.dimension(2)));
+}
+
+TEST(PyramidFeatures, direction_histograms_round_trip_and_older_model_files_have_none)
+{
+  fabl_core::TrainingOptions o;
+  o.kind = fabl_core::FeatureKind::pyramid;
+  o.recipe.name = "pyramid";
+  o.standardize = true;
+  o.pyramid.second_moments = o.pyramid.angular_momentum = o.pyramid.direction_histograms = true;
+  const auto with = fabl_core::testing::synthetic_model(o);
+  const auto text = fabl_core::model_to_yaml(with);
+  const auto back = fabl_core::parse_model(text, "with.yaml");
+  EXPECT_TRUE(back.pyramid.has_direction_histograms());
+  EXPECT_EQ(back.feature_dimension(), with.feature_dimension());
+  for (int c = 0; c < 3; ++c) {EXPECT_EQ(back.classify(fabl_core::testing::synthetic_skeleton(c, 4, 6)).label, c);}
+  // Every file before the key had none.
+  o.pyramid.direction_histograms = false;
+  const auto before = fabl_core::model_to_yaml(fabl_core::testing::synthetic_model(o));
+  const std::string off = "direction_histograms: false";
+  const auto at = before.find(off);
+  ASSERT_NE(at, std::string::npos);
+  std::string old = before;
+  const auto line = old.rfind('\n', at) + 1;
+  old.erase(line, old.find('\n', at) - line + 1);
+  EXPECT_FALSE(fabl_core::parse_model(old, "old.yaml").pyramid.has_direction_histograms());
+  // Claimed where the weights lack them, denied where they have them, or not a bool: refused.
+  std::string wrong = before;
+  wrong.replace(at, off.size(), "direction_histograms: true");
+  expect_parse_error_naming(wrong, "wrong.yaml", {"wrong.yaml"});
+  const auto on = text.find("direction_histograms: true");
+  ASSERT_NE(on, std::string::npos);
+  std::string denied = text;
+  denied.replace(on, std::string("direction_histograms: true").size(), "direction_histograms: false");
+  expect_parse_error_naming(denied, "denied.yaml", {"denied.yaml"});
+  std::string bad = text;
+  bad.replace(on, std::string("direction_histograms: true").size(), "direction_histograms: 2");
+  expect_parse_error_naming(bad, "bad.yaml", {"direction_histograms", "bad.yaml:"});
+  // Without the second moments the key may not say true.
+  const auto plain = fabl_core::model_to_yaml(pyramid_model());
+  std::string lone = plain;
+  const auto p = lone.find(off);
+  ASSERT_NE(p, std::string::npos);
+  lone.replace(p, off.size(), "direction_histograms: true");
+  expect_parse_error_naming(lone, "lone.yaml", {"recipe.direction_histograms", "second_moments", "lone.yaml"});
 }
 
 TEST(PyramidFeatures, couplings_round_trip_and_older_model_files_have_none)
@@ -496,14 +639,7 @@ TEST(PyramidFeatures, couplings_round_trip_and_older_model_files_have_none)
   // true on a layout with no mirrored pair: refused, naming the key, the layout and the file.
   std::string lone = plain;
   lone.replace(at, off.size(), "couplings: true");
-  try {
-    fabl_core::parse_model(lone, "lone.yaml");
-    ADD_FAILURE() << "couplings without mirrored joints were taken";
-  } catch (const fabl_core::ParseError & e) {
-    EXPECT_NE(std::string(e.what()).find("recipe.couplings"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("three_joints"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("lone.yaml"), std::string::npos) << e.what();
-  }
+  expect_parse_error_naming(lone, "lone.yaml", {"recipe.couplings", "three_joints", "lone.yaml"});
   // false where the weights have them, or a value that is not a bool: refused.
   std::string wrong = text;
   const auto on = wrong.find("couplings: true");

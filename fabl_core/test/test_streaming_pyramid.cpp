@@ -14,19 +14,24 @@ namespace
 using namespace streaming_test;
 
 /// The pyramid recipe's optional statistics, every combination: second moments (with or without the
-/// angular momentum), extremes; and the left-right couplings alone, with the extremes, and with everything.
+/// angular momentum and the direction histograms, each alone or both), extremes; and the left-right
+/// couplings alone, with the extremes, and with everything.
 struct Variant
 {
-  bool second_moments, extremes, angular_momentum, couplings;
+  bool second_moments, extremes, angular_momentum, directions, couplings;
   std::string name() const
   {
-    return std::string(second_moments ? (angular_momentum ? "second moments, angular momentum, " : "second moments, ") : "") +
+    return std::string(second_moments ? "second moments, " : "") +
+           (second_moments && angular_momentum ? "angular momentum, " : "") +
+           (second_moments && directions ? "direction histograms, " : "") +
            (extremes ? "extremes, " : "") + (couplings ? "couplings, " : "");
   }
 };
-const Variant kVariants[] = {{false, false, false, false}, {true, false, false, false}, {true, false, true, false},
-  {false, true, false, false}, {true, true, false, false}, {true, true, true, false}, {false, false, false, true},
-  {false, true, false, true}, {true, true, true, true}};
+const Variant kVariants[] = {{false, false, false, false, false}, {true, false, false, false, false},
+  {true, false, true, false, false}, {true, false, false, true, false}, {true, false, true, true, false},
+  {false, true, false, false, false}, {true, true, false, false, false}, {true, true, true, true, false},
+  {true, true, false, true, false}, {false, false, false, false, true}, {false, true, false, false, true},
+  {true, true, true, true, true}};
 
 TEST(StreamingRecognizer, pyramid_windows_equal_the_batch_features)
 {
@@ -48,7 +53,8 @@ TEST(StreamingRecognizer, pyramid_windows_equal_the_batch_features)
   // The angular momentum's running means too (with the second moments and extremes, as the CLI's models).
   StreamingRecognizer a(make_pyramid_model(3, true, true), s);
   expect_matches_batch(a, 9, seq, seq.timestamps, s);
-  // And the left-right couplings' per-frame values (the CLI's models have them too).
+  // And the left-right couplings' per-frame values (the CLI's models have them too), with the direction
+  // histograms' running means.
   StreamingRecognizer c(make_pyramid_model(3, true, true, true, true), s);
   expect_matches_batch(c, 10, seq, seq.timestamps, s);
 }
@@ -63,7 +69,7 @@ TEST(StreamingRecognizer, pyramid_windows_of_every_short_length_equal_the_batch_
       StreamingSettings s;
       s.window_frames = window;
       s.stride = window % 2 + 1;
-      StreamingRecognizer r(make_pyramid_model(3, v.second_moments, v.extremes, v.angular_momentum, v.couplings), s);
+      StreamingRecognizer r(make_pyramid_model(3, v.second_moments, v.extremes, v.angular_momentum, v.couplings, v.directions), s);
       const auto seq = stream(2);
       expect_matches_batch(r, 1, seq, seq.timestamps, s);
     }
@@ -80,7 +86,7 @@ TEST(StreamingRecognizer, pyramids_of_every_depth_equal_the_batch_features)
       for (int window : {3, 20}) {
         StreamingSettings s;
         s.window_frames = window;
-        StreamingRecognizer r(make_pyramid_model(levels, v.second_moments, v.extremes, v.angular_momentum, v.couplings), s);
+        StreamingRecognizer r(make_pyramid_model(levels, v.second_moments, v.extremes, v.angular_momentum, v.couplings, v.directions), s);
         const auto seq = stream(2);
         expect_matches_batch(r, 1, seq, seq.timestamps, s);
       }
@@ -111,6 +117,7 @@ std::shared_ptr<const fabl_core::FablModel> random_pyramid_model(int joints, int
   m->pyramid.second_moments = v.second_moments;
   m->pyramid.extremes = v.extremes;
   m->pyramid.angular_momentum = v.angular_momentum;
+  m->pyramid.direction_histograms = v.directions;
   m->recipe.name = "pyramid";
   m->layout.name = "random";
   for (int j = 0; j < joints; ++j) {m->layout.joints.push_back({"j" + std::to_string(j), j == 0 ? -1 : 0});}

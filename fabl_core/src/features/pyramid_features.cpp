@@ -79,12 +79,33 @@ void PyramidRecipe::validate() const
 int PyramidRecipe::dimension(int joints) const
 {
   return joints * (kValuesPerJoint + (second_moments ? kProductsPerJoint : 0)) * segments() * statistics() +
-         angular_momentum_dimension(joints) + coupling_dimension();
+         angular_momentum_dimension(joints) + direction_dimension(joints) + coupling_dimension();
 }
 
 std::string PyramidRecipe::modality_name(int m) const
 {
-  return has_couplings() && m == coupling_modality() ? "left_right_couplings" : fabl_core::modality_name(m);
+  if (has_couplings() && m == coupling_modality()) {return "left_right_couplings";}
+  if (has_direction_histograms() && m == direction_modality()) {return "direction_histograms";}
+  return fabl_core::modality_name(m);
+}
+
+void direction_histograms(const double * velocity, int joints, double * out)
+{
+  static constexpr int kPlanes[3][2] = {{0, 1}, {0, 2}, {1, 2}};
+  std::fill(out, out + kDirectionsPerJoint * joints, 0.0);
+  for (int j = 0; j < joints; ++j) {
+    for (int q = 0; q < 3; ++q) {
+      const double a = velocity[3 * j + kPlanes[q][0]], b = velocity[3 * j + kPlanes[q][1]];
+      const double r = std::hypot(a, b);
+      if (!(r > 0.0)) {continue;}
+      const double u = (std::atan2(b, a) + M_PI) * (kDirectionBins / (2.0 * M_PI));   // in [0, bins]
+      const int k = std::min(kDirectionBins - 1, static_cast<int>(u));
+      const double f = u - k;
+      double * h = out + kDirectionsPerJoint * j + kDirectionBins * q;
+      h[k] += r * (1.0 - f);
+      h[(k + 1) % kDirectionBins] += r * f;
+    }
+  }
 }
 
 std::vector<JointPair> mirrored_joint_pairs(const JointLayout & layout, const std::vector<int> & joints)
@@ -183,6 +204,21 @@ Eigen::VectorXd pyramid_features(const SkeletonSequence & s, int torso, const Py
       }
     }
   }
+  if (recipe.has_direction_histograms()) {
+    // Of the scaled velocity: the lengths scale by 1 / s as the other first-order values, the angles not.
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rows = v[1];
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> directions(T, kDirectionsPerJoint * J);
+    for (int t = 0; t < T; ++t) {direction_histograms(rows.row(t).data(), J, directions.row(t).data());}
+    for (int col = 0; col < directions.cols(); ++col) {
+      for (int level = 0; level < recipe.levels; ++level) {
+        for (int p = 0; p < (1 << level); ++p) {
+          int begin = 0, end = 0;
+          pyramid_segment(T, level, p, begin, end);
+          f(offset++) = directions.col(col).segment(begin, end - begin).mean();
+        }
+      }
+    }
+  }
   if (recipe.has_couplings()) {
     // Mean and deviation only: as good on the training subjects as all four statistics, and half the cost.
     summarise(left_right_couplings(v[0], recipe.couplings), false);
@@ -211,6 +247,14 @@ GroupStructure pyramid_feature_groups(const PyramidRecipe & recipe, int joints)
     for (int j = 0; j < joints; ++j) {
       for (int k = 0; k < 3 * recipe.segments(); ++k) {
         g.modality_of.push_back(kAngularMomentumModality);
+        g.joint_of.push_back(j);
+      }
+    }
+  }
+  if (recipe.has_direction_histograms()) {   // means only, after the angular momentum's
+    for (int j = 0; j < joints; ++j) {
+      for (int k = 0; k < kDirectionsPerJoint * recipe.segments(); ++k) {
+        g.modality_of.push_back(recipe.direction_modality());
         g.joint_of.push_back(j);
       }
     }

@@ -67,6 +67,7 @@ std::string model_to_yaml(const FablModel & m)
     out << YAML::Key << "second_moments" << YAML::Value << m.pyramid.second_moments;
     out << YAML::Key << "extremes" << YAML::Value << m.pyramid.extremes;
     out << YAML::Key << "angular_momentum" << YAML::Value << m.pyramid.has_angular_momentum();
+    out << YAML::Key << "direction_histograms" << YAML::Value << m.pyramid.has_direction_histograms();
     out << YAML::Key << "couplings" << YAML::Value << m.pyramid.has_couplings();   // of the layout's mirrored pairs
   }
   out << YAML::EndMap;
@@ -155,7 +156,7 @@ FablModel parse_model_unguarded(const std::string & text, const std::string & sr
 
   const YAML::Node recipe = require(src, root, "recipe");
   reject_unknown_keys(src, recipe, {"name", "kind", "bins", "shrink_bins", "levels", "second_moments", "extremes",
-    "angular_momentum", "couplings"}, "recipe");
+    "angular_momentum", "direction_histograms", "couplings"}, "recipe");
   m.recipe.name = get<std::string>(src, recipe, "name", "a string");
   if (recipe["kind"]) {
     const auto kind = get<std::string>(src, recipe, "kind", "histogram or pyramid");
@@ -172,6 +173,12 @@ FablModel parse_model_unguarded(const std::string & text, const std::string & sr
     m.pyramid.angular_momentum = recipe["angular_momentum"] && get<bool>(src, recipe, "angular_momentum", "true or false");
     if (m.pyramid.angular_momentum && !m.pyramid.second_moments) {
       fail(src, recipe["angular_momentum"], "key 'recipe.angular_momentum': true needs 'second_moments: true' (it is one of the second moments)");
+    }
+    m.pyramid.direction_histograms = recipe["direction_histograms"] &&
+      get<bool>(src, recipe, "direction_histograms", "true or false");
+    if (m.pyramid.direction_histograms && !m.pyramid.second_moments) {
+      fail(src, recipe["direction_histograms"], "key 'recipe.direction_histograms': true needs 'second_moments: true' "
+        "(they are chosen with the second moments)");
     }
     try {
       m.pyramid.validate();

@@ -102,7 +102,8 @@ IncrementalPyramid::IncrementalPyramid(int joints, int torso, const PyramidRecip
   xwidth_(width_ - coupling_width(recipe)), xvwidth_(vwidth_ - coupling_width(recipe)),
   extremes_per_segment_(xwidth_ + xvwidth_),
   recipe_(recipe), rebuild_interval_(rebuild_interval), segment_count_(recipe.segments()), capacity_(kInitialCapacity),
-  turning_on_(recipe.has_angular_momentum())
+  turning_on_(recipe.has_angular_momentum()),
+  dwidth_(recipe.has_direction_histograms() ? kDirectionsPerJoint * joints : 0)
 {
   const auto S = static_cast<std::size_t>(segment_count_);
   values_.assign(static_cast<std::size_t>(capacity_) * width_, 0.0);
@@ -119,6 +120,8 @@ IncrementalPyramid::IncrementalPyramid(int joints, int torso, const PyramidRecip
     turning_.assign(static_cast<std::size_t>(capacity_) * j3_, 0.0);
     tmean_.assign(S * j3_, 0.0);
   }
+  directions_.assign(static_cast<std::size_t>(capacity_) * dwidth_, 0.0);
+  dmean_.assign(S * dwidth_, 0.0);
   low_.assign(static_cast<std::size_t>(extremes_per_segment_), 0.0);
   high_.assign(static_cast<std::size_t>(extremes_per_segment_), 0.0);
   value_extremes_.resize(static_cast<std::size_t>(1) << (recipe.levels - 1));
@@ -178,17 +181,20 @@ void IncrementalPyramid::grow()
   std::vector<double> velocity(static_cast<std::size_t>(cap) * vwidth_);
   std::vector<double> body(static_cast<std::size_t>(cap)), stamp(static_cast<std::size_t>(cap));
   std::vector<double> turning(turning_on_ ? static_cast<std::size_t>(cap) * j3_ : 0);
+  std::vector<double> directions(static_cast<std::size_t>(cap) * dwidth_);
   for (long f = oldest; f < frames_; ++f) {
     const auto from = static_cast<std::size_t>(slot(f)), to = static_cast<std::size_t>(f % cap);
     std::copy_n(&values_[from * width_], width_, &values[to * width_]);
     std::copy_n(&velocity_[from * vwidth_], vwidth_, &velocity[to * vwidth_]);
     if (turning_on_) {std::copy_n(&turning_[from * j3_], j3_, &turning[to * j3_]);}
+    std::copy_n(&directions_[from * dwidth_], dwidth_, &directions[to * dwidth_]);
     body[to] = body_[from];
     stamp[to] = stamp_[from];
   }
   values_.swap(values);
   velocity_.swap(velocity);
   turning_.swap(turning);
+  directions_.swap(directions);
   body_.swap(body);
   stamp_.swap(stamp);
   capacity_ = cap;
@@ -217,6 +223,7 @@ void IncrementalPyramid::push(double stamp, const double * x)
     if (turning_on_) {
       joint_cross_products(values(f - 1), v, joints_, &turning_[static_cast<std::size_t>(slot(f - 1)) * j3_]);
     }
+    if (dwidth_ > 0) {direction_histograms(v, joints_, &directions_[static_cast<std::size_t>(slot(f - 1)) * dwidth_]);}
   }
   body_[s] = body;
   stamp_[s] = stamp;
@@ -370,13 +377,18 @@ void IncrementalPyramid::follow_window()
       const auto k = static_cast<std::size_t>(i);
       move_range(have_[k], {start_ + b, start_ + e}, rebuild, width_, [&](long t) {return values(t);},
         &mean_[k * width_], &m2_[k * width_]);
-      // Central differences exist for window positions 1 .. T-2. Pose x velocity follows the same frames.
-      Range turning_had = have_core_[k];
+      // Central differences exist for window positions 1 .. T-2. Pose x velocity and the direction
+      // histograms follow the same frames.
+      Range turning_had = have_core_[k], directions_had = have_core_[k];
       move_range(have_core_[k], {start_ + std::max(b, 1), start_ + std::min(e, T - 1)}, rebuild, vwidth_,
         [&](long t) {return velocity(t);}, &vmean_[k * vwidth_], &vm2_[k * vwidth_]);
       if (turning_on_) {
         move_range(turning_had, have_core_[k], rebuild, j3_, [&](long t) {return turning(t);},
           &tmean_[k * j3_], nullptr);
+      }
+      if (dwidth_ > 0) {
+        move_range(directions_had, have_core_[k], rebuild, dwidth_, [&](long t) {return directions(t);},
+          &dmean_[k * dwidth_], nullptr);
       }
       if (i >= first_finest && queued_extremes()) {
         const auto q = static_cast<std::size_t>(i - first_finest);
@@ -451,6 +463,10 @@ void IncrementalPyramid::combine_coarse_segments()
     if (turning_on_ && ca + cb > 0) {
       combine_statistics(ca, &tmean_[a * j3_], nullptr, cb, &tmean_[b * j3_], nullptr, j3_, &tmean_[k * j3_], nullptr);
     }
+    if (dwidth_ > 0 && ca + cb > 0) {
+      const std::size_t d = dwidth_;
+      combine_statistics(ca, &dmean_[a * d], nullptr, cb, &dmean_[b * d], nullptr, dwidth_, &dmean_[k * d], nullptr);
+    }
     have_core_[k] = join(have_core_[a], have_core_[b]);
   }
 }
@@ -494,10 +510,16 @@ std::vector<int> IncrementalPyramid::feature_order(int joints, const PyramidReci
       }
     }
   }
-  // The angular momentum's means, segment by segment here, coordinate by coordinate there; last here.
-  const int turning = couplings - recipe.angular_momentum_dimension(J), S_ = recipe.has_angular_momentum() ? S : 0;
+  // The angular momentum's means, then the direction histograms', segment by segment here, coordinate by
+  // coordinate there; last here.
+  const int directions = couplings - recipe.direction_dimension(J);
+  const int turning = directions - recipe.angular_momentum_dimension(J), S_ = recipe.has_angular_momentum() ? S : 0;
   for (int i = 0; i < S_; ++i) {
     for (int o = 0; o < j3; ++o) {order.push_back(turning + o * S + i);}
+  }
+  const int D = recipe.has_direction_histograms() ? kDirectionsPerJoint * J : 0;
+  for (int i = 0; i < (D > 0 ? S : 0); ++i) {
+    for (int o = 0; o < D; ++o) {order.push_back(directions + o * S + i);}
   }
   return order;
 }
@@ -547,6 +569,9 @@ void IncrementalPyramid::unordered_features(Out * out, bool coarse_means)
   }
   const int X = extremes_per_segment_, extremes = recipe_.extremes ? segment_count_ * X : 0;
   if (turning_on_) {read_angular_momentum(scale, head, tail, out + 2 * all + 2 * extremes);}
+  if (dwidth_ > 0) {
+    read_direction_histograms(scale, head, tail, out + 2 * all + 2 * extremes + (turning_on_ ? segment_count_ * j3_ : 0));
+  }
   if (!recipe_.extremes) {return;}
   Out * minimum = out + 2 * all;
   Out * maximum = minimum + extremes;
@@ -657,6 +682,37 @@ FABL_DISPATCH void IncrementalPyramid::read_angular_momentum(double scale, const
     }
     joint_cross_products(centre, v, joints_, cross);
     for (int q = 0; q < j3; ++q) {out[i * j3 + q] = static_cast<Out>(scale2 * (pv[q] - cross[q]));}
+  }
+}
+
+template<typename Out>
+void IncrementalPyramid::read_direction_histograms(double scale, const double * head, const double * tail, Out * out)
+{
+  // Each segment's mean over its core's histograms joined with those of the one-sided velocities at a
+  // window end it touches (read_segment()'s joining); the lengths scale by 1 / s.
+  const int D = dwidth_;
+  directions_scratch_.resize(static_cast<std::size_t>(2 * D));
+  double * head_d = directions_scratch_.data();
+  double * tail_d = head_d + D;
+  direction_histograms(head, joints_, head_d);
+  direction_histograms(tail, joints_, tail_d);
+  for (int i = 0; i < segment_count_; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const auto & r = have_[k];
+    const auto & c = have_core_[k];
+    const long n = r.end - r.begin, nc = std::max(0L, c.end - c.begin);
+    const bool at_head = r.begin == start_, at_tail = r.end == frames_;
+    Out * o = out + static_cast<std::size_t>(i) * D;
+    if (n == 1) {   // one frame: its own value (a window end's one-sided one)
+      const double * one = at_head ? head_d : at_tail ? tail_d : directions(r.begin);
+      for (int q = 0; q < D; ++q) {o[q] = static_cast<Out>(scale * one[q]);}
+      continue;
+    }
+    const double inv_n = 1.0 / static_cast<double>(n);
+    const double wc = scale * static_cast<double>(nc) * inv_n, wh = at_head ? scale * inv_n : 0.0,
+      wt = at_tail ? scale * inv_n : 0.0;
+    const double * __restrict cd = &dmean_[k * static_cast<std::size_t>(D)];
+    for (int q = 0; q < D; ++q) {o[q] = static_cast<Out>(wc * cd[q] + wh * head_d[q] + wt * tail_d[q]);}
   }
 }
 

@@ -29,6 +29,9 @@
 ///    velocity: its segment mean is mean(pose x velocity) - mean pose x mean(velocity), so the frames keep
 ///    pose x velocity (with the velocities' timing and one-sided ends) and the window's mean pose (the
 ///    whole window's pose mean) enters only when the features are read;
+///  - the direction histograms (PyramidRecipe::has_direction_histograms()), of the central-difference
+///    velocities: per-frame values kept like pose x velocity, segment means only, the one-sided ends'
+///    histograms joined when read;
 ///  - the extremes (PyramidRecipe::extremes), a segment's minimum and maximum of each value but the
 ///    couplings (which have none): a minimum
 ///    cannot be updated when its frame leaves, so each finest segment keeps a queue of two stacks
@@ -97,9 +100,13 @@ private:
   const double * values(long frame) const {return &values_[static_cast<std::size_t>(slot(frame)) * width_];}
   const double * velocity(long frame) const {return &velocity_[static_cast<std::size_t>(slot(frame)) * vwidth_];}
   const double * turning(long frame) const {return &turning_[static_cast<std::size_t>(slot(frame)) * j3_];}
+  const double * directions(long frame) const {return &directions_[static_cast<std::size_t>(slot(frame)) * dwidth_];}
   /// The angular momentum's segment means, scaled, [segments x 3J] segment by segment, into @p out.
   template<typename Out>
   void read_angular_momentum(double scale, const double * head, const double * tail, Out * out);
+  /// The direction histograms' segment means, scaled, [segments x dwidth_] segment by segment, into @p out.
+  template<typename Out>
+  void read_direction_histograms(double scale, const double * head, const double * tail, Out * out);
   void frame_values(const double * x, double * row, double & body) const;
   /// The oldest frame the window or the statistics still need.
   long oldest_needed() const;
@@ -166,6 +173,10 @@ private:
   std::vector<double> turning_;     // [cap x 3J], pose x central-difference velocity, with velocity_
   std::vector<double> tmean_;       // [segments x 3J], mean of turning_ over the cores, have_core_
   std::vector<double> turning_scratch_;   // read_angular_momentum()'s [5 x 3J]
+  int dwidth_;                      // the direction histograms' values per frame (0 without them)
+  std::vector<double> directions_;  // [cap x dwidth], of the central-difference velocity, with velocity_
+  std::vector<double> dmean_;       // [segments x dwidth], their means over the cores, have_core_
+  std::vector<double> directions_scratch_;   // read_direction_histograms()'s [2 x dwidth]
   int since_rebuild_{0};           // frames since the statistics were last computed from scratch
   std::vector<double> ends_, unordered_;   // ends_: [head vwidth | tail vwidth]
   std::vector<double> low_, high_;   // [extremes_per_segment_] segment_extremes()' minima and maxima

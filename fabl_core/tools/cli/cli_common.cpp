@@ -77,6 +77,11 @@ void add_model_options(CLI::App & app, ModelOptions & o)
   app.add_option("--angular-momentum", o.angular_momentum, "Pyramid recipe: whether the second moments include "
     "the angular momentum (false: the products alone, as models before 2026-12-22). true or false")
   ->check(CLI::IsMember({"true", "false"}))->capture_default_str();
+  app.add_option("--direction-histograms", o.direction_histograms, "Pyramid recipe: whether the second moments "
+    "include the direction histograms: per joint and plane (xy, xz, yz), the velocity's length split between the "
+    "nearest two of 8 directions, segment means only (a histogram of oriented displacements: a tick, an X and a "
+    "circle move in different directions). true or false (false: the second moments before 2026-12-22, 15:00)")
+  ->check(CLI::IsMember({"true", "false"}))->capture_default_str();
   app.add_option("--couplings", o.couplings, "Pyramid recipe: the left-right couplings, one more modality: per "
     "pair of mirrored joints (the layout's), the products of the right and left joints' pose (about the torso) "
     "and of their velocities, axis by axis, with each segment's mean and deviation: whether two limbs move "
@@ -272,6 +277,7 @@ fabl_core::TrainingOptions make_training_options(const ModelOptions & o, const f
     t.pyramid.second_moments = o.second_moments.value_or(false);
     t.pyramid.extremes = o.extremes;
     t.pyramid.angular_momentum = o.angular_momentum;   // with the second moments, whenever they are in
+    t.pyramid.direction_histograms = o.direction_histograms;   // likewise
     t.couplings = o.couplings;
     t.standardize = true;
   }

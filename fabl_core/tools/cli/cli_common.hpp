@@ -58,6 +58,7 @@ struct ModelOptions
   std::optional<bool> second_moments;     // unset: chosen by inner cross-validation (selection_grid())
   bool extremes{true};                    // PyramidRecipe::extremes
   bool angular_momentum{true};            // PyramidRecipe::angular_momentum (with the second moments)
+  bool direction_histograms{true};        // PyramidRecipe::direction_histograms (with the second moments)
   bool couplings{true};                   // TrainingOptions::couplings
   int keep_joints{0};
   std::string ranges_csv;

@@ -42,6 +42,7 @@ nlohmann::json evaluation_to_json(const fabl_core::EvaluationResult & r, const f
     j["settings"]["second_moments"] = o.pyramid.second_moments;
     j["settings"]["extremes"] = o.pyramid.extremes;
     j["settings"]["angular_momentum"] = o.pyramid.angular_momentum;
+    j["settings"]["direction_histograms"] = o.pyramid.direction_histograms;
     j["settings"]["couplings"] = o.couplings;
     j["settings"]["keep_joints"] = o.keep_joints;
   }

@@ -21,8 +21,15 @@
 /// A circle sweeps area in one sense all the time; a line drawn to and fro, an X or a wave sweeps almost
 /// none: the products see the plane of a movement, this its turning. It follows all the others in the
 /// vector: joint, axis (yz - zy, zx - xz, xy - yx), segment, means only.
+/// and with direction_histograms as well (also one of the second moments),
+///  (8) direction histograms  per joint and plane (xy, xz, yz), the length of the velocity's projection
+///                        split between the two nearest of 8 directions (kDirectionBins) by its angle:
+///                        each segment's mean only, the histogram of oriented displacements (Gowayyed et
+///                        al., IJCAI 2013) weighted by speed. A tick, an X and a circle drawn in one plane
+///                        have much the same second moments; the directions they move in, and how long in
+///                        each, tell them apart. Joint, plane, direction, segment, means only, after (7).
 /// With couplings (pairs of mirrored joints, right and left), one more, after all of these:
-///  (8) left-right couplings  pose_r,a pose_l,a and velocity_r,a velocity_l,a per axis a of each pair
+///  (9) left-right couplings  pose_r,a pose_l,a and velocity_r,a velocity_l,a per axis a of each pair
 ///                        (about the torso, scaled by 1 / s^2), each segment's mean and deviation (no
 ///                        extremes)
 /// Their means are the second moments between the two sides: whether two limbs move together (a clap, a
@@ -57,6 +64,17 @@ constexpr int kPyramidModalityCount = kModalityCount + 2;
 /// The angular momentum's modality (PyramidRecipe::angular_momentum), after the products.
 constexpr int kAngularMomentumModality = kPyramidModalityCount;
 
+/// Directions of modality (8) per plane of a joint's velocity (8: 45 degrees apart).
+constexpr int kDirectionBins = 8;
+/// Modality (8)'s values per joint and frame: 3 planes of kDirectionBins.
+constexpr int kDirectionsPerJoint = 3 * kDirectionBins;
+
+/// Modality (8) of one frame: per joint of @p velocity [3J] and plane (xy, xz, yz), the length r of the
+/// projection (a, b) split between directions k and k + 1 (mod kDirectionBins) of the angle
+/// atan2(b, a) + pi = (k + f) 2 pi / kDirectionBins: r (1 - f) and r f, the others 0. Into @p out
+/// [kDirectionsPerJoint J], joint, plane, direction. Continuous in the velocity; r scales with it.
+void direction_histograms(const double * velocity, int joints, double * out);
+
 /// A joint and its mirror image (right, left), indices of the sequence's joints.
 using JointPair = std::pair<int, int>;
 
@@ -69,6 +87,9 @@ struct PyramidRecipe
   /// them: it is one of the second moments, chosen with them). True in the CLI's recipes; false in the
   /// struct and in model files without the key.
   bool angular_momentum{false};
+  /// With second_moments, modality (8) too, the direction histograms' segment means (chosen with them, as
+  /// angular_momentum). True in the CLI's recipes; false in the struct and in model files without the key.
+  bool direction_histograms{false};
   /// Modality (8), the left-right couplings of these pairs of mirrored joints (empty: none). FablModel fills
   /// it from its layout's mirrors (mirrored_joint_pairs()); model files say only whether it is there.
   std::vector<JointPair> couplings;
@@ -84,19 +105,30 @@ struct PyramidRecipe
   std::string modality_name(int m) const;
   /// Whether modality (7) is in the features: angular_momentum and second_moments.
   bool has_angular_momentum() const {return second_moments && angular_momentum;}
+  /// Whether modality (8) is in the features: direction_histograms and second_moments.
+  bool has_direction_histograms() const {return second_moments && direction_histograms;}
+  /// The direction histograms' modality (when has_direction_histograms()): after the angular momentum's.
+  int direction_modality() const {return has_angular_momentum() ? kAngularMomentumModality + 1 : kPyramidModalityCount;}
   /// Statistics per value and segment: mean and deviation (and minimum and maximum).
   int statistics() const {return extremes ? 4 : 2;}
   /// joints * (3 + 3 + 3 + 1 [+ 3 + 3]) * segments * statistics [+ joints * 3 * segments]
-  /// [+ pairs * (3 + 3) * segments * 2]
+  /// [+ joints * 24 * segments] [+ pairs * (3 + 3) * segments * 2]
   int dimension(int joints) const;
   /// The angular momentum's features, [joints * 3 * segments] (0 without it); they follow the uniform ones.
   int angular_momentum_dimension(int joints) const {return has_angular_momentum() ? joints * 3 * segments() : 0;}
+  /// The direction histograms' features, [joints * kDirectionsPerJoint * segments] (0 without them); they
+  /// follow the angular momentum's.
+  int direction_dimension(int joints) const
+  {
+    return has_direction_histograms() ? joints * kDirectionsPerJoint * segments() : 0;
+  }
   /// The left-right couplings' features (0 without them); they come last.
   int coupling_dimension() const {return static_cast<int>(couplings.size()) * 6 * segments() * 2;}
 
 private:
   int modalities_before_couplings() const
   {
+    if (has_direction_histograms()) {return direction_modality() + 1;}
     return has_angular_momentum() ? kAngularMomentumModality + 1 : second_moments ? kPyramidModalityCount : kModalityCount;
   }
 };
