@@ -484,10 +484,31 @@ TEST(PyramidFeatures, direction_histograms_by_hand)
   EXPECT_DOUBLE_EQ(h[0 * B + 4], 0.5);   // xy
   EXPECT_DOUBLE_EQ(h[1 * B + 4], 0.5);   // xz
   EXPECT_DOUBLE_EQ(sum(), 1.0);
-  // 22.5 degrees in the xy plane, half way between directions 4 and 5; up along z only the planes with z.
+  // 22.5 degrees in the xy plane, between directions 4 and 5: the share of 5 is tan(22.5 degrees); at 45
+  // degrees all of it; at 67.5 degrees between 5 and 6 the share of 6 is 1 - tan(22.5 degrees).
   histogram(std::cos(M_PI / 8), std::sin(M_PI / 8), 0.0);
-  EXPECT_NEAR(h[4], 0.5, kTight);
-  EXPECT_NEAR(h[5], 0.5, kTight);
+  EXPECT_NEAR(h[4], 1 - std::tan(M_PI / 8), kTight);
+  EXPECT_NEAR(h[5], std::tan(M_PI / 8), kTight);
+  histogram(1.0, 1.0, 0.0);
+  EXPECT_NEAR(h[5], std::sqrt(2.0), kTight);
+  EXPECT_NEAR(h[4] + h[6], 0.0, kTight);
+  histogram(std::cos(3 * M_PI / 8), std::sin(3 * M_PI / 8), 0.0);
+  EXPECT_NEAR(h[5], std::tan(M_PI / 8), kTight);
+  EXPECT_NEAR(h[6], 1 - std::tan(M_PI / 8), kTight);
+  // Every direction k at angle -pi + k pi / 4 is all in bin k, in each octant's order.
+  for (int k = 0; k < B; ++k) {
+    const double angle = -M_PI + k * M_PI / 4;
+    histogram(std::cos(angle), std::sin(angle), 0.0);
+    EXPECT_NEAR(h[k], 1.0, 1e-12) << "direction " << k;
+    // The lengths in the three planes: 1 in xy, |cos| in xz, |sin| in yz.
+    EXPECT_NEAR(sum(), 1 + std::abs(std::cos(angle)) + std::abs(std::sin(angle)), 1e-12) << "direction " << k;
+    // Either side of it by a little: almost all still in k, the rest in the neighbour on that side.
+    for (const double side : {-1e-7, 1e-7}) {
+      histogram(std::cos(angle + side), std::sin(angle + side), 0.0);
+      EXPECT_NEAR(h[k], 1.0, 1e-6) << "direction " << k << " side " << side;
+      EXPECT_GT(h[(k + (side > 0 ? 1 : B - 1)) % B], 0.0) << "direction " << k << " side " << side;
+    }
+  }
   histogram(0.0, 0.0, 2.0);
   EXPECT_DOUBLE_EQ(h[1 * B + 6], 2.0);   // xz: atan2(2, 0) = pi / 2
   EXPECT_DOUBLE_EQ(h[2 * B + 6], 2.0);   // yz

@@ -91,19 +91,29 @@ std::string PyramidRecipe::modality_name(int m) const
 
 void direction_histograms(const double * velocity, int joints, double * out)
 {
+  static_assert(kDirectionBins == 8, "the octants below are 8 directions");
   static constexpr int kPlanes[3][2] = {{0, 1}, {0, 2}, {1, 2}};
+  // The octant [k, k + 1) of (a, b), by (b < 0, a < 0, |b| > |a|): directions 0 (-a), 2 (-b), 4 (+a),
+  // 6 (+b) and the diagonals between. The ratio t = min / max of |a| and |b| stands in for the angle
+  // (atan2 costs ~20 ns, three times per joint and plane at each frame): 0 on an axis, 1 on a diagonal,
+  // so the share f of direction k + 1 is t in an octant that starts on an axis and 1 - t in one that
+  // starts on a diagonal; continuous across every boundary, -a's two sides included.
+  static constexpr int kOctant[8] = {4, 5, 7, 6, 3, 2, 0, 1};
+  static constexpr bool kFromDiagonal[8] = {false, true, true, false, true, false, false, true};
   std::fill(out, out + kDirectionsPerJoint * joints, 0.0);
   for (int j = 0; j < joints; ++j) {
     for (int q = 0; q < 3; ++q) {
       const double a = velocity[3 * j + kPlanes[q][0]], b = velocity[3 * j + kPlanes[q][1]];
-      const double r = std::hypot(a, b);
+      const double r = std::sqrt(a * a + b * b);
       if (!(r > 0.0)) {continue;}
-      const double u = (std::atan2(b, a) + M_PI) * (kDirectionBins / (2.0 * M_PI));   // in [0, bins]
-      const int k = std::min(kDirectionBins - 1, static_cast<int>(u));
-      const double f = u - k;
+      const double x = std::abs(a), y = std::abs(b);
+      const bool steep = y > x;
+      const int o = (b < 0 ? 4 : 0) + (a < 0 ? 2 : 0) + (steep ? 1 : 0);
+      const double t = steep ? x / y : y / x;
+      const double f = kFromDiagonal[o] ? 1.0 - t : t;
       double * h = out + kDirectionsPerJoint * j + kDirectionBins * q;
-      h[k] += r * (1.0 - f);
-      h[(k + 1) % kDirectionBins] += r * f;
+      h[kOctant[o]] += r * (1.0 - f);
+      h[(kOctant[o] + 1) % kDirectionBins] += r * f;
     }
   }
 }

@@ -70,7 +70,8 @@ void add_model_options(CLI::App & app, ModelOptions & o)
     "(xy, xz, yz) of its pose and of its velocity, as two more modalities, whose means are the joint's second "
     "moments: the direction of a movement, which the per-axis statistics miss; and a third, the angular momentum "
     "(pose - its mean) x velocity, segment means only: whether a joint turns (a circle) or goes to and fro (see "
-    "--angular-momentum; true or false). Default: chosen "
+    "--angular-momentum); and the direction histograms, how long each joint moves in each direction (see "
+    "--direction-histograms). true or false. Default: chosen "
     "by an inner cross-validation on the training subjects, one fit with and one without per inner fold, kept "
     "if better by more than the standard error of the fold-by-fold differences")
   ->check(CLI::IsMember({"true", "false"}));
@@ -80,7 +81,7 @@ void add_model_options(CLI::App & app, ModelOptions & o)
   app.add_option("--direction-histograms", o.direction_histograms, "Pyramid recipe: whether the second moments "
     "include the direction histograms: per joint and plane (xy, xz, yz), the velocity's length split between the "
     "nearest two of 8 directions, segment means only (a histogram of oriented displacements: a tick, an X and a "
-    "circle move in different directions). true or false (false: the second moments before 2026-12-22, 15:00)")
+    "circle move in different directions). true or false (false: the second moments before 2026-12-22, 14:15)")
   ->check(CLI::IsMember({"true", "false"}))->capture_default_str();
   app.add_option("--couplings", o.couplings, "Pyramid recipe: the left-right couplings, one more modality: per "
     "pair of mirrored joints (the layout's), the products of the right and left joints' pose (about the torso) "

@@ -23,7 +23,8 @@
 /// vector: joint, axis (yz - zy, zx - xz, xy - yx), segment, means only.
 /// and with direction_histograms as well (also one of the second moments),
 ///  (8) direction histograms  per joint and plane (xy, xz, yz), the length of the velocity's projection
-///                        split between the two nearest of 8 directions (kDirectionBins) by its angle:
+///                        split between the two nearest of 8 directions (kDirectionBins) by its angle
+///                        (direction_histograms()):
 ///                        each segment's mean only, the histogram of oriented displacements (Gowayyed et
 ///                        al., IJCAI 2013) weighted by speed. A tick, an X and a circle drawn in one plane
 ///                        have much the same second moments; the directions they move in, and how long in
@@ -70,8 +71,10 @@ constexpr int kDirectionBins = 8;
 constexpr int kDirectionsPerJoint = 3 * kDirectionBins;
 
 /// Modality (8) of one frame: per joint of @p velocity [3J] and plane (xy, xz, yz), the length r of the
-/// projection (a, b) split between directions k and k + 1 (mod kDirectionBins) of the angle
-/// atan2(b, a) + pi = (k + f) 2 pi / kDirectionBins: r (1 - f) and r f, the others 0. Into @p out
+/// projection (a, b) split between the directions k and k + 1 (mod 8) either side of it, direction k at
+/// angle atan2(b, a) = -pi + k pi / 4 (0: -a, 2: -b, 4: +a, 6: +b): r (1 - f) and r f, the others 0. The share
+/// f grows from 0 to 1 across the octant as the ratio of the smaller to the larger of |a| and |b| does (the
+/// tangent of the angle from the octant's axis; exact at every multiple of 45 degrees). Into @p out
 /// [kDirectionsPerJoint J], joint, plane, direction. Continuous in the velocity; r scales with it.
 void direction_histograms(const double * velocity, int joints, double * out);
 
