@@ -30,6 +30,14 @@ fabl_core::FablModel pyramid_model()
   return fabl_core::testing::synthetic_model(o);
 }
 
+/// @p text without the whole line (indentation included) on which @p at lies: a model file from before a key.
+std::string without_line(std::string text, std::size_t at)
+{
+  const auto line = text.rfind('\n', at) + 1;
+  text.erase(line, text.find('\n', at) - line + 1);
+  return text;
+}
+
 /// parse_model(@p text, @p source) fails with a ParseError whose message names each of @p words.
 void expect_parse_error_naming(const std::string & text, const std::string & source, const std::vector<std::string> & words)
 {
@@ -412,9 +420,7 @@ void expect_optional_recipe_flag(const std::string & key, bool fabl_core::Pyrami
   const std::string off = key + ": false";
   const auto at = plain.find(off);
   ASSERT_NE(at, std::string::npos);
-  std::string old = plain;
-  const auto line = old.rfind('\n', at) + 1;   // with its indentation
-  old.erase(line, old.find('\n', at) - line + 1);
+  const auto old = without_line(plain, at);
   EXPECT_FALSE(fabl_core::parse_model(old, "old.yaml").pyramid.*flag);
   std::string wrong = plain;
   wrong.replace(at, off.size(), key + ": true");
@@ -447,9 +453,7 @@ TEST(PyramidFeatures, angular_momentum_round_trips_and_older_model_files_have_no
   const std::string off = "angular_momentum: false";
   const auto at = products.find(off);
   ASSERT_NE(at, std::string::npos);
-  std::string old = products;
-  const auto line = old.rfind('\n', at) + 1;
-  old.erase(line, old.find('\n', at) - line + 1);
+  const auto old = without_line(products, at);
   const auto old_model = fabl_core::parse_model(old, "old.yaml");
   EXPECT_FALSE(old_model.pyramid.has_angular_momentum());
   // Claimed where the weights do not have it: refused, as is a value that is not true or false.
@@ -602,9 +606,7 @@ TEST(PyramidFeatures, direction_histograms_round_trip_and_older_model_files_have
   const std::string off = "direction_histograms: false";
   const auto at = before.find(off);
   ASSERT_NE(at, std::string::npos);
-  std::string old = before;
-  const auto line = old.rfind('\n', at) + 1;
-  old.erase(line, old.find('\n', at) - line + 1);
+  const auto old = without_line(before, at);
   EXPECT_FALSE(fabl_core::parse_model(old, "old.yaml").pyramid.has_direction_histograms());
   // Claimed where the weights lack them, denied where they have them, or not a bool: refused.
   std::string wrong = before;
@@ -653,9 +655,7 @@ TEST(PyramidFeatures, couplings_round_trip_and_older_model_files_have_none)
   const std::string off = "couplings: false";
   const auto at = plain.find(off);
   ASSERT_NE(at, std::string::npos);
-  std::string old = plain;   // a file from before the key: none
-  const auto line = old.rfind('\n', at) + 1;
-  old.erase(line, old.find('\n', at) - line + 1);
+  const auto old = without_line(plain, at);   // a file from before the key: none
   EXPECT_FALSE(fabl_core::parse_model(old, "old.yaml").pyramid.has_couplings());
   // true on a layout with no mirrored pair: refused, naming the key, the layout and the file.
   std::string lone = plain;

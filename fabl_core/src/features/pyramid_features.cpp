@@ -186,6 +186,18 @@ Eigen::VectorXd pyramid_features(const SkeletonSequence & s, int torso, const Py
         }
       }
     };
+  // The mean alone of every segment of each column of @p values, column by column.
+  const auto segment_means = [&](const auto & values) {
+      for (int col = 0; col < values.cols(); ++col) {
+        for (int level = 0; level < recipe.levels; ++level) {
+          for (int p = 0; p < (1 << level); ++p) {
+            int begin = 0, end = 0;
+            pyramid_segment(T, level, p, begin, end);
+            f(offset++) = values.col(col).segment(begin, end - begin).mean();
+          }
+        }
+      }
+    };
   for (const auto & values : v) {summarise(values, recipe.extremes);}
   if (recipe.has_angular_momentum()) {
     // (pose - its mean over the sequence) x velocity, segment means: the sequence's mean, not the
@@ -204,30 +216,14 @@ Eigen::VectorXd pyramid_features(const SkeletonSequence & s, int torso, const Py
         turning(t, 3 * j + 2) = px * vy - py * vx;
       }
     }
-    for (int col = 0; col < turning.cols(); ++col) {
-      for (int level = 0; level < recipe.levels; ++level) {
-        for (int p = 0; p < (1 << level); ++p) {
-          int begin = 0, end = 0;
-          pyramid_segment(T, level, p, begin, end);
-          f(offset++) = turning.col(col).segment(begin, end - begin).mean();
-        }
-      }
-    }
+    segment_means(turning);
   }
   if (recipe.has_direction_histograms()) {
     // Of the scaled velocity: the lengths scale by 1 / s as the other first-order values, the angles not.
     Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rows = v[1];
     Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> directions(T, kDirectionsPerJoint * J);
     for (int t = 0; t < T; ++t) {direction_histograms(rows.row(t).data(), J, directions.row(t).data());}
-    for (int col = 0; col < directions.cols(); ++col) {
-      for (int level = 0; level < recipe.levels; ++level) {
-        for (int p = 0; p < (1 << level); ++p) {
-          int begin = 0, end = 0;
-          pyramid_segment(T, level, p, begin, end);
-          f(offset++) = directions.col(col).segment(begin, end - begin).mean();
-        }
-      }
-    }
+    segment_means(directions);
   }
   if (recipe.has_couplings()) {
     // Mean and deviation only: as good on the training subjects as all four statistics, and half the cost.

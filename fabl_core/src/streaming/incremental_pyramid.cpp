@@ -637,6 +637,17 @@ void IncrementalPyramid::read_extremes(double scale, const double * first, Out *
   for (int k = j3; k < vw; ++k) {put(w + k, scale2, 0.0);}
 }
 
+IncrementalPyramid::EndShares IncrementalPyramid::end_shares(int i) const
+{
+  const auto & r = have_[static_cast<std::size_t>(i)];
+  const auto & c = have_core_[static_cast<std::size_t>(i)];
+  const long n = r.end - r.begin, nc = std::max(0L, c.end - c.begin);
+  const bool at_head = r.begin == start_, at_tail = r.end == frames_;
+  if (n == 1) {return {at_head ? 0 : at_tail ? 1 : 2, 0.0, 0.0, 0.0};}
+  const double inv_n = 1.0 / static_cast<double>(n);
+  return {-1, static_cast<double>(nc) * inv_n, at_head ? inv_n : 0.0, at_tail ? inv_n : 0.0};
+}
+
 template<typename Out>
 FABL_DISPATCH void IncrementalPyramid::read_angular_momentum(double scale, const double * head, const double * tail, Out * out)
 {
@@ -655,19 +666,13 @@ FABL_DISPATCH void IncrementalPyramid::read_angular_momentum(double scale, const
   joint_cross_products(values(frames_ - 1), tail, joints_, tail_turn);
   for (int i = 0; i < segment_count_; ++i) {
     const auto k = static_cast<std::size_t>(i);
-    const auto & r = have_[k];
-    const auto & c = have_core_[k];
-    const long n = r.end - r.begin, nc = std::max(0L, c.end - c.begin);
-    const bool at_head = r.begin == start_, at_tail = r.end == frames_;
-    if (n == 1) {   // one frame: its own value (a window end's one-sided one)
-      const double * one = at_head ? head : at_tail ? tail : velocity(r.begin);
+    const auto w = end_shares(i);
+    if (w.single >= 0) {
+      const double * one = w.single == 0 ? head : w.single == 1 ? tail : velocity(have_[k].begin);
       std::copy_n(one, j3, v);
-      joint_cross_products(values(r.begin), one, joints_, pv);
+      joint_cross_products(values(have_[k].begin), one, joints_, pv);
     } else {
-      // Shares of the core and of each end in the segment's n frames (a core of no frames has share 0;
-      // its statistics are then stale but finite).
-      const double inv_n = 1.0 / static_cast<double>(n), wc = static_cast<double>(nc) * inv_n;
-      const double wh = at_head ? inv_n : 0.0, wt = at_tail ? inv_n : 0.0;
+      const double wc = w.core, wh = w.head, wt = w.tail;
       const double * __restrict cv = &vmean_[k * vwidth_];
       const double * __restrict cpv = &tmean_[k * j3];
       const double * __restrict h = head;
@@ -698,19 +703,14 @@ void IncrementalPyramid::read_direction_histograms(double scale, const double * 
   direction_histograms(tail, joints_, tail_d);
   for (int i = 0; i < segment_count_; ++i) {
     const auto k = static_cast<std::size_t>(i);
-    const auto & r = have_[k];
-    const auto & c = have_core_[k];
-    const long n = r.end - r.begin, nc = std::max(0L, c.end - c.begin);
-    const bool at_head = r.begin == start_, at_tail = r.end == frames_;
+    const auto w = end_shares(i);
     Out * o = out + static_cast<std::size_t>(i) * D;
-    if (n == 1) {   // one frame: its own value (a window end's one-sided one)
-      const double * one = at_head ? head_d : at_tail ? tail_d : directions(r.begin);
+    if (w.single >= 0) {
+      const double * one = w.single == 0 ? head_d : w.single == 1 ? tail_d : directions(have_[k].begin);
       for (int q = 0; q < D; ++q) {o[q] = static_cast<Out>(scale * one[q]);}
       continue;
     }
-    const double inv_n = 1.0 / static_cast<double>(n);
-    const double wc = scale * static_cast<double>(nc) * inv_n, wh = at_head ? scale * inv_n : 0.0,
-      wt = at_tail ? scale * inv_n : 0.0;
+    const double wc = scale * w.core, wh = scale * w.head, wt = scale * w.tail;
     const double * __restrict cd = &dmean_[k * static_cast<std::size_t>(D)];
     for (int q = 0; q < D; ++q) {o[q] = static_cast<Out>(wc * cd[q] + wh * head_d[q] + wt * tail_d[q]);}
   }

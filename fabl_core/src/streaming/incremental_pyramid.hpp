@@ -101,6 +101,16 @@ private:
   const double * velocity(long frame) const {return &velocity_[static_cast<std::size_t>(slot(frame)) * vwidth_];}
   const double * turning(long frame) const {return &turning_[static_cast<std::size_t>(slot(frame)) * j3_];}
   const double * directions(long frame) const {return &directions_[static_cast<std::size_t>(slot(frame)) * dwidth_];}
+  /// How segment i's mean of a per-frame value joins its core's running mean with the one-sided values of
+  /// the window ends it touches. A segment of one frame is that frame's value: @p single 0 the head's, 1 the
+  /// tail's, 2 that of frame have_[i].begin. Otherwise (single -1) core, head and tail are their shares of
+  /// its frames (a core of no frames has share 0; its statistics are then stale but finite).
+  struct EndShares
+  {
+    int single;
+    double core, head, tail;
+  };
+  EndShares end_shares(int i) const;
   /// The angular momentum's segment means, scaled, [segments x 3J] segment by segment, into @p out.
   template<typename Out>
   void read_angular_momentum(double scale, const double * head, const double * tail, Out * out);
