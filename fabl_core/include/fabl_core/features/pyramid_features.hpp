@@ -93,7 +93,7 @@ struct PyramidRecipe
   /// With second_moments, modality (8) too, the direction histograms' segment means (chosen with them, as
   /// angular_momentum). True in the CLI's recipes; false in the struct and in model files without the key.
   bool direction_histograms{false};
-  /// Modality (8), the left-right couplings of these pairs of mirrored joints (empty: none). FablModel fills
+  /// Modality (9), the left-right couplings of these pairs of mirrored joints (empty: none). FablModel fills
   /// it from its layout's mirrors (mirrored_joint_pairs()); model files say only whether it is there.
   std::vector<JointPair> couplings;
 
