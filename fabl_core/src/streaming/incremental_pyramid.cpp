@@ -187,7 +187,7 @@ void IncrementalPyramid::grow()
     std::copy_n(&values_[from * width_], width_, &values[to * width_]);
     std::copy_n(&velocity_[from * vwidth_], vwidth_, &velocity[to * vwidth_]);
     if (turning_on_) {std::copy_n(&turning_[from * j3_], j3_, &turning[to * j3_]);}
-    std::copy_n(&directions_[from * dwidth_], dwidth_, &directions[to * dwidth_]);
+    if (dwidth_ > 0) {std::copy_n(&directions_[from * dwidth_], dwidth_, &directions[to * dwidth_]);}
     body[to] = body_[from];
     stamp[to] = stamp_[from];
   }
