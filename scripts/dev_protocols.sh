@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The three protocols on which changes to the default recipe are decided, made of training subjects only
+# The six protocols on which changes to the default recipe are decided, made of training subjects only
 # (no test subject of any test protocol in the README is touched): leave one subject out on MSR Action3D
 # cs20's 5 training subjects (1,3,5,7,9), on UTKinect's odd subjects and on its even subjects; and, on the
 # same 5 MSR subjects, within each of the AS1, AS2 and AS3 action subsets (--actions). Prints each mean
