@@ -1,6 +1,7 @@
 #include "fabl_core/learning/training.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <string>
 #include <utility>
 
@@ -53,6 +54,13 @@ void check_temporal_crop(double fraction)
 {
   if (!(fraction >= 0.0 && fraction < 0.5)) {
     throw InvalidInput("temporal_crop = " + std::to_string(fraction) + ", expected a fraction in [0, 0.5)");
+  }
+}
+
+void check_feature_clip(double clip)
+{
+  if (!(std::isfinite(clip) && clip >= 0.0)) {
+    throw InvalidInput("feature_clip = " + std::to_string(clip) + ", expected a number >= 0 (0: no clamping)");
   }
 }
 
@@ -122,6 +130,7 @@ FablModel untrained_model(
   options.solver.validate();
   layout.validate();
   check_temporal_crop(options.temporal_crop);
+  check_feature_clip(options.feature_clip);
 
   FablModel model;
   model.layout = layout;
@@ -157,6 +166,7 @@ void fit_on_features(FablModel & model, Eigen::MatrixXd X, const std::vector<int
   const TrainingOptions & options, FablFit * fit_out, const Eigen::MatrixXd * start_weights)
 {
   model.solver = options.solver;
+  check_feature_clip(options.feature_clip);
   if (options.standardize) {
     // Fitted on the training sequences only; a constant feature keeps scale 1 (it is centred to 0).
     model.feature_mean = X.rowwise().mean();
@@ -166,6 +176,8 @@ void fit_on_features(FablModel & model, Eigen::MatrixXd X, const std::vector<int
       if (!(model.feature_scale(k) > kMinFeatureScale)) {model.feature_scale(k) = 1.0;}
     }
     X.array().colwise() /= model.feature_scale.array();
+    model.feature_clip = options.feature_clip;
+    if (model.feature_clip > 0.0) {X = X.cwiseMax(-model.feature_clip).cwiseMin(model.feature_clip);}
   }
   const Eigen::MatrixXd Y = one_hot(labels, model.class_count());
   FablFit fit = start_weights ? fit_fabl(X, Y, model.feature_groups(), options.solver, *start_weights) :

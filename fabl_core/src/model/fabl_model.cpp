@@ -1,6 +1,7 @@
 #include "fabl_core/model/fabl_model.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <string>
 
 #include "fabl_core/errors.hpp"
@@ -97,6 +98,12 @@ void FablModel::validate() const
   if (!feature_mean.allFinite() || !feature_scale.allFinite() || (feature_scale.size() > 0 && feature_scale.minCoeff() <= 0)) {
     throw InvalidInput("model: standardisation is not finite or has a scale <= 0");
   }
+  if (!(std::isfinite(feature_clip) && feature_clip >= 0.0)) {
+    throw InvalidInput("model: feature clip " + std::to_string(feature_clip) + " is not a finite number >= 0");
+  }
+  if (feature_clip > 0.0 && feature_mean.size() == 0) {
+    throw InvalidInput("model: a feature clip needs the standardisation it clamps (the model has none)");
+  }
   if (weights.rows() != d || weights.cols() != class_count()) {
     throw InvalidInput("model: weights are " + std::to_string(weights.rows()) + " x " + std::to_string(weights.cols()) +
             ", expected " + std::to_string(d) + " features x " + std::to_string(class_count()) + " classes");
@@ -139,6 +146,9 @@ Eigen::VectorXd FablModel::features(const SkeletonSequence & sequence) const
 Eigen::VectorXd FablModel::standardized(const Eigen::Ref<const Eigen::VectorXd> & raw) const
 {
   if (feature_mean.size() == 0) {return raw;}
+  if (feature_clip > 0.0) {
+    return ((raw - feature_mean).array() / feature_scale.array()).cwiseMax(-feature_clip).cwiseMin(feature_clip).matrix();
+  }
   return ((raw - feature_mean).array() / feature_scale.array()).matrix();
 }
 

@@ -1,5 +1,6 @@
 #include "fabl_core/model/model_io.hpp"
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -84,6 +85,10 @@ std::string model_to_yaml(const FablModel & m)
     emit_row(out, m.feature_mean.transpose());
     out << YAML::Key << "scale" << YAML::Value;
     emit_row(out, m.feature_scale.transpose());
+    if (m.feature_clip > 0.0) {
+      out << YAML::Key << "clip" << YAML::Value << m.feature_clip;
+      out << YAML::Comment("then x <- min(max(x, -clip), clip)");
+    }
     out << YAML::EndMap;
   }
 
@@ -233,10 +238,17 @@ FablModel parse_model_unguarded(const std::string & text, const std::string & sr
     }
   }
   if (const YAML::Node st = root["standardization"]) {
-    reject_unknown_keys(src, st, {"mean", "scale"}, "standardization");
+    reject_unknown_keys(src, st, {"mean", "scale", "clip"}, "standardization");
     const Eigen::Index d0 = m.expected_dimension();
     m.feature_mean = read_row(src, require(src, st, "mean"), "standardization.mean", d0).transpose();
     m.feature_scale = read_row(src, require(src, st, "scale"), "standardization.scale", d0).transpose();
+    // Absent in files of models before the key existed, which were not clamped.
+    if (st["clip"]) {
+      m.feature_clip = get<double>(src, st, "clip", "a number > 0");
+      if (!(std::isfinite(m.feature_clip) && m.feature_clip > 0.0)) {
+        fail(src, st["clip"], "key 'standardization.clip': expected a number > 0 (leave the key out for none)");
+      }
+    }
   }
 
   const YAML::Node solver = require(src, root, "solver");

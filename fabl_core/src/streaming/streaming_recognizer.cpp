@@ -74,6 +74,10 @@ struct StreamingRecognizer::Layout
   /// ones' (IncrementalPyramid::fold_coarse_means(), in double, then rounded to float); they score the
   /// last rows() features. Empty when the window is in seconds or too short for it.
   Eigen::MatrixXf full_window_weights;
+  /// Pyramid models with a feature clip (FablModel::feature_clip): the clamp in raw units, mean -+ clip x
+  /// scale per feature, in the rows' order; a decision clamps its raw features to them before the product.
+  /// The coarse means are then clamped as themselves, so full_window_weights stays empty.
+  Eigen::VectorXf clip_lo, clip_hi;
 };
 
 struct StreamingRecognizer::Person
@@ -152,7 +156,19 @@ StreamingRecognizer::StreamingRecognizer(std::shared_ptr<const FablModel> model,
     for (std::size_t k = 0; k < order.size(); ++k) {ordered.row(static_cast<Eigen::Index>(k)) = w.row(order[k]);}
     L.folded_weights = ordered.cast<float>();
     L.folded_bias = b;
-    if (settings_.window_seconds <= 0.0 && detail::IncrementalPyramid::combines(model_->pyramid, settings_.window_frames)) {
+    const bool clipped = model_->feature_clip > 0.0 && model_->feature_mean.size() > 0;
+    if (clipped) {
+      L.clip_lo.resize(w.rows());
+      L.clip_hi.resize(w.rows());
+      for (std::size_t k = 0; k < order.size(); ++k) {
+        const double mean = model_->feature_mean(order[k]), reach = model_->feature_clip * model_->feature_scale(order[k]);
+        L.clip_lo(static_cast<Eigen::Index>(k)) = static_cast<float>(mean - reach);
+        L.clip_hi(static_cast<Eigen::Index>(k)) = static_cast<float>(mean + reach);
+      }
+    }
+    if (!clipped && settings_.window_seconds <= 0.0 &&
+      detail::IncrementalPyramid::combines(model_->pyramid, settings_.window_frames))
+    {
       L.full_window_weights = detail::IncrementalPyramid::fold_coarse_means(
         ordered, L.feature_joints, model_->pyramid, settings_.window_frames).cast<float>();
     }
@@ -163,8 +179,7 @@ const Eigen::VectorXd & StreamingRecognizer::standardized_features(Person & p) c
 {
   p.pyramid->features(p.raw);
   if (model_->feature_mean.size() == 0) {return p.raw;}
-  // As FablModel::features(): (x - mean) / scale.
-  p.standardized.array() = (p.raw - model_->feature_mean).array() / model_->feature_scale.array();
+  p.standardized = model_->standardized(p.raw);   // as FablModel::features()
   return p.standardized;
 }
 
@@ -246,6 +261,7 @@ PushOutcome StreamingRecognizer::push(
       auto & x = p.decision_features;
       const bool full = L.full_window_weights.size() > 0 && p.pyramid->size() == settings_.window_frames;
       p.pyramid->unordered_features(x.data(), !full);
+      if (L.clip_lo.size() > 0) {x = x.cwiseMax(L.clip_lo).cwiseMin(L.clip_hi);}
       const auto & w = full ? L.full_window_weights : L.folded_weights;
       detail::column_products(w.data(), w.rows(), w.cols(), x.data() + (x.size() - w.rows()), p.scores.data());
       decision.scores = p.scores.cast<double>() + L.folded_bias;

@@ -117,6 +117,13 @@ void add_model_options(CLI::App & app, ModelOptions & o)
     "a gesture framed a little differently, as a streaming window frames it, is still the same gesture. Default: " +
     fmt::format("{}", kDefaultRecipeTemporalCrop) + " for the default recipe, 0 for the paper recipe")
   ->check(CLI::Range(0.0, 0.4999));
+  app.add_option("--feature-clip", o.feature_clip, "Clamp every standardised feature of the default recipe to "
+    "[-C, C] standard deviations of the training data, in training and in recognition (0: no clamping), so that "
+    "no single value far outside what the training subjects showed (a tracker glitch, an unusual build or "
+    "style) outweighs the rest of a linear score. Stored in the model file (standardization.clip). Default: " +
+    fmt::format("{}", kDefaultFeatureClip) + " for the default recipe; the paper recipe's histograms are not "
+    "standardised and take none")
+  ->check(CLI::NonNegativeNumber);
   app.add_option("--mirror", o.mirror, "Training augmentation: each training sequence (and crop) also trains "
     "mirrored through the body's plane of symmetry, left and right joints swapped, as if done with the other "
     "hand, for people of either handedness (needs a layout with left and right joints). 'auto': chosen by an "
@@ -246,6 +253,7 @@ std::optional<fabl_core::HyperparameterGrid> selection_grid(const ModelOptions &
     paper.gamma_modality = kHistogramCandidateGammaModality;
     paper.gamma_joint = kHistogramCandidateGammaJoint;
     paper.temporal_crop.reset();
+    paper.feature_clip.reset();
     paper.ranges_csv.clear();   // then the layout is not needed; t holds the ranges read from the file
     grid.other_recipes.push_back(make_training_options(paper, fabl_core::JointLayout{}));
     grid.other_recipes.back().fixed_ranges = t.fixed_ranges;
@@ -281,6 +289,10 @@ fabl_core::TrainingOptions make_training_options(const ModelOptions & o, const f
     t.pyramid.direction_histograms = o.direction_histograms;   // likewise
     t.couplings = o.couplings;
     t.standardize = true;
+    t.feature_clip = o.feature_clip.value_or(kDefaultFeatureClip);
+  } else if (o.feature_clip.value_or(0.0) > 0.0) {
+    throw fabl_core::ConfigError("--feature-clip: recipe '" + o.recipe + "' does not standardise its features, so "
+      "there is nothing to clamp (use the default recipe, or leave the option out)");
   }
   t.keep_joints = o.keep_joints;
   t.mirror = o.mirror == "true";   // auto: the simpler candidate of selection_grid()'s choice

@@ -38,6 +38,11 @@ constexpr double kDefaultRecipeGammaJoint = 10.0;
 /// The default recipe's temporal crops (TrainingOptions::temporal_crop): 10 % off either end, the first
 /// and only size tried; the paper recipe trains on whole sequences, as the authors did.
 constexpr double kDefaultRecipeTemporalCrop = 0.1;
+/// The default recipe's clamp of every standardised feature (TrainingOptions::feature_clip), at 1.5
+/// standard deviations. Chosen on training subjects only (scripts/dev_protocols.sh, 2026-12-24): of the
+/// clips 1, 1.5, 2, 3, 4 and 5 tried, 1.5 was the best on the six protocols together and better than none on
+/// five of them, as good on the sixth.
+constexpr double kDefaultFeatureClip = 1.5;
 /// The paper recipe's, the authors' settings of the Baxter reproduction.
 constexpr double kPaperRecipeGammaModality = 1.0;
 constexpr double kPaperRecipeGammaJoint = 0.1;
@@ -65,6 +70,7 @@ struct ModelOptions
   std::optional<double> gamma_modality;   // unset: the recipe's
   std::optional<double> gamma_joint;
   std::optional<double> temporal_crop;    // unset: the recipe's
+  std::optional<double> feature_clip;     // unset: the recipe's (TrainingOptions::feature_clip)
   std::string mirror{"false"};            // false, true, or auto: chosen by inner cross-validation
   std::string intercept{"fitted"};
   int max_iterations{50};

@@ -25,6 +25,12 @@ struct TrainingOptions
   /// Standardise every feature with the training mean and standard deviation (pyramid features mix
   /// scales; the authors' histograms are already normalised and are left as they are by default).
   bool standardize{false};
+  /// With standardize, each standardised feature clamped to [-feature_clip, feature_clip] (0: not), in
+  /// training and in every use of the model (FablModel::feature_clip). A linear score is a sum over
+  /// thousands of features; one far outside the training spread (a tracker glitch, a build or a style no
+  /// training subject had) can outvote the rest. Clamped, no feature moves a score by more than its weight
+  /// times the clip. The CLI's default recipe clamps at 1.5 (kDefaultFeatureClip, cli_common.hpp).
+  double feature_clip{0.0};
   SolverSettings solver;
   /// Ranges to use as they are (the authors published theirs); when empty they are fitted on the
   /// training sequences only, so that nothing is learned from test subjects.

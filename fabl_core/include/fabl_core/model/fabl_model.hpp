@@ -42,6 +42,9 @@ struct FablModel
   std::vector<int> feature_joints;
   /// Standardisation fitted on the training features, x <- (x - mean) / scale; empty: none.
   Eigen::VectorXd feature_mean, feature_scale;
+  /// With the standardisation, each standardised feature is then clamped to [-feature_clip, feature_clip]
+  /// (TrainingOptions::feature_clip); 0: not clamped. Model files: standardization.clip, absent: 0.
+  double feature_clip{0.0};
   SolverSettings solver;              ///< the settings it was trained with (gammas, intercept, ...)
   std::vector<std::string> class_names;
   Eigen::MatrixXd weights;            ///< [d x classes]
@@ -76,7 +79,8 @@ struct FablModel
   /// The feature vector of @p sequence, [feature_dimension()].
   /// @throws InvalidInput when the sequence does not fit the layout or is empty.
   Eigen::VectorXd features(const SkeletonSequence & sequence) const;
-  /// @p raw features scaled as features() scales them (by feature_mean and feature_scale, when set).
+  /// @p raw features scaled as features() scales them (by feature_mean and feature_scale, when set, then
+  /// clamped to +-feature_clip when that is set).
   Eigen::VectorXd standardized(const Eigen::Ref<const Eigen::VectorXd> & raw) const;
 
   /// Scores of a feature vector. No checks: this is the hot path; the caller guarantees the size.
