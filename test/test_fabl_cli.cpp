@@ -219,6 +219,30 @@ TEST_F(FablCli, train_then_predict_recognises_a_new_recording)
   EXPECT_EQ(j[0]["scores"].size(), 8u);
 }
 
+TEST_F(FablCli, feature_clip_is_the_default_recipe_s_and_can_be_set_off_or_refused)
+{
+  const auto model = (scratch_ / "clipped.yaml").string();
+  const auto base = "-q train --data " + data_.string() + " --subjects 1 --second-moments false ";
+  const auto standard = run(base + "-o " + model);
+  ASSERT_EQ(standard.exit_code, 0) << standard.err;
+  EXPECT_NE(slurp(model).find("clip: 1.5"), std::string::npos);   // the default recipe's
+  const auto wider = run(base + "--feature-clip 2.5 -o " + model);
+  ASSERT_EQ(wider.exit_code, 0) << wider.err;
+  EXPECT_NE(slurp(model).find("clip: 2.5"), std::string::npos);
+  const auto off = run(base + "--feature-clip 0 -o " + model);
+  ASSERT_EQ(off.exit_code, 0) << off.err;
+  EXPECT_EQ(slurp(model).find("clip:"), std::string::npos);   // 0: none, and no key
+  const auto negative = run(base + "--feature-clip -1 -o " + model);
+  EXPECT_NE(negative.exit_code, 0);
+  EXPECT_NE(negative.err.find("--feature-clip"), std::string::npos) << negative.err;
+  const auto paper = run("-q train --data " + data_.string() + " --recipe paper --feature-clip 1 -o " + model);
+  EXPECT_NE(paper.exit_code, 0);
+  EXPECT_NE(paper.err.find("--feature-clip: recipe 'paper'"), std::string::npos) << paper.err;
+  const auto e = run("-q eval --data " + data_.string() + " --second-moments false --json");
+  ASSERT_EQ(e.exit_code, 0) << e.err;
+  EXPECT_EQ(nlohmann::json::parse(e.out)["settings"]["feature_clip"].get<double>(), 1.5);
+}
+
 TEST_F(FablCli, train_select_chooses_on_the_training_data_and_the_model_recognises)
 {
   const auto model = (scratch_ / "selected.yaml").string();

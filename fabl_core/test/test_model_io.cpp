@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
+#include <limits>
 #include <fstream>
 #include <random>
 
@@ -115,6 +117,91 @@ TEST_F(ModelIo, rejects_a_layout_that_does_not_fit_the_weights)
 {
   expect_error(replaced("- {name: foot, parent: torso}", "- {name: foot, parent: torso}\n    - {name: extra, parent: torso}"),
     "ranges");
+}
+
+/// A default-recipe model (pyramid, standardised) trained with @p clip (TrainingOptions::feature_clip).
+fabl_core::FablModel clipped_pyramid_model(double clip)
+{
+  fabl_core::TrainingOptions o;
+  o.kind = fabl_core::FeatureKind::pyramid;
+  o.recipe.name = "pyramid";
+  o.standardize = true;
+  o.feature_clip = clip;
+  return fabl_core::testing::synthetic_model(o, 2, 4);
+}
+
+TEST(ModelIoFeatureClip, round_trips_clamps_and_older_model_files_have_none)
+{
+  const auto m = clipped_pyramid_model(1.5);
+  ASSERT_EQ(m.feature_clip, 1.5);
+  const auto text = fabl_core::model_to_yaml(m);
+  const auto at = text.find("clip: 1.5");
+  ASSERT_NE(at, std::string::npos) << text.substr(0, 2000);
+  const auto back = fabl_core::parse_model(text, "clipped.yaml");
+  EXPECT_EQ(back.feature_clip, 1.5);
+  const auto seq = fabl_core::testing::synthetic_skeleton(1, 5, 3);
+  EXPECT_TRUE((back.classify(seq).scores.array() == m.classify(seq).scores.array()).all());
+
+  // A movement five times as large as any trained on: its standardised features stop at the clip, and
+  // those within it are as they were.
+  auto big = seq;
+  big.positions *= 5.0;
+  const Eigen::VectorXd raw = m.features(big);
+  auto unclamped = m;
+  unclamped.feature_clip = 0.0;
+  const Eigen::VectorXd z = unclamped.features(big);
+  // standardized() of the raw features clamps them the same way.
+  const Eigen::VectorXd clamped = m.standardized((z.array() * m.feature_scale.array() + m.feature_mean.array()).matrix());
+  EXPECT_LE(raw.cwiseAbs().maxCoeff(), 1.5);
+  EXPECT_GT((z.array().abs() > 1.5).count(), 0) << "the test needs features beyond the clip";
+  for (Eigen::Index k = 0; k < z.size(); ++k) {
+    EXPECT_NEAR(raw(k), std::clamp(z(k), -1.5, 1.5), 1e-12) << "feature " << k;
+    EXPECT_NEAR(clamped(k), raw(k), 1e-9) << "feature " << k;
+  }
+
+  // Files before the key: no clamping.
+  const auto line = text.rfind('\n', at) + 1;
+  std::string old = text;
+  old.erase(line, text.find('\n', at) - line + 1);
+  EXPECT_EQ(fabl_core::parse_model(old, "old.yaml").feature_clip, 0.0);
+
+  for (const std::string bad : {"clip: 0", "clip: -1", "clip: .nan", "clip: wide"}) {
+    std::string t = text;
+    t.replace(at, std::string("clip: 1.5").size(), bad);
+    try {
+      fabl_core::parse_model(t, "bad.yaml");
+      ADD_FAILURE() << bad << " was taken";
+    } catch (const fabl_core::ParseError & e) {
+      EXPECT_NE(std::string(e.what()).find("standardization.clip"), std::string::npos) << bad << ": " << e.what();
+      EXPECT_NE(std::string(e.what()).find("bad.yaml"), std::string::npos) << bad << ": " << e.what();
+    }
+  }
+}
+
+TEST(ModelIoFeatureClip, a_clip_needs_standardised_features_and_a_number_at_least_zero)
+{
+  // No standardisation to clamp: refused by validate(), naming the clip.
+  auto m = trained_model();
+  ASSERT_EQ(m.feature_mean.size(), 0);
+  m.feature_clip = 1.0;
+  try {
+    m.validate();
+    ADD_FAILURE() << "a clip without standardisation was taken";
+  } catch (const fabl_core::InvalidInput & e) {
+    EXPECT_NE(std::string(e.what()).find("feature clip"), std::string::npos) << e.what();
+  }
+  for (const double bad : {-1.0, std::numeric_limits<double>::quiet_NaN()}) {
+    try {
+      clipped_pyramid_model(bad);
+      ADD_FAILURE() << bad << " was taken";
+    } catch (const fabl_core::InvalidInput & e) {
+      EXPECT_NE(std::string(e.what()).find("feature_clip"), std::string::npos) << e.what();
+    }
+  }
+  // 0: not clamped, and no key in the file.
+  const auto plain = clipped_pyramid_model(0.0);
+  EXPECT_EQ(plain.feature_clip, 0.0);
+  EXPECT_EQ(fabl_core::model_to_yaml(plain).find("clip:"), std::string::npos);
 }
 
 }  // namespace

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <deque>
 #include <random>
 #include <string>
 
@@ -194,6 +196,68 @@ TEST(StreamingRecognizer, raw_pyramid_models_of_any_size_score_as_the_batch)
           EXPECT_EQ(decisions, seq.frames() - window + 1);
         }
       }
+    }
+  }
+}
+
+TEST(StreamingRecognizer, clipped_pyramid_models_score_as_the_batch)
+{
+  // A standardisation narrow enough that many features of every window are clamped (FablModel::
+  // feature_clip), in every variant, a window short enough to combine segments, the default one and
+  // one in seconds: each decision scores the clamped batch features.
+  const int joints = 20, classes = 8;
+  const auto seq = moving_joints(joints, 300);
+  for (const auto & v : kVariants) {
+    auto m = std::make_shared<fabl_core::FablModel>(*random_pyramid_model(joints, classes, v));
+    std::vector<Eigen::VectorXd> samples;
+    for (int end : {45, 120, 200, 290}) {
+      fabl_core::SkeletonSequence w;
+      w.joint_count = joints;
+      w.positions = seq.positions.middleRows(end - 45, 45);
+      w.timestamps.assign(seq.timestamps.begin() + end - 45, seq.timestamps.begin() + end);
+      samples.push_back(m->features(w));
+    }
+    Eigen::VectorXd mean = Eigen::VectorXd::Zero(samples[0].size()), spread = mean;
+    for (const auto & x : samples) {mean += x / samples.size();}
+    for (const auto & x : samples) {spread += (x - mean).cwiseAbs() / samples.size();}
+    m->feature_mean = mean;
+    // Not far below the features' own size: the folded weights (W / scale) times the float rounding of
+    // a raw feature would otherwise exceed the tolerance, clamped or not. A clip of 0.75 of that spread
+    // clamps many features of most windows.
+    m->feature_scale = spread.cwiseMax(0.1 * mean.cwiseAbs()).cwiseMax(1e-3);
+    m->feature_clip = 0.75;
+    auto unclamped = std::make_shared<fabl_core::FablModel>(*m);
+    unclamped->feature_clip = 0.0;
+    for (const double window : {4.0, 45.0, -1.0}) {   // -1: 1.5 s
+      SCOPED_TRACE(v.name() + (window > 0 ? "window " + std::to_string(static_cast<int>(window)) : "1.5 s window"));
+      StreamingSettings settings;
+      if (window > 0) {settings.window_frames = static_cast<int>(window);} else {settings.window_seconds = 1.5;}
+      StreamingRecognizer r(m, settings);
+      std::deque<std::pair<double, Eigen::VectorXd>> frames;
+      Decision d;
+      int decisions = 0, clamped_apart = 0;
+      for (int t = 0; t < seq.frames(); ++t) {
+        const Eigen::VectorXd x = seq.positions.row(t).transpose();
+        frames.emplace_back(seq.timestamps[static_cast<std::size_t>(t)], x);
+        if (window > 0) {
+          if (static_cast<int>(frames.size()) > settings.window_frames) {frames.pop_front();}
+        } else {
+          while (frames.back().first - frames.front().first > settings.window_seconds) {frames.pop_front();}
+        }
+        if (!r.push(1, seq.timestamps[static_cast<std::size_t>(t)], x, d).decided) {continue;}
+        ++decisions;
+        const auto w = window_of(frames);
+        const auto expected = m->classify(w);
+        const auto without = unclamped->classify(w);
+        // Float rounding is relative to the raw terms summed (a clamped feature's bound is rounded as a raw
+        // value is), which the unclamped scores measure: the clamped ones are smaller.
+        const double size = std::max({1.0, expected.scores.cwiseAbs().maxCoeff(), without.scores.cwiseAbs().maxCoeff()});
+        ASSERT_LT((d.scores - expected.scores).cwiseAbs().maxCoeff(), kPyramidScoreTolerance * size) << "frame " << t;
+        // The clamp matters here: without it the scores are far from these.
+        if ((without.scores - expected.scores).cwiseAbs().maxCoeff() > 0.01 * size) {++clamped_apart;}
+      }
+      EXPECT_GT(decisions, 100);
+      EXPECT_GT(clamped_apart, decisions / 2);
     }
   }
 }

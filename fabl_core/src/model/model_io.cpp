@@ -244,7 +244,7 @@ FablModel parse_model_unguarded(const std::string & text, const std::string & sr
     m.feature_scale = read_row(src, require(src, st, "scale"), "standardization.scale", d0).transpose();
     // Absent in files of models before the key existed, which were not clamped.
     if (st["clip"]) {
-      m.feature_clip = get<double>(src, st, "clip", "a number > 0");
+      m.feature_clip = as<double>(src, st["clip"], "standardization.clip", "a number > 0");
       if (!(std::isfinite(m.feature_clip) && m.feature_clip > 0.0)) {
         fail(src, st["clip"], "key 'standardization.clip': expected a number > 0 (leave the key out for none)");
       }
