@@ -285,7 +285,7 @@ void BM_StreamingFrame(benchmark::State & state, bool recording_ranges)
 /// PyramidRecipe's; @p couplings: those of the layout's mirrored joints (8 pairs of 20), as
 /// TrainingOptions::couplings.
 void BM_StreamingFramePyramidModel(benchmark::State & state, std::vector<int> selection, bool second_moments,
-  bool extremes, int levels, bool angular_momentum, bool couplings, bool directions)
+  bool extremes, int levels, bool angular_momentum, bool couplings, bool directions, double clip)
 {
   const auto & f = stream_fixture();
   auto model = std::make_shared<fabl_core::FablModel>(*f.model);
@@ -303,6 +303,7 @@ void BM_StreamingFramePyramidModel(benchmark::State & state, std::vector<int> se
   model->weights = Eigen::MatrixXd::Random(d, 8);
   model->feature_mean = Eigen::VectorXd::Zero(d);
   model->feature_scale = Eigen::VectorXd::Ones(d);
+  model->feature_clip = clip;
   fabl_core::StreamingSettings settings;
   settings.window_frames = 45;
   settings.stride = static_cast<int>(state.range(0));
@@ -372,29 +373,32 @@ int main(int argc, char ** argv)
   benchmark::RegisterBenchmark("Streaming/frame_20_joints_recording_ranges", BM_StreamingFrame, true)->Arg(1)
   ->Unit(benchmark::kNanosecond);
   benchmark::RegisterBenchmark("Streaming/frame_20_joints_pyramid_model", BM_StreamingFramePyramidModel,
-    std::vector<int>{}, false, false, 3, false, false, false)->Arg(1)->Arg(3)->Arg(1000000)->Unit(benchmark::kNanosecond);
+    std::vector<int>{}, false, false, 3, false, false, false, 0.0)->Arg(1)->Arg(3)->Arg(1000000)->Unit(benchmark::kNanosecond);
   // With the second moments, which the default recipe's inner cross-validation adds on MSR Action3D.
   benchmark::RegisterBenchmark("Streaming/frame_20_joints_pyramid_model_second_moments", BM_StreamingFramePyramidModel,
-    std::vector<int>{}, true, false, 3, false, false, false)->Arg(1)->Arg(1000000)->Unit(benchmark::kNanosecond);
+    std::vector<int>{}, true, false, 3, false, false, false, 0.0)->Arg(1)->Arg(1000000)->Unit(benchmark::kNanosecond);
   // With the segments' extremes, which models that `fabl train` makes have (read by a pass over the window).
   benchmark::RegisterBenchmark("Streaming/frame_20_joints_pyramid_model_extremes", BM_StreamingFramePyramidModel,
-    std::vector<int>{}, false, true, 3, false, false, false)->Arg(1)->Arg(3)->Arg(1000000)->Unit(benchmark::kNanosecond);
+    std::vector<int>{}, false, true, 3, false, false, false, 0.0)->Arg(1)->Arg(3)->Arg(1000000)->Unit(benchmark::kNanosecond);
   // What `fabl train` makes with no flags where the second moments are not chosen: 2 levels, extremes, the
   // left-right couplings; and without them, as models trained before them (their cost, in the same run).
   benchmark::RegisterBenchmark("Streaming/frame_20_joints_pyramid_model_cli_default", BM_StreamingFramePyramidModel,
-    std::vector<int>{}, false, true, 2, false, true, false)->Arg(1)->Arg(3)->Arg(1000000)->Unit(benchmark::kNanosecond);
+    std::vector<int>{}, false, true, 2, false, true, false, 1.5)->Arg(1)->Arg(3)->Arg(1000000)->Unit(benchmark::kNanosecond);
+  // The same model unclamped, as models before the feature clip (its cost, in the same run).
+  benchmark::RegisterBenchmark("Streaming/frame_20_joints_pyramid_model_cli_default_unclipped", BM_StreamingFramePyramidModel,
+    std::vector<int>{}, false, true, 2, false, true, false, 0.0)->Arg(1)->Unit(benchmark::kNanosecond);
   benchmark::RegisterBenchmark("Streaming/frame_20_joints_pyramid_model_cli_default_no_couplings", BM_StreamingFramePyramidModel,
-    std::vector<int>{}, false, true, 2, false, false, false)->Arg(1)->Unit(benchmark::kNanosecond);
+    std::vector<int>{}, false, true, 2, false, false, false, 1.5)->Arg(1)->Unit(benchmark::kNanosecond);
   // The same where the second moments are chosen too (as on MSR Action3D), with the angular momentum and
   // the direction histograms; and without the latter, as models before them.
   benchmark::RegisterBenchmark("Streaming/frame_20_joints_pyramid_model_cli_default_second_moments",
-    BM_StreamingFramePyramidModel, std::vector<int>{}, true, true, 2, true, true, true)->Arg(1)->Arg(3)->Unit(benchmark::kNanosecond);
+    BM_StreamingFramePyramidModel, std::vector<int>{}, true, true, 2, true, true, true, 1.5)->Arg(1)->Arg(3)->Unit(benchmark::kNanosecond);
   benchmark::RegisterBenchmark("Streaming/frame_20_joints_pyramid_model_cli_default_second_moments_no_directions",
-    BM_StreamingFramePyramidModel, std::vector<int>{}, true, true, 2, true, true, false)->Arg(1)->Unit(benchmark::kNanosecond);
+    BM_StreamingFramePyramidModel, std::vector<int>{}, true, true, 2, true, true, false, 1.5)->Arg(1)->Unit(benchmark::kNanosecond);
   // The 10 joints (of 20) that `fabl train --dataset msr --subjects 1,3,5,7,9 --gamma-joint 10 --keep-joints 10`
   // keeps: right shoulder, spine (the torso), hip centre, both elbows, wrists and hands, head.
   benchmark::RegisterBenchmark("Streaming/frame_20_joints_pyramid_model_10_joints", BM_StreamingFramePyramidModel,
-    std::vector<int>{1, 3, 6, 7, 8, 9, 10, 11, 12, 19}, false, false, 3, false, false, false)->Arg(1)->Arg(3)->Unit(benchmark::kNanosecond);
+    std::vector<int>{1, 3, 6, 7, 8, 9, 10, 11, 12, 19}, false, false, 3, false, false, false, 0.0)->Arg(1)->Arg(3)->Unit(benchmark::kNanosecond);
   benchmark::RegisterBenchmark("Streaming/pyramid_scores_product_only/float", BM_PyramidScoresProductOnly<float>)
   ->Unit(benchmark::kNanosecond);
   benchmark::RegisterBenchmark("Streaming/pyramid_scores_product_only/double_baseline", BM_PyramidScoresProductOnly<double>)
