@@ -14,6 +14,9 @@ namespace detail
 /// @p out [classes] = @p w^T @p x, @p w column-major [rows x classes], @p x [rows].
 void column_products(const float * w, Eigen::Index rows, Eigen::Index classes, const float * x, float * out);
 void column_products(const double * w, Eigen::Index rows, Eigen::Index classes, const double * x, double * out);
+/// The same with every value of @p x first clamped to [@p lo, @p hi] (each [rows]), in the same pass.
+void clamped_column_products(const float * w, Eigen::Index rows, Eigen::Index classes, const float * x,
+  const float * lo, const float * hi, float * out);
 
 }  // namespace detail
 }  // namespace fabl_core

@@ -261,9 +261,13 @@ PushOutcome StreamingRecognizer::push(
       auto & x = p.decision_features;
       const bool full = L.full_window_weights.size() > 0 && p.pyramid->size() == settings_.window_frames;
       p.pyramid->unordered_features(x.data(), !full);
-      if (L.clip_lo.size() > 0) {x = x.cwiseMax(L.clip_lo).cwiseMin(L.clip_hi);}
       const auto & w = full ? L.full_window_weights : L.folded_weights;
-      detail::column_products(w.data(), w.rows(), w.cols(), x.data() + (x.size() - w.rows()), p.scores.data());
+      if (L.clip_lo.size() > 0) {   // clamped as the product reads them (full is false then)
+        detail::clamped_column_products(w.data(), w.rows(), w.cols(), x.data(), L.clip_lo.data(), L.clip_hi.data(),
+          p.scores.data());
+      } else {
+        detail::column_products(w.data(), w.rows(), w.cols(), x.data() + (x.size() - w.rows()), p.scores.data());
+      }
       decision.scores = p.scores.cast<double>() + L.folded_bias;
     } else {
       decision.scores = model_->classify(window_sequence(p)).scores;
