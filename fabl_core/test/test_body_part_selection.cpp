@@ -18,10 +18,7 @@ namespace
 
 fabl_core::TrainingOptions pyramid_options(int keep_joints)
 {
-  fabl_core::TrainingOptions o;
-  o.kind = fabl_core::FeatureKind::pyramid;
-  o.recipe.name = "pyramid";
-  o.standardize = true;
+  auto o = fabl_core::testing::pyramid_training_options();
   o.keep_joints = keep_joints;
   return o;
 }

@@ -122,10 +122,7 @@ TEST_F(ModelIo, rejects_a_layout_that_does_not_fit_the_weights)
 /// A default-recipe model (pyramid, standardised) trained with @p clip (TrainingOptions::feature_clip).
 fabl_core::FablModel clipped_pyramid_model(double clip)
 {
-  fabl_core::TrainingOptions o;
-  o.kind = fabl_core::FeatureKind::pyramid;
-  o.recipe.name = "pyramid";
-  o.standardize = true;
+  auto o = fabl_core::testing::pyramid_training_options();
   o.feature_clip = clip;
   return fabl_core::testing::synthetic_model(o, 2, 4);
 }

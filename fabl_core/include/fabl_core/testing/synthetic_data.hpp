@@ -158,6 +158,16 @@ inline fabl_core::Dataset synthetic_dataset_with_distractors(int subjects, int r
   return ds;
 }
 
+/// Options of the pyramid recipe, standardised (as the CLI's default recipe), the rest the library's defaults.
+inline fabl_core::TrainingOptions pyramid_training_options()
+{
+  fabl_core::TrainingOptions o;
+  o.kind = fabl_core::FeatureKind::pyramid;
+  o.recipe.name = "pyramid";
+  o.standardize = true;
+  return o;
+}
+
 /// A model trained on synthetic_dataset(subjects, repetitions) with @p options.
 inline fabl_core::FablModel synthetic_model(const fabl_core::TrainingOptions & options = {}, int subjects = 2,
   int repetitions = 4)
