@@ -381,16 +381,17 @@ int main(int argc, char ** argv)
   benchmark::RegisterBenchmark("Streaming/frame_20_joints_pyramid_model_extremes", BM_StreamingFramePyramidModel,
     std::vector<int>{}, false, true, 3, false, false, false, 0.0)->Arg(1)->Arg(3)->Arg(1000000)->Unit(benchmark::kNanosecond);
   // What `fabl train` makes with no flags where the second moments are not chosen: 2 levels, extremes, the
-  // left-right couplings; and without them, as models trained before them (their cost, in the same run).
+  // left-right couplings, the feature clip; and each baseline below the same but for one of them (its cost,
+  // in the same run).
   benchmark::RegisterBenchmark("Streaming/frame_20_joints_pyramid_model_cli_default", BM_StreamingFramePyramidModel,
     std::vector<int>{}, false, true, 2, false, true, false, 1.5)->Arg(1)->Arg(3)->Arg(1000000)->Unit(benchmark::kNanosecond);
-  // The same model unclamped, as models before the feature clip (its cost, in the same run).
+  // Without the clip (--feature-clip 0, and models before it); then without the couplings.
   benchmark::RegisterBenchmark("Streaming/frame_20_joints_pyramid_model_cli_default_unclipped", BM_StreamingFramePyramidModel,
     std::vector<int>{}, false, true, 2, false, true, false, 0.0)->Arg(1)->Unit(benchmark::kNanosecond);
   benchmark::RegisterBenchmark("Streaming/frame_20_joints_pyramid_model_cli_default_no_couplings", BM_StreamingFramePyramidModel,
     std::vector<int>{}, false, true, 2, false, false, false, 1.5)->Arg(1)->Unit(benchmark::kNanosecond);
   // The same where the second moments are chosen too (as on MSR Action3D), with the angular momentum and
-  // the direction histograms; and without the latter, as models before them.
+  // the direction histograms; and without the latter (their cost).
   benchmark::RegisterBenchmark("Streaming/frame_20_joints_pyramid_model_cli_default_second_moments",
     BM_StreamingFramePyramidModel, std::vector<int>{}, true, true, 2, true, true, true, 1.5)->Arg(1)->Arg(3)->Unit(benchmark::kNanosecond);
   benchmark::RegisterBenchmark("Streaming/frame_20_joints_pyramid_model_cli_default_second_moments_no_directions",
