@@ -146,10 +146,9 @@ Eigen::VectorXd FablModel::features(const SkeletonSequence & sequence) const
 Eigen::VectorXd FablModel::standardized(const Eigen::Ref<const Eigen::VectorXd> & raw) const
 {
   if (feature_mean.size() == 0) {return raw;}
-  if (feature_clip > 0.0) {
-    return ((raw - feature_mean).array() / feature_scale.array()).cwiseMax(-feature_clip).cwiseMin(feature_clip).matrix();
-  }
-  return ((raw - feature_mean).array() / feature_scale.array()).matrix();
+  Eigen::VectorXd z = ((raw - feature_mean).array() / feature_scale.array()).matrix();
+  if (feature_clip > 0.0) {z = z.cwiseMax(-feature_clip).cwiseMin(feature_clip);}
+  return z;
 }
 
 }  // namespace fabl_core

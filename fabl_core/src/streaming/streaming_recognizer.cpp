@@ -75,8 +75,8 @@ struct StreamingRecognizer::Layout
   /// last rows() features. Empty when the window is in seconds or too short for it.
   Eigen::MatrixXf full_window_weights;
   /// Pyramid models with a feature clip (FablModel::feature_clip): the clamp in raw units, mean -+ clip x
-  /// scale per feature, in the rows' order; a decision clamps its raw features to them before the product.
-  /// The coarse means are then clamped as themselves, so full_window_weights stays empty.
+  /// scale per feature, in the rows' order; a decision's product clamps each raw feature to them as it reads
+  /// it. The coarse means are then clamped as themselves, so full_window_weights stays empty.
   Eigen::VectorXf clip_lo, clip_hi;
 };
 
@@ -156,7 +156,7 @@ StreamingRecognizer::StreamingRecognizer(std::shared_ptr<const FablModel> model,
     for (std::size_t k = 0; k < order.size(); ++k) {ordered.row(static_cast<Eigen::Index>(k)) = w.row(order[k]);}
     L.folded_weights = ordered.cast<float>();
     L.folded_bias = b;
-    const bool clipped = model_->feature_clip > 0.0 && model_->feature_mean.size() > 0;
+    const bool clipped = model_->feature_clip > 0.0;   // validate(): only with the standardisation
     if (clipped) {
       L.clip_lo.resize(w.rows());
       L.clip_hi.resize(w.rows());
