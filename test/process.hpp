@@ -3,7 +3,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
-#include <spawn.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -17,7 +17,9 @@ extern char ** environ;
 namespace fabl_workspace_test
 {
 
-/// A child process, its stderr and stdout in a log file; SIGKILLed by the destructor if still running.
+/// A child process, its stderr and stdout in a log file; SIGKILLed by the destructor if still running,
+/// and by the kernel if the test process dies first (an aborted test leaves no node, bridge or simulator
+/// behind to disturb the tests after it).
 class Process
 {
 public:
@@ -25,15 +27,22 @@ public:
   Process(const std::vector<std::string> & args, const std::string & log, char ** env = environ)
   : log_(log)
   {
+    // Everything the child needs is made before fork(): the test process has DDS threads, and the child
+    // may only make async-signal-safe calls until it execs.
     std::vector<char *> argv;
     for (const auto & a : args) {argv.push_back(const_cast<char *>(a.c_str()));}
     argv.push_back(nullptr);
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-    posix_spawn_file_actions_adddup2(&actions, 1, 2);
-    if (posix_spawn(&pid_, argv[0], &actions, nullptr, argv.data(), env) != 0) {pid_ = -1;}
-    posix_spawn_file_actions_destroy(&actions);
+    const pid_t parent = ::getpid();
+    pid_ = ::fork();
+    if (pid_ == 0) {
+      // PR_SET_PDEATHSIG follows the thread that forked: workspace tests start their processes from the
+      // test's own (main) thread, which outlives them.
+      if (::prctl(PR_SET_PDEATHSIG, SIGKILL) != 0 || ::getppid() != parent) {::_exit(127);}
+      const int fd = ::open(log_.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+      if (fd < 0 || ::dup2(fd, 1) < 0 || ::dup2(fd, 2) < 0) {::_exit(127);}
+      ::execve(argv[0], argv.data(), env);
+      ::_exit(127);
+    }
   }
   ~Process() {kill(SIGKILL);}
   Process(const Process &) = delete;
@@ -50,11 +59,24 @@ public:
     pid_ = -1;
     return status;
   }
-  std::string log() const
+  /// Its log, and whether it is still running or how it ended: a failed wait says whether the process hung
+  /// or died.
+  std::string log()
   {
     std::ifstream in(log_);
     std::stringstream s;
     s << in.rdbuf();
+    if (pid_ > 0) {
+      int status = 0;
+      const pid_t r = ::waitpid(pid_, &status, WNOHANG);
+      if (r == 0) {
+        s << "[test: process " << pid_ << " still running]\n";
+      } else if (r == pid_) {
+        pid_ = -1;
+        if (WIFEXITED(status)) {s << "[test: process exited with " << WEXITSTATUS(status) << "]\n";}
+        if (WIFSIGNALED(status)) {s << "[test: process killed by signal " << WTERMSIG(status) << "]\n";}
+      }
+    }
     return s.str();
   }
 

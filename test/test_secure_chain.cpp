@@ -88,8 +88,10 @@ TEST_F(SecureChain, forged_behaviours_and_commands_from_participants_without_cre
     (dir_ / "node.log").string());
   using fabl_dds_node::type_support;
   const fabl_dds_node::TopicQos reliable{"reliable", "volatile", 100};
-  fabl_dds_node::DdsParticipant observer(options("/fabl/observer"), "observer", fabl_dds_node::DdsParticipant::Graph::hidden);
+  // Before the participant whose reader calls it: the bridge publishes its status all the time, and a
+  // listener destroyed before its reader would be called after its end (DdsParticipant::reader()).
   fabl_dds_node::testing::Inbox<fabl_idl::msg::BridgeStatus> status;
+  fabl_dds_node::DdsParticipant observer(options("/fabl/observer"), "observer", fabl_dds_node::DdsParticipant::Graph::hidden);
   observer.reader("/fabl/bridge/status", type_support<fabl_idl::msg::BridgeStatusPubSubType>(), reliable, &status);
   ASSERT_TRUE(status.wait_for_count(1, 30s)) << "no status from the secure bridge\n" << bridge.log();
 

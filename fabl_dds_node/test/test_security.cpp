@@ -97,12 +97,12 @@ int matched(fdds::DataReader & r)
 TEST_F(Security, the_secure_chain_works_and_a_participant_without_credentials_matches_nothing)
 {
   using fabl_dds_node::type_support;
+  Inbox<fabl_idl::msg::Behavior> seen, stolen;   // before the participants whose readers call them
   fabl_dds_node::RecognizerNode node(config(), model(), options("/fabl/fabl_dds_node"), [](const std::string &) {});
   fabl_dds_node::DdsParticipant tracker(options("/fabl/tracker"), "tracker", fabl_dds_node::DdsParticipant::Graph::hidden);
   fabl_dds_node::DdsParticipant observer(options("/fabl/observer"), "observer", fabl_dds_node::DdsParticipant::Graph::hidden);
   fabl_dds_node::DdsParticipant intruder(plain(), "intruder", fabl_dds_node::DdsParticipant::Graph::hidden);
   const fabl_dds_node::TopicQos reliable{"reliable", "volatile", 1000};
-  Inbox<fabl_idl::msg::Behavior> seen, stolen;
   auto & skeletons = tracker.writer("/fabl/skeletons", type_support<fabl_idl::msg::SkeletonArrayPubSubType>(), reliable);
   auto & behaviors = observer.reader("/fabl/behaviors", type_support<fabl_idl::msg::BehaviorPubSubType>(), reliable, &seen);
   auto & forged = intruder.writer("/fabl/skeletons", type_support<fabl_idl::msg::SkeletonArrayPubSubType>(), reliable);
