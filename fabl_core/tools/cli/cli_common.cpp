@@ -128,7 +128,9 @@ void add_model_options(CLI::App & app, ModelOptions & o)
     "mirrored through the body's plane of symmetry, left and right joints swapped, as if done with the other "
     "hand, for people of either handedness (needs a layout with left and right joints). 'auto': chosen by an "
     "inner cross-validation on the training subjects, kept if better by more than the standard error of the "
-    "fold-by-fold differences (it can only see a gain when the training subjects include both handednesses)")
+    "fold-by-fold differences (the default; it chooses the mirror where the training subjects' own folds gain by "
+    "it, e.g. when they include both handednesses). --recipe paper chooses it only with --select, and otherwise "
+    "trains without")
   ->check(CLI::IsMember({"false", "true", "auto"}))->capture_default_str();
   app.add_option("--intercept", o.intercept,
     "'fitted' (centre X, b = mean(Y) - W^T mean(X)) or 'paper' (b = class frequencies, X not centred)")

@@ -71,7 +71,7 @@ struct ModelOptions
   std::optional<double> gamma_joint;
   std::optional<double> temporal_crop;    // unset: the recipe's
   std::optional<double> feature_clip;     // unset: the recipe's (TrainingOptions::feature_clip)
-  std::string mirror{"false"};            // false, true, or auto: chosen by inner cross-validation
+  std::string mirror{"auto"};             // false, true, or auto: chosen by inner cross-validation
   std::string intercept{"fitted"};
   int max_iterations{50};
   double tolerance{1e-4};
