@@ -169,13 +169,16 @@ TEST_F(FablCli, train_then_predict_recognises_a_new_recording)
   const auto t = run("-q train --data " + data_.string() + " --subjects 1 -o " + model);
   ASSERT_EQ(t.exit_code, 0) << t.err;
   ASSERT_TRUE(fs::exists(model));
-  // With no flags the default recipe still chooses the second moments and between its features and the
-  // paper's histograms on the training data, and says so;
+  // With no flags the default recipe still chooses the second moments, the mirror augmentation and between
+  // its features and the paper's histograms on the training data, and says so;
   // given, there is nothing to choose.
-  EXPECT_NE(t.out.find("selected by cross-validation (3 candidates)"), std::string::npos) << t.out;
+  EXPECT_NE(t.out.find("selected by cross-validation (4 candidates)"), std::string::npos) << t.out;
+  EXPECT_TRUE(t.out.find("mirrored ") != std::string::npos || t.out.find("recipe paper,") != std::string::npos)
+    << t.out;
   EXPECT_TRUE(t.out.find("second moments ") != std::string::npos || t.out.find("recipe paper,") != std::string::npos)
     << t.out;
-  const auto given = run("-q train --data " + data_.string() + " --subjects 1 --second-moments true -o " + model);
+  const auto given = run("-q train --data " + data_.string() + " --subjects 1 --second-moments true --mirror false -o " +
+    model);
   ASSERT_EQ(given.exit_code, 0) << given.err;
   EXPECT_EQ(given.out.find("selected by cross-validation"), std::string::npos) << given.out;
   EXPECT_NE(slurp(model).find("second_moments: true"), std::string::npos);
@@ -199,7 +202,7 @@ TEST_F(FablCli, train_then_predict_recognises_a_new_recording)
   // The mirror augmentation when asked, and a value it does not know.
   const auto mirrored = run("-q train --data " + data_.string() + " --subjects 1 --second-moments false --mirror true -o " + model);
   ASSERT_EQ(mirrored.exit_code, 0) << mirrored.err;
-  EXPECT_NE(mirrored.out.find("temporal crops of them, all also mirrored"), std::string::npos) << mirrored.out;
+  EXPECT_NE(mirrored.out.find("temporal crops of them, and the sequences mirrored"), std::string::npos) << mirrored.out;
   EXPECT_EQ(mirrored.out.find("selected by cross-validation"), std::string::npos) << mirrored.out;
   const auto bad = run("-q train --data " + data_.string() + " --mirror maybe -o " + model);
   EXPECT_NE(bad.exit_code, 0);
@@ -248,9 +251,9 @@ TEST_F(FablCli, train_select_chooses_on_the_training_data_and_the_model_recognis
   const auto model = (scratch_ / "selected.yaml").string();
   const auto t = run("train --data " + data_.string() + " --select -o " + model);
   ASSERT_EQ(t.exit_code, 0) << t.err;
-  // 4 x 4 gammas at the depth of --levels, then with second moments, the paper's histograms, then 3
+  // 4 x 4 gammas at the depth of --levels, then with second moments, mirrored, the paper's histograms, then 3
   // body-part selections.
-  EXPECT_NE(t.out.find("selected by cross-validation (21 candidates)"), std::string::npos) << t.out;
+  EXPECT_NE(t.out.find("selected by cross-validation (22 candidates)"), std::string::npos) << t.out;
   // Only the right and left hands move in these recordings: the fewest joints tried (8) do as well as all
   // (ties go to fewer joints), and they include both hands.
   EXPECT_NE(t.out.find("joints 8 "), std::string::npos) << t.out;

@@ -211,13 +211,9 @@ FablModel train_model(
     for (auto & c : temporal_crops(*s, options.temporal_crop)) {crops.push_back(std::move(c));}
   }
   if (options.mirror) {
-    // Then each sequence mirrored, followed by its crops.
-    for (const auto * s : training) {
-      LabeledSequence m = mirrored_sequence(*s, layout);
-      auto mirrored_crops = temporal_crops(m, options.temporal_crop);
-      crops.push_back(std::move(m));
-      for (auto & c : mirrored_crops) {crops.push_back(std::move(c));}
-    }
+    // Then each sequence mirrored, without crops of its own: the training subjects' folds do as well with
+    // them as without (fabl_core/README.md), and they would make the fit of 6 n samples instead of 4 n.
+    for (const auto * s : training) {crops.push_back(mirrored_sequence(*s, layout));}
   }
   std::vector<const LabeledSequence *> fitted = training;
   for (const auto & c : crops) {fitted.push_back(&c);}

@@ -124,7 +124,7 @@ void add_model_options(CLI::App & app, ModelOptions & o)
     fmt::format("{}", kDefaultFeatureClip) + " for the default recipe; the paper recipe's histograms are not "
     "standardised and take none")
   ->check(CLI::NonNegativeNumber);
-  app.add_option("--mirror", o.mirror, "Training augmentation: each training sequence (and crop) also trains "
+  app.add_option("--mirror", o.mirror, "Training augmentation: each training sequence (not its crops) also trains "
     "mirrored through the body's plane of symmetry, left and right joints swapped, as if done with the other "
     "hand, for people of either handedness (needs a layout with left and right joints). 'auto': chosen by an "
     "inner cross-validation on the training subjects, kept if better by more than the standard error of the "

@@ -66,7 +66,7 @@ void run_train(const TrainArgs & a)
   std::size_t crops = 0;
   for (const auto * s : train) {crops += fabl_core::temporal_crops(*s, options.temporal_crop).size();}
   std::string augmented = crops ? fmt::format(" and {} temporal crops of them", crops) : std::string();
-  if (options.mirror) {augmented += crops ? ", all also mirrored" : " and their mirror images";}
+  if (options.mirror) {augmented += crops ? ", and the sequences mirrored" : " and their mirror images";}
   fmt::print("trained on {} sequences{}: {} features x {} classes, {} iterations{}, objective {:.6g}; saved {}\n",
     train.size(), augmented, model.feature_dimension(), model.class_count(), fit.iterations,
     fit.converged ? "" : " (iteration limit reached)", fit.objective.empty() ? 0.0 : fit.objective.back(), a.output);
@@ -88,7 +88,7 @@ void add_train_command(CLI::App & app)
   cmd->add_option("-o,--output", args->output, "Model file to write")->required();
   cmd->add_flag("--select", args->select,
     "Choose gamma_modality, gamma_joint (at the depth of --levels), the second moments, the mirror augmentation "
-    "(--mirror auto), the recipe and the body-part selection by cross-validation on "
+    "(--mirror auto, the default), the recipe and the body-part selection by cross-validation on "
     "these sequences (by subject, at most 5 folds; one subject: 4 folds of its sequences), the simplest candidate "
     "within one standard error of the best, as eval --select does per fold");
   cmd->callback([args]() {run_train(*args);});

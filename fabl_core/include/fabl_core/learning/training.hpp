@@ -48,7 +48,7 @@ struct TrainingOptions
   /// same way twice; the crops teach the model that the gesture is the same. Training only: the model,
   /// its features and the streaming recogniser do not change.
   double temporal_crop{0.0};
-  /// Mirror augmentation: each training sequence (and each of its crops) also trains mirrored, as if
+  /// Mirror augmentation: each training sequence (not its crops) also trains mirrored, as if
   /// done with the other hand (mirrored_sequence()). People of either handedness meet a robot; a model
   /// trained on right-handers alone takes a left-hander's punch for another action. Training only, as the
   /// crops; it needs a layout with left and right joints.
