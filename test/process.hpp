@@ -32,6 +32,9 @@ public:
     std::vector<char *> argv;
     for (const auto & a : args) {argv.push_back(const_cast<char *>(a.c_str()));}
     argv.push_back(nullptr);
+    // A missing or non-executable program is not started (as posix_spawn said): the test fails at
+    // started(), not at a timeout waiting for a process that exited with 127.
+    if (args.empty() || ::access(argv[0], X_OK) != 0) {return;}
     const pid_t parent = ::getpid();
     pid_ = ::fork();
     if (pid_ == 0) {
@@ -66,6 +69,7 @@ public:
     std::ifstream in(log_);
     std::stringstream s;
     s << in.rdbuf();
+    s.clear();   // an empty log sets failbit, which would swallow the lines below: the case they are for
     if (pid_ > 0) {
       int status = 0;
       const pid_t r = ::waitpid(pid_, &status, WNOHANG);

@@ -278,9 +278,9 @@ void add_eval_command(CLI::App & app)
     "--levels; of the candidates within one standard error of the best inner accuracy, the simplest wins (the "
     "largest gamma_joint, then gamma_modality); then, with those fixed, the second moments, the mirror "
     "augmentation (--mirror auto, the default), the paper's histograms instead (default recipe) and the body-part "
-    "selection. Without --select the default recipe still chooses the second moments, the mirror augmentation and "
-    "between its features and the paper's histograms so, each kept only if better by more than the standard error of the fold-by-fold "
-    "differences, unless given. The test subjects are never used");
+    "selection. Without --select the default recipe still chooses the second moments, the mirror augmentation "
+    "and between its features and the paper's histograms so, each kept only if better by more than the standard "
+    "error of the fold-by-fold differences, unless given. The test subjects are never used");
   cmd->add_flag("--ablations", args->ablations,
     "Also run feature learning only (gamma_joint = 0) and body-part learning only (gamma_modality = 0)");
   cmd->callback([args]() {run_eval(*args);});
