@@ -3,9 +3,6 @@
 #include <chrono>
 #include <iostream>
 
-#include <fastdds/dds/subscriber/DataReaderListener.hpp>
-#include <fastdds/dds/subscriber/SampleInfo.hpp>
-
 #include "baxter_core_msgs/msg/EndEffectorCommandPubSubTypes.h"
 #include "baxter_core_msgs/msg/JointCommandPubSubTypes.h"
 #include "fabl_dds_node/conversions.hpp"
@@ -14,30 +11,6 @@
 
 namespace fabl_baxter_bridge
 {
-
-namespace dds = eprosima::fastdds::dds;
-
-struct BaxterSimNode::Listener : public dds::DataReaderListener
-{
-  explicit Listener(BaxterSimNode & n) : node(n) {}
-  void on_data_available(dds::DataReader * r) override
-  {
-    dds::SampleInfo info;
-    const Arm arm = r == node.left_commands_ || r == node.left_gripper_commands_ ? Arm::left : Arm::right;
-    if (r == node.left_commands_ || r == node.right_commands_) {
-      while (r->take_next_sample(&command, &info) == ReturnCode_t::RETCODE_OK) {
-        if (info.valid_data) {node.on_joint_command(arm, command.names(), command.command(), command.mode());}
-      }
-    } else {
-      while (r->take_next_sample(&gripper, &info) == ReturnCode_t::RETCODE_OK) {
-        if (info.valid_data) {node.on_gripper(arm, gripper.command());}
-      }
-    }
-  }
-  BaxterSimNode & node;
-  baxter_core_msgs::msg::JointCommand command;
-  baxter_core_msgs::msg::EndEffectorCommand gripper;
-};
 
 BaxterSimNode::BaxterSimNode(const BaxterSimOptions & options, const fabl_dds_node::ParticipantOptions & participant, Log log)
 : options_(options), log_(std::move(log)), left_(options.left_start, options.arm), right_(options.right_start, options.arm)
@@ -51,15 +24,19 @@ BaxterSimNode::BaxterSimNode(const BaxterSimOptions & options, const fabl_dds_no
   // ROS 2's sensor-data profile would drop states under load; Baxter's driver publishes with the default.
   joint_states_ = &dds_->writer(options_.joint_state_topic, type_support<sensor_msgs::msg::JointStatePubSubType>(),
       {"reliable", "volatile", 10});
-  listener_ = std::make_unique<Listener>(*this);
   const fabl_dds_node::TopicQos ros_default{"reliable", "volatile", 10};
   const auto joints = type_support<baxter_core_msgs::msg::JointCommandPubSubType>();
   const auto grippers = type_support<baxter_core_msgs::msg::EndEffectorCommandPubSubType>();
-  left_commands_ = &dds_->reader("/robot/limb/left/joint_command", joints, ros_default, listener_.get());
-  right_commands_ = &dds_->reader("/robot/limb/right/joint_command", joints, ros_default, listener_.get());
-  left_gripper_commands_ = &dds_->reader("/robot/end_effector/left_gripper/command", grippers, ros_default, listener_.get());
-  right_gripper_commands_ = &dds_->reader("/robot/end_effector/right_gripper/command", grippers, ros_default,
-      listener_.get());
+  // One listener per reader, each knowing its arm: they may fire before reader() returns.
+  for (const Arm arm : {Arm::left, Arm::right}) {
+    const std::string side = arm == Arm::left ? "left" : "right";
+    command_listeners_.push_back(std::make_unique<fabl_dds_node::SampleListener<baxter_core_msgs::msg::JointCommand>>(
+      [this, arm](const baxter_core_msgs::msg::JointCommand & c) {on_joint_command(arm, c.names(), c.command(), c.mode());}));
+    dds_->reader("/robot/limb/" + side + "/joint_command", joints, ros_default, command_listeners_.back().get());
+    gripper_listeners_.push_back(std::make_unique<fabl_dds_node::SampleListener<baxter_core_msgs::msg::EndEffectorCommand>>(
+      [this, arm](const baxter_core_msgs::msg::EndEffectorCommand & g) {on_gripper(arm, g.command());}));
+    dds_->reader("/robot/end_effector/" + side + "_gripper/command", grippers, ros_default, gripper_listeners_.back().get());
+  }
 }
 
 BaxterSimNode::~BaxterSimNode()

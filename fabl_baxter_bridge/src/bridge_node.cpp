@@ -5,8 +5,6 @@
 #include <cstdio>
 #include <iostream>
 
-#include <fastdds/dds/subscriber/SampleInfo.hpp>
-
 #include "baxter_core_msgs/msg/EndEffectorCommandPubSubTypes.h"
 #include "baxter_core_msgs/msg/JointCommandPubSubTypes.h"
 #include "fabl_core/errors.hpp"
@@ -19,34 +17,6 @@
 
 namespace fabl_baxter_bridge
 {
-
-namespace dds = eprosima::fastdds::dds;
-
-struct BridgeNode::Listener : public dds::DataReaderListener
-{
-  explicit Listener(BridgeNode & n) : node(n) {}
-  void on_data_available(dds::DataReader * r) override
-  {
-    dds::SampleInfo info;
-    if (r == node.joint_state_reader_) {
-      while (r->take_next_sample(&joints, &info) == ReturnCode_t::RETCODE_OK) {
-        if (info.valid_data) {node.on_joint_state(joints.name(), joints.position());}
-      }
-    } else if (r == node.behavior_reader_) {
-      while (r->take_next_sample(&behavior, &info) == ReturnCode_t::RETCODE_OK) {
-        if (info.valid_data) {node.deliver(behavior);}
-      }
-    } else {
-      while (r->take_next_sample(&command, &info) == ReturnCode_t::RETCODE_OK) {
-        if (info.valid_data) {node.on_command(command.command());}
-      }
-    }
-  }
-  BridgeNode & node;
-  fabl_idl::msg::Behavior behavior;
-  fabl_idl::msg::BridgeCommand command;
-  sensor_msgs::msg::JointState joints;
-};
 
 namespace
 {
@@ -75,18 +45,23 @@ BridgeNode::BridgeNode(Task task, const BridgeOptions & options, const fabl_dds_
   left_gripper_ = &dds_->writer("/robot/end_effector/left_gripper/command", gripper, ros_default);
   right_gripper_ = &dds_->writer("/robot/end_effector/right_gripper/command", gripper, ros_default);
   status_writer_ = &dds_->writer(options_.status_topic, type_support<fabl_idl::msg::BridgeStatusPubSubType>(), ros_default);
-  // The readers last: their listener may fire as soon as they exist.
-  listener_ = std::make_unique<Listener>(*this);
-  command_reader_ = &dds_->reader(options_.command_topic, type_support<fabl_idl::msg::BridgeCommandPubSubType>(),
-      ros_default, listener_.get());
+  // The readers last: their listeners may fire as soon as they exist, even before reader() returns.
+  command_listener_ = std::make_unique<fabl_dds_node::SampleListener<fabl_idl::msg::BridgeCommand>>(
+    [this](const fabl_idl::msg::BridgeCommand & c) {on_command(c.command());});
+  dds_->reader(options_.command_topic, type_support<fabl_idl::msg::BridgeCommandPubSubType>(), ros_default,
+    command_listener_.get());
   if (options_.require_joint_states) {
+    joint_state_listener_ = std::make_unique<fabl_dds_node::SampleListener<sensor_msgs::msg::JointState>>(
+      [this](const sensor_msgs::msg::JointState & j) {on_joint_state(j.name(), j.position());});
     // Baxter's driver publishes joint states with ROS 2's default profile; keep only the newest few.
-    joint_state_reader_ = &dds_->reader(options_.joint_state_topic, type_support<sensor_msgs::msg::JointStatePubSubType>(),
-        {"reliable", "volatile", 5}, listener_.get());
+    dds_->reader(options_.joint_state_topic, type_support<sensor_msgs::msg::JointStatePubSubType>(),
+      {"reliable", "volatile", 5}, joint_state_listener_.get());
   }
   if (options_.subscribe_behaviors) {
-    behavior_reader_ = &dds_->reader(options_.behavior_topic, type_support<fabl_idl::msg::BehaviorPubSubType>(),
-        ros_default, listener_.get());
+    behavior_listener_ = std::make_unique<fabl_dds_node::SampleListener<fabl_idl::msg::Behavior>>(
+      [this](const fabl_idl::msg::Behavior & b) {deliver(b);});
+    dds_->reader(options_.behavior_topic, type_support<fabl_idl::msg::BehaviorPubSubType>(), ros_default,
+      behavior_listener_.get());
   }
 }
 

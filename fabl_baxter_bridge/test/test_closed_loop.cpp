@@ -164,6 +164,29 @@ TEST_F(ClosedLoopTest, no_joint_state_no_motion_and_the_status_says_why)
   EXPECT_EQ(s.step, 0);
 }
 
+TEST_F(ClosedLoopTest, a_bridge_started_while_joint_states_flow_takes_them_as_joint_states)
+{
+  // A reader's listener may fire before the reader is returned to the bridge (the robot's writer is already
+  // known): the bridge once took such a first joint state as a BridgeCommand, and crashed. Here the robot
+  // publishes all the time, at 1 kHz, while bridges are made and unmade.
+  std::atomic<bool> stop{false};
+  std::thread robot([&] {
+      while (!stop) {
+        publish(task_.left_home, task_.right_home);
+        std::this_thread::sleep_for(1ms);
+      }
+    });
+  for (int trial = 0; trial < 10; ++trial) {
+    bridge_ = std::make_unique<BridgeNode>(task_, BridgeOptions{}, options_, [](const std::string &) {});
+    EXPECT_TRUE(wait_until([&] {return bridge_->joint_states_received() >= 20;})) << "trial " << trial;
+    EXPECT_EQ(bridge_->behaviors_received(), 0u) << "trial " << trial;
+    EXPECT_EQ(bridge_->status().step, 0) << "trial " << trial;
+    bridge_.reset();
+  }
+  stop = true;
+  robot.join();
+}
+
 /// Ticks the bridge at its command rate for @p seconds, feeding @p each_tick before every tick.
 template<typename Each>
 void tick_for(BridgeNode & bridge, double rate, double seconds, Each each_tick)

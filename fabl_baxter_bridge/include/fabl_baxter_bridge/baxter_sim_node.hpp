@@ -11,10 +11,14 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <vector>
 
 #include "fabl_baxter_bridge/baxter_limits.hpp"
 #include "fabl_baxter_bridge/simulated_arm.hpp"
+#include "baxter_core_msgs/msg/EndEffectorCommand.h"
+#include "baxter_core_msgs/msg/JointCommand.h"
 #include "fabl_dds_node/dds_participant.hpp"
+#include "fabl_dds_node/sample_listener.hpp"
 #include "sensor_msgs/msg/JointState.h"
 
 namespace fabl_baxter_bridge
@@ -52,7 +56,6 @@ public:
   std::uint64_t commands_rejected() const;
 
 private:
-  struct Listener;
   void on_joint_command(Arm arm, const std::vector<std::string> & names, const std::vector<double> & positions, int mode);
   void on_gripper(Arm arm, const std::string & command);
 
@@ -63,11 +66,9 @@ private:
   std::string left_gripper_, right_gripper_;
   std::uint64_t accepted_{0}, rejected_{0};
   sensor_msgs::msg::JointState state_;
-  std::unique_ptr<Listener> listener_;
-  eprosima::fastdds::dds::DataReader * left_commands_{nullptr};
-  eprosima::fastdds::dds::DataReader * right_commands_{nullptr};
-  eprosima::fastdds::dds::DataReader * left_gripper_commands_{nullptr};
-  eprosima::fastdds::dds::DataReader * right_gripper_commands_{nullptr};
+  // The listeners outlive their readers (dds_ goes first).
+  std::vector<std::unique_ptr<fabl_dds_node::SampleListener<baxter_core_msgs::msg::JointCommand>>> command_listeners_;
+  std::vector<std::unique_ptr<fabl_dds_node::SampleListener<baxter_core_msgs::msg::EndEffectorCommand>>> gripper_listeners_;
   eprosima::fastdds::dds::DataWriter * joint_states_{nullptr};
   std::unique_ptr<fabl_dds_node::DdsParticipant> dds_;   // last: its entities go first
 };

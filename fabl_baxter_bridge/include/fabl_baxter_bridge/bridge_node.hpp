@@ -12,14 +12,15 @@
 #include <string>
 
 #include <fastdds/dds/publisher/DataWriter.hpp>
-#include <fastdds/dds/subscriber/DataReader.hpp>
-#include <fastdds/dds/subscriber/DataReaderListener.hpp>
 
 #include "fabl_baxter_bridge/arm_trajectory.hpp"
 #include "fabl_baxter_bridge/task_state_machine.hpp"
 #include "fabl_dds_node/dds_participant.hpp"
 #include "fabl_dds_node/participant_setup.hpp"
+#include "fabl_dds_node/sample_listener.hpp"
 #include "fabl_idl/msg/Behavior.h"
+#include "fabl_idl/msg/BridgeCommand.h"
+#include "sensor_msgs/msg/JointState.h"
 
 namespace fabl_baxter_bridge
 {
@@ -75,7 +76,6 @@ public:
   void deliver(const fabl_idl::msg::Behavior & behavior);
 
 private:
-  struct Listener;
   void on_behavior(const std::string & label, double score, std::uint32_t person, double stamp);
   void on_joint_state(const std::vector<std::string> & names, const std::vector<double> & positions);
   /// Whether @p arm's measured pose is younger than joint_state_timeout (always true in open loop).
@@ -117,10 +117,10 @@ private:
   std::chrono::steady_clock::time_point start_{std::chrono::steady_clock::now()};
   mutable std::mutex mutex_;
 
-  std::unique_ptr<Listener> listener_;
-  eprosima::fastdds::dds::DataReader * behavior_reader_{nullptr};
-  eprosima::fastdds::dds::DataReader * command_reader_{nullptr};
-  eprosima::fastdds::dds::DataReader * joint_state_reader_{nullptr};
+  // The listeners outlive their readers (dds_ goes first).
+  std::unique_ptr<fabl_dds_node::SampleListener<fabl_idl::msg::Behavior>> behavior_listener_;
+  std::unique_ptr<fabl_dds_node::SampleListener<fabl_idl::msg::BridgeCommand>> command_listener_;
+  std::unique_ptr<fabl_dds_node::SampleListener<sensor_msgs::msg::JointState>> joint_state_listener_;
   eprosima::fastdds::dds::DataWriter * left_joints_{nullptr};
   eprosima::fastdds::dds::DataWriter * right_joints_{nullptr};
   eprosima::fastdds::dds::DataWriter * left_gripper_{nullptr};
