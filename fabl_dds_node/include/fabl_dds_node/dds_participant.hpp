@@ -53,7 +53,9 @@ public:
   eprosima::fastdds::dds::Topic & topic(const std::string & ros_name, const eprosima::fastdds::dds::TypeSupport & type);
   eprosima::fastdds::dds::DataWriter & writer(
     const std::string & ros_name, const eprosima::fastdds::dds::TypeSupport & type, const TopicQos & qos);
-  /// @p listener must stay valid until detach_listeners() or the destructor.
+  /// @p listener must stay valid until delete_readers() or the destructor. It may be called before this
+  /// returns (a writer already discovered matches at once), so it must not depend on the returned reader
+  /// having been stored: one listener per reader (SampleListener) rather than a dispatch on the pointer.
   eprosima::fastdds::dds::DataReader & reader(
     const std::string & ros_name, const eprosima::fastdds::dds::TypeSupport & type, const TopicQos & qos,
     eprosima::fastdds::dds::DataReaderListener * listener = nullptr,
