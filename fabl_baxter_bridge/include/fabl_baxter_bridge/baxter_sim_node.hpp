@@ -13,10 +13,10 @@
 #include <string>
 #include <vector>
 
-#include "fabl_baxter_bridge/baxter_limits.hpp"
-#include "fabl_baxter_bridge/simulated_arm.hpp"
 #include "baxter_core_msgs/msg/EndEffectorCommand.h"
 #include "baxter_core_msgs/msg/JointCommand.h"
+#include "fabl_baxter_bridge/baxter_limits.hpp"
+#include "fabl_baxter_bridge/simulated_arm.hpp"
 #include "fabl_dds_node/dds_participant.hpp"
 #include "fabl_dds_node/sample_listener.hpp"
 #include "sensor_msgs/msg/JointState.h"
