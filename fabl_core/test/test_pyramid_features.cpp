@@ -966,6 +966,11 @@ TEST(TemporalCrops, each_sequence_loses_its_start_or_its_end_and_the_model_learn
   EXPECT_TRUE(fabl_core::temporal_crops(s, 0.5 / T).empty()) << "less than one frame to cut";
   EXPECT_THROW(fabl_core::temporal_crops(s, 0.5), fabl_core::InvalidInput);
   EXPECT_THROW(fabl_core::temporal_crops(s, -0.1), fabl_core::InvalidInput);
+  // The count without the crops (fabl train's summary) is the number of crops made.
+  for (const double f : {0.0, 0.5 / T, 0.1, 0.3}) {
+    EXPECT_EQ(static_cast<std::size_t>(fabl_core::temporal_crop_count(s, f)), fabl_core::temporal_crops(s, f).size()) << f;
+  }
+  EXPECT_THROW(fabl_core::temporal_crop_count(s, 0.5), fabl_core::InvalidInput);
 
   // Training with crops is training on the crops as sequences of their own, beside the whole ones.
   std::vector<const fabl_core::LabeledSequence *> train;

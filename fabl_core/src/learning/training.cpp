@@ -66,12 +66,19 @@ void check_feature_clip(double clip)
 
 }  // namespace
 
-std::vector<LabeledSequence> temporal_crops(const LabeledSequence & sequence, double fraction)
+int temporal_crop_count(const LabeledSequence & sequence, double fraction)
 {
   check_temporal_crop(fraction);
   const int T = sequence.skeleton.frames();
   const int cut = static_cast<int>(fraction * T);
-  if (cut < 1 || T - cut < 2) {return {};}
+  return cut < 1 || T - cut < 2 ? 0 : 2;
+}
+
+std::vector<LabeledSequence> temporal_crops(const LabeledSequence & sequence, double fraction)
+{
+  if (temporal_crop_count(sequence, fraction) == 0) {return {};}
+  const int T = sequence.skeleton.frames();
+  const int cut = static_cast<int>(fraction * T);
   std::vector<LabeledSequence> out;
   for (const int first : {cut, 0}) {
     LabeledSequence c = sequence;

@@ -64,7 +64,7 @@ void run_train(const TrainArgs & a)
   const auto model = fabl_core::train_model(train, ds.layout, ds.class_names, options, &fit);
   fabl_core::save_model(model, a.output);
   std::size_t crops = 0;
-  for (const auto * s : train) {crops += fabl_core::temporal_crops(*s, options.temporal_crop).size();}
+  for (const auto * s : train) {crops += static_cast<std::size_t>(fabl_core::temporal_crop_count(*s, options.temporal_crop));}
   std::string augmented = crops ? fmt::format(" and {} temporal crops of them", crops) : std::string();
   if (options.mirror) {augmented += crops ? ", and the sequences mirrored" : " and their mirror images";}
   fmt::print("trained on {} sequences{}: {} features x {} classes, {} iterations{}, objective {:.6g}; saved {}\n",

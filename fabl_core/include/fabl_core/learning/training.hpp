@@ -67,6 +67,8 @@ LabeledSequence mirrored_sequence(const LabeledSequence & sequence, const JointL
 /// without the last floor(fraction x frames) frames, in that order.
 /// @throws InvalidInput for a fraction outside [0, 0.5).
 std::vector<LabeledSequence> temporal_crops(const LabeledSequence & sequence, double fraction);
+/// How many sequences temporal_crops() makes of @p sequence (0 or 2), without making them.
+int temporal_crop_count(const LabeledSequence & sequence, double fraction);
 
 /// The joints a body-part selection keeps: the torso and the @p count - 1 joints whose weights in
 /// @p model (trained on all joints) have the largest norm over all classes and modalities; ascending.
