@@ -788,6 +788,56 @@ TEST(HyperparameterSelection, the_inner_accuracy_is_that_of_models_trained_the_o
   }
 }
 
+TEST(HyperparameterSelection, the_body_part_stage_is_that_of_models_trained_the_ordinary_way)
+{
+  // The body-part stage ranks the joints with one model per inner fold for every count; each count's
+  // figure must still be that of train_model with keep_joints on the same folds, and the count taken by
+  // the stage's rule (a later count on a tie).
+  const auto ds = fabl_core::testing::synthetic_dataset_with_distractors(3, 3);
+  const auto train = sequences_except_subject(ds, 3);
+  auto o = standardised_pyramid();
+  fabl_core::HyperparameterGrid grid;
+  grid.second_moments = {false};
+  grid.gamma_modality = {0.3};
+  grid.gamma_joint = {0.05};
+  grid.levels = {2};
+  grid.keep_joints = {0, 4, 3, 2};
+  const auto sel = fabl_core::select_hyperparameters(train, ds.layout, ds.class_names, o, grid);
+
+  auto direct = o;
+  direct.pyramid.levels = 2;
+  direct.solver.gamma_modality = 0.3;
+  direct.solver.gamma_joint = 0.05;
+  const auto inner_accuracy = [&](int keep) {
+      auto k = direct;
+      k.keep_joints = keep;
+      fabl_core::ConfusionMatrix c(static_cast<int>(ds.class_names.size()));
+      for (int held_out : {1, 2}) {
+        std::vector<const fabl_core::LabeledSequence *> inner;
+        for (const auto * s : train) {if (s->subject != held_out) {inner.push_back(s);}}
+        const auto m = fabl_core::train_model(inner, ds.layout, ds.class_names, k);
+        for (const auto * s : train) {if (s->subject == held_out) {c.add(s->label, m.classify(s->skeleton).label);}}
+      }
+      return c.mean_class_accuracy();
+    };
+  double expected = inner_accuracy(0);
+  int expected_keep = 0;
+  std::vector<double> per_count;
+  for (int keep : {4, 3, 2}) {
+    per_count.push_back(inner_accuracy(keep));
+    if (per_count.back() >= expected) {
+      expected = per_count.back();
+      expected_keep = keep;
+    }
+  }
+  // Two joints (the torso and one more) cannot carry both the hand's and the foot's classes: the counts
+  // differ, so a stage that ranked or fitted otherwise would show.
+  EXPECT_LT(per_count[2], per_count[1]);
+  EXPECT_EQ(sel.keep_joints, expected_keep);
+  EXPECT_DOUBLE_EQ(sel.inner_accuracy, expected);
+  EXPECT_EQ(sel.candidates, 1 + 3);
+}
+
 /// Classes 0 and 1 swing the hand along the two diagonals of the xy plane, class 2 the foot, in whole
 /// cycles from a random phase: the per-axis means and deviations of the hand are the same in classes 0
 /// and 1, only the products of its axes (the second moments) tell them apart.

@@ -76,6 +76,40 @@ std::vector<ConfusionMatrix> inner_cross_validation(
   return per_fold;
 }
 
+/// Per body-part count in @p counts, per inner fold, the confusion of a model trained the ordinary way
+/// with @p o and keep_joints = that count: the same as inner_cross_validation() with each count in turn,
+/// but the model on all joints that ranks the body parts is trained once per inner fold, not once per count.
+std::vector<std::vector<ConfusionMatrix>> body_part_cross_validation(
+  const std::vector<const LabeledSequence *> & training, const std::vector<std::vector<int>> & fold_test,
+  const JointLayout & layout, const std::vector<std::string> & class_names, const TrainingOptions & o,
+  const std::vector<int> & counts, int threads)
+{
+  const int folds = static_cast<int>(fold_test.size());
+  std::vector<std::vector<ConfusionMatrix>> per_count(counts.size(),
+    std::vector<ConfusionMatrix>(static_cast<std::size_t>(folds), ConfusionMatrix(static_cast<int>(class_names.size()))));
+  detail::parallel_for(folds, threads, [&](int f, int) {
+      const auto & test = fold_test[static_cast<std::size_t>(f)];
+      std::vector<const LabeledSequence *> train;
+      for (std::size_t i = 0; i < training.size(); ++i) {
+        if (std::find(test.begin(), test.end(), static_cast<int>(i)) == test.end()) {train.push_back(training[i]);}
+      }
+      if (train.empty() || test.empty()) {return;}
+      TrainingOptions all = o;
+      all.keep_joints = 0;
+      const FablModel full = train_model(train, layout, class_names, all);
+      for (std::size_t c = 0; c < counts.size(); ++c) {
+        TrainingOptions selected = all;
+        selected.selected_joints = most_important_joints(full, counts[c]);
+        const FablModel m = train_model(train, layout, class_names, selected);
+        for (int i : test) {
+          const auto * s = training[static_cast<std::size_t>(i)];
+          per_count[c][static_cast<std::size_t>(f)].add(s->label, m.classify(s->skeleton).label);
+        }
+      }
+    });
+  return per_count;
+}
+
 struct Candidate
 {
   int levels;
@@ -319,21 +353,22 @@ Selection select_hyperparameters(
   // Then the body-part selection with those fixed (unless the caller fixed it): one more inner
   // cross-validation per count rather than a grid that many times larger.
   if (options.kind == FeatureKind::pyramid && options.keep_joints == 0) {
+    std::vector<int> counts;
     for (int k : grid.keep_joints) {
-      if (k <= 0 || k >= layout.size()) {continue;}
-      TrainingOptions o = sel.applied_to(whole);
-      o.keep_joints = k;
-      o.solver.threads = 1;
-      o.solver.max_iterations = inner_iterations;
+      if (k > 0 && k < layout.size()) {counts.push_back(k);}
+    }
+    TrainingOptions o = sel.applied_to(whole);
+    o.solver.threads = 1;
+    o.solver.max_iterations = inner_iterations;
+    const auto per_count = body_part_cross_validation(training, fold_test, layout, class_names, o, counts, threads);
+    for (std::size_t c = 0; c < counts.size(); ++c) {
       ConfusionMatrix pooled(classes);
-      for (const auto & c : inner_cross_validation(training, fold_test, layout, class_names, o, threads)) {
-        pooled.counts += c.counts;
-      }
+      for (const auto & f : per_count[c]) {pooled.counts += f.counts;}
       ++sel.candidates;
       const double a = pooled.mean_class_accuracy();
       if (a >= sel.inner_accuracy) {   // ties: the smaller selection, the cheaper model
         sel.inner_accuracy = a;
-        sel.keep_joints = k;
+        sel.keep_joints = counts[c];
       }
     }
   }
