@@ -48,7 +48,8 @@ inline std::shared_ptr<const fabl_core::FablModel> model()
 /// With @p couplings, the left-right couplings of the hand and the foot, made mirror images of each other
 /// for the purpose (the synthetic layout has no sides).
 inline std::shared_ptr<const fabl_core::FablModel> make_pyramid_model(int levels, bool second_moments = false,
-  bool extremes = false, bool angular_momentum = true, bool couplings = false, bool direction_histograms = true)
+  bool extremes = false, bool angular_momentum = true, bool couplings = false, bool direction_histograms = true,
+  double speed_exponent = 0.0)
 {
   fabl_core::TrainingOptions o;
   o.kind = fabl_core::FeatureKind::pyramid;
@@ -58,6 +59,7 @@ inline std::shared_ptr<const fabl_core::FablModel> make_pyramid_model(int levels
   o.pyramid.extremes = extremes;
   o.pyramid.angular_momentum = angular_momentum;
   o.pyramid.direction_histograms = direction_histograms;
+  o.pyramid.speed_exponent = speed_exponent;
   o.couplings = couplings;
   o.standardize = true;
   auto ds = fabl_core::testing::synthetic_dataset(2, 4);

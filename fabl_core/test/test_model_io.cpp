@@ -175,6 +175,38 @@ TEST(ModelIoFeatureClip, round_trips_clamps_and_older_model_files_have_none)
   }
 }
 
+TEST(ModelIoSpeedExponent, round_trips_and_older_model_files_have_none)
+{
+  auto o = fabl_core::testing::pyramid_training_options();
+  o.pyramid.speed_exponent = 0.25;
+  const auto m = fabl_core::testing::synthetic_model(o, 2, 4);
+  const auto text = fabl_core::model_to_yaml(m);
+  const auto at = text.find("speed_exponent: 0.25");
+  ASSERT_NE(at, std::string::npos) << text.substr(0, 2000);
+  const auto back = fabl_core::parse_model(text, "speed.yaml");
+  EXPECT_EQ(back.pyramid.speed_exponent, 0.25);
+  const auto seq = fabl_core::testing::synthetic_skeleton(1, 5, 3);
+  EXPECT_TRUE((back.classify(seq).scores.array() == m.classify(seq).scores.array()).all());
+
+  // Files before the key: no speed normalisation.
+  const auto line = text.rfind('\n', at) + 1;
+  std::string old = text;
+  old.erase(line, text.find('\n', at) - line + 1);
+  EXPECT_EQ(fabl_core::parse_model(old, "old.yaml").pyramid.speed_exponent, 0.0);
+
+  for (const std::string bad : {"speed_exponent: 2", "speed_exponent: -1", "speed_exponent: .nan", "speed_exponent: fast"}) {
+    std::string t = text;
+    t.replace(at, std::string("speed_exponent: 0.25").size(), bad);
+    try {
+      fabl_core::parse_model(t, "bad.yaml");
+      ADD_FAILURE() << bad << " was taken";
+    } catch (const fabl_core::ParseError & e) {
+      EXPECT_NE(std::string(e.what()).find("speed_exponent"), std::string::npos) << bad << ": " << e.what();
+      EXPECT_NE(std::string(e.what()).find("bad.yaml"), std::string::npos) << bad << ": " << e.what();
+    }
+  }
+}
+
 TEST(ModelIoFeatureClip, a_clip_needs_standardised_features_and_a_number_at_least_zero)
 {
   // No standardisation to clamp: refused by validate(), naming the clip.

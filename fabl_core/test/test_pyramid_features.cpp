@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <string>
 #include <vector>
@@ -736,6 +737,55 @@ TEST(HyperparameterSelection, picks_a_grid_point_from_the_training_data_only)
   for (const auto & s : ds.sequences) {if (s.subject == 1) {one.push_back(&s);}}
   const auto sel = fabl_core::select_hyperparameters(one, ds.layout, ds.class_names, o, grid);
   EXPECT_EQ(sel.candidates, 8 + 1);
+}
+
+TEST(PyramidFeatures, the_speed_exponent_divides_the_velocities_values_by_the_mean_speed_to_its_power)
+{
+  // The mean joint speed, computed here from the documented formulas: central differences (one-sided at
+  // the ends) divided by the body size (the median over frames of the mean joint distance to the torso),
+  // |velocity| averaged over frames and over the joints but the torso.
+  const auto s = fabl_core::testing::synthetic_skeleton(0, 2, 1);
+  const int T = s.frames(), J = s.joint_count, torso = 0;
+  std::vector<double> sizes;
+  for (int t = 0; t < T; ++t) {
+    double sum = 0.0;
+    for (int j = 0; j < J; ++j) {sum += (s.position(t, j) - s.position(t, torso)).norm();}
+    sizes.push_back(sum / J);
+  }
+  std::nth_element(sizes.begin(), sizes.begin() + T / 2, sizes.end());
+  double speed = 0.0;
+  for (int t = 0; t < T; ++t) {
+    const int a = std::max(0, t - 1), b = std::min(T - 1, t + 1);
+    for (int j = 1; j < J; ++j) {speed += (s.position(b, j) - s.position(a, j)).norm() / (b - a);}
+  }
+  speed /= sizes[static_cast<std::size_t>(T / 2)] * T * (J - 1);
+  ASSERT_GT(speed, 0.0);
+
+  fabl_core::PyramidRecipe r;
+  r.levels = 2;
+  r.second_moments = r.extremes = r.angular_momentum = r.direction_histograms = true;
+  const Eigen::VectorXd f0 = fabl_core::pyramid_features(s, torso, r);
+  for (const double p : {0.25, 1.0}) {
+    SCOPED_TRACE("exponent " + std::to_string(p));
+    r.speed_exponent = p;
+    const Eigen::VectorXd f = fabl_core::pyramid_features(s, torso, r);
+    const auto groups = fabl_core::pyramid_feature_groups(r, J);
+    int scaled = 0;
+    for (int k = 0; k < f.size(); ++k) {
+      const std::string m = r.modality_name(groups.modality_of[static_cast<std::size_t>(k)]);
+      // Degree 1 in the velocities: their own values, the angular momentum, the histograms' lengths;
+      // degree 2: the products of their axes; the pose's values not at all.
+      const int degree = m == "velocity_products" ? 2 :
+        (m == "frame_displacement" || m == "angular_momentum" || m == "direction_histograms") ? 1 : 0;
+      scaled += degree > 0;
+      EXPECT_NEAR(f(k), f0(k) * std::pow(speed, -p * degree), 1e-12 * (1.0 + std::abs(f(k)))) << m << ", feature " << k;
+    }
+    EXPECT_GT(scaled, 0);
+  }
+  for (const double bad : {-0.1, 1.5, std::numeric_limits<double>::quiet_NaN()}) {
+    r.speed_exponent = bad;
+    EXPECT_THROW(r.validate(), fabl_core::ConfigError) << bad;
+  }
 }
 
 std::vector<const fabl_core::LabeledSequence *> sequences_except_subject(const fabl_core::Dataset & ds, int subject)

@@ -17,23 +17,27 @@ using namespace streaming_test;
 
 /// The pyramid recipe's optional statistics, every combination: second moments (with or without the
 /// angular momentum and the direction histograms, each alone or both), extremes; and the left-right
-/// couplings alone, with the extremes, and with everything.
+/// couplings alone, with the extremes, and with everything; and the speed normalisation with none of them,
+/// with each and with all (every value made of the velocities scales by it).
 struct Variant
 {
   bool second_moments, extremes, angular_momentum, directions, couplings;
+  double speed{0.0};   // PyramidRecipe::speed_exponent
   std::string name() const
   {
     return std::string(second_moments ? "second moments, " : "") +
            (second_moments && angular_momentum ? "angular momentum, " : "") +
            (second_moments && directions ? "direction histograms, " : "") +
-           (extremes ? "extremes, " : "") + (couplings ? "couplings, " : "");
+           (extremes ? "extremes, " : "") + (couplings ? "couplings, " : "") +
+           (speed > 0.0 ? "speed exponent " + std::to_string(speed) + ", " : "");
   }
 };
 const Variant kVariants[] = {{false, false, false, false, false}, {true, false, false, false, false},
   {true, false, true, false, false}, {true, false, false, true, false}, {true, false, true, true, false},
   {false, true, false, false, false}, {true, true, false, false, false}, {true, true, true, true, false},
   {true, true, false, true, false}, {false, false, false, false, true}, {false, true, false, false, true},
-  {true, true, true, true, true}};
+  {true, true, true, true, true}, {false, false, false, false, false, 0.25}, {false, true, false, false, true, 1.0},
+  {true, false, true, false, false, 0.5}, {true, false, false, true, false, 0.25}, {true, true, true, true, true, 0.25}};
 
 TEST(StreamingRecognizer, pyramid_windows_equal_the_batch_features)
 {
@@ -59,6 +63,9 @@ TEST(StreamingRecognizer, pyramid_windows_equal_the_batch_features)
   // histograms' running means.
   StreamingRecognizer c(make_pyramid_model(3, true, true, true, true), s);
   expect_matches_batch(c, 10, seq, seq.timestamps, s);
+  // And the speed normalisation's summed speeds, kept per frame, on all of them (the CLI's models).
+  StreamingRecognizer v(make_pyramid_model(3, true, true, true, true, true, 0.25), s);
+  expect_matches_batch(v, 11, seq, seq.timestamps, s);
 }
 
 TEST(StreamingRecognizer, pyramid_windows_of_every_short_length_equal_the_batch_features)
@@ -71,7 +78,7 @@ TEST(StreamingRecognizer, pyramid_windows_of_every_short_length_equal_the_batch_
       StreamingSettings s;
       s.window_frames = window;
       s.stride = window % 2 + 1;
-      StreamingRecognizer r(make_pyramid_model(3, v.second_moments, v.extremes, v.angular_momentum, v.couplings, v.directions), s);
+      StreamingRecognizer r(make_pyramid_model(3, v.second_moments, v.extremes, v.angular_momentum, v.couplings, v.directions, v.speed), s);
       const auto seq = stream(2);
       expect_matches_batch(r, 1, seq, seq.timestamps, s);
     }
@@ -88,7 +95,7 @@ TEST(StreamingRecognizer, pyramids_of_every_depth_equal_the_batch_features)
       for (int window : {3, 20}) {
         StreamingSettings s;
         s.window_frames = window;
-        StreamingRecognizer r(make_pyramid_model(levels, v.second_moments, v.extremes, v.angular_momentum, v.couplings, v.directions), s);
+        StreamingRecognizer r(make_pyramid_model(levels, v.second_moments, v.extremes, v.angular_momentum, v.couplings, v.directions, v.speed), s);
         const auto seq = stream(2);
         expect_matches_batch(r, 1, seq, seq.timestamps, s);
       }
@@ -120,6 +127,7 @@ std::shared_ptr<const fabl_core::FablModel> random_pyramid_model(int joints, int
   m->pyramid.extremes = v.extremes;
   m->pyramid.angular_momentum = v.angular_momentum;
   m->pyramid.direction_histograms = v.directions;
+  m->pyramid.speed_exponent = v.speed;
   m->recipe.name = "pyramid";
   m->layout.name = "random";
   for (int j = 0; j < joints; ++j) {m->layout.joints.push_back({"j" + std::to_string(j), j == 0 ? -1 : 0});}
@@ -272,6 +280,7 @@ TEST(StreamingRecognizer, body_part_selection_windows_equal_the_batch_features)
   o.kind = fabl_core::FeatureKind::pyramid;
   o.recipe.name = "pyramid";
   o.standardize = true;
+  o.pyramid.speed_exponent = 0.25;   // of the kept joints' speeds (their torso left out)
   o.keep_joints = 3;
   const auto m = std::make_shared<const fabl_core::FablModel>(fabl_core::train_model(train, ds.layout, ds.class_names, o));
   ASSERT_EQ(m->feature_joint_count(), 3);
@@ -299,6 +308,7 @@ TEST(StreamingRecognizer, pyramid_windows_in_seconds_equal_the_batch_features)
 {
   expect_seconds_windows_match(pyramid_model());
   expect_seconds_windows_match(make_pyramid_model(3, true, true));
+  expect_seconds_windows_match(make_pyramid_model(3, true, true, true, true, true, 0.25));
 }
 
 }  // namespace

@@ -74,6 +74,14 @@ void PyramidRecipe::validate() const
   if (levels < 1 || levels > kMaxLevels) {
     throw ConfigError("pyramid recipe: levels = " + std::to_string(levels) + ", expected 1.." + std::to_string(kMaxLevels));
   }
+  if (!(speed_exponent >= 0.0 && speed_exponent <= 1.0)) {
+    throw ConfigError("pyramid recipe: speed_exponent = " + std::to_string(speed_exponent) + ", expected 0..1");
+  }
+}
+
+double pyramid_speed_factor(double mean_speed, double exponent)
+{
+  return exponent == 0.0 ? 1.0 : std::pow(std::max(mean_speed, kPyramidMinMeanSpeed), -exponent);
 }
 
 int PyramidRecipe::dimension(int joints) const
@@ -158,6 +166,16 @@ Eigen::VectorXd pyramid_features(const SkeletonSequence & s, int torso, const Py
       Eigen::RowVectorXd::Zero(3 * J);
   }
   for (auto & m : v) {m *= scale;}
+  if (recipe.speed_exponent > 0.0) {
+    // How fast a person moves overall is the performer's as much as the action's: partly divided out.
+    double sum = 0.0;
+    for (int t = 0; t < T; ++t) {
+      for (int j = 0; j < J; ++j) {
+        if (j != torso) {sum += v[1].block<1, 3>(t, 3 * j).norm();}
+      }
+    }
+    v[1] *= pyramid_speed_factor(sum / (static_cast<double>(T) * std::max(1, J - 1)), recipe.speed_exponent);
+  }
   if (recipe.second_moments) {
     v.push_back(axis_products(v[0]));
     v.push_back(axis_products(v[1]));

@@ -70,6 +70,7 @@ std::string model_to_yaml(const FablModel & m)
     out << YAML::Key << "angular_momentum" << YAML::Value << m.pyramid.has_angular_momentum();
     out << YAML::Key << "direction_histograms" << YAML::Value << m.pyramid.has_direction_histograms();
     out << YAML::Key << "couplings" << YAML::Value << m.pyramid.has_couplings();   // of the layout's mirrored pairs
+    out << YAML::Key << "speed_exponent" << YAML::Value << m.pyramid.speed_exponent;
   }
   out << YAML::EndMap;
   if (!m.feature_joints.empty()) {
@@ -161,7 +162,7 @@ FablModel parse_model_unguarded(const std::string & text, const std::string & sr
 
   const YAML::Node recipe = require(src, root, "recipe");
   reject_unknown_keys(src, recipe, {"name", "kind", "bins", "shrink_bins", "levels", "second_moments", "extremes",
-    "angular_momentum", "direction_histograms", "couplings"}, "recipe");
+    "angular_momentum", "direction_histograms", "couplings", "speed_exponent"}, "recipe");
   m.recipe.name = get<std::string>(src, recipe, "name", "a string");
   if (recipe["kind"]) {
     const auto kind = get<std::string>(src, recipe, "kind", "histogram or pyramid");
@@ -185,6 +186,7 @@ FablModel parse_model_unguarded(const std::string & text, const std::string & sr
       fail(src, recipe["direction_histograms"], "key 'recipe.direction_histograms': true needs 'second_moments: true' "
         "(they are chosen with the second moments)");
     }
+    if (recipe["speed_exponent"]) {m.pyramid.speed_exponent = get<double>(src, recipe, "speed_exponent", "a number in 0..1");}
     try {
       m.pyramid.validate();
     } catch (const ConfigError & e) {fail(src, recipe, e.what());}

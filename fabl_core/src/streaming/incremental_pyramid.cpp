@@ -109,6 +109,7 @@ IncrementalPyramid::IncrementalPyramid(int joints, int torso, const PyramidRecip
   values_.assign(static_cast<std::size_t>(capacity_) * width_, 0.0);
   velocity_.assign(static_cast<std::size_t>(capacity_) * vwidth_, 0.0);
   body_.assign(static_cast<std::size_t>(capacity_), 0.0);
+  speed_.assign(static_cast<std::size_t>(capacity_), 0.0);
   stamp_.assign(static_cast<std::size_t>(capacity_), 0.0);
   have_.resize(S);
   have_core_.resize(S);
@@ -180,6 +181,7 @@ void IncrementalPyramid::grow()
   std::vector<double> values(static_cast<std::size_t>(cap) * width_);
   std::vector<double> velocity(static_cast<std::size_t>(cap) * vwidth_);
   std::vector<double> body(static_cast<std::size_t>(cap)), stamp(static_cast<std::size_t>(cap));
+  std::vector<double> speed(static_cast<std::size_t>(cap));
   std::vector<double> turning(turning_on_ ? static_cast<std::size_t>(cap) * j3_ : 0);
   std::vector<double> directions(static_cast<std::size_t>(cap) * dwidth_);
   for (long f = oldest; f < frames_; ++f) {
@@ -189,6 +191,7 @@ void IncrementalPyramid::grow()
     if (turning_on_) {std::copy_n(&turning_[from * j3_], j3_, &turning[to * j3_]);}
     if (dwidth_ > 0) {std::copy_n(&directions_[from * dwidth_], dwidth_, &directions[to * dwidth_]);}
     body[to] = body_[from];
+    speed[to] = speed_[from];
     stamp[to] = stamp_[from];
   }
   values_.swap(values);
@@ -196,6 +199,7 @@ void IncrementalPyramid::grow()
   turning_.swap(turning);
   directions_.swap(directions);
   body_.swap(body);
+  speed_.swap(speed);
   stamp_.swap(stamp);
   capacity_ = cap;
 }
@@ -224,6 +228,7 @@ void IncrementalPyramid::push(double stamp, const double * x)
       joint_cross_products(values(f - 1), v, joints_, &turning_[static_cast<std::size_t>(slot(f - 1)) * j3_]);
     }
     if (dwidth_ > 0) {direction_histograms(v, joints_, &directions_[static_cast<std::size_t>(slot(f - 1)) * dwidth_]);}
+    if (recipe_.speed_exponent > 0.0) {speed_[static_cast<std::size_t>(slot(f - 1))] = joint_speed(v);}
   }
   body_[s] = body;
   stamp_[s] = stamp;
@@ -231,6 +236,15 @@ void IncrementalPyramid::push(double stamp, const double * x)
   ++frames_;
   ++since_rebuild_;
   statistics_current_ = false;
+}
+
+double IncrementalPyramid::joint_speed(const double * v) const
+{
+  double sum = 0.0;
+  for (int j = 0; j < joints_; ++j) {
+    if (j != torso_) {sum += std::sqrt(v[3 * j] * v[3 * j] + v[3 * j + 1] * v[3 * j + 1] + v[3 * j + 2] * v[3 * j + 2]);}
+  }
+  return sum;
 }
 
 void IncrementalPyramid::pop_oldest()
@@ -560,17 +574,25 @@ void IncrementalPyramid::unordered_features(Out * out, bool coarse_means)
     left_right_couplings(head, recipe_.couplings, head + vwidth_ - coupling_width(recipe_));
     left_right_couplings(tail, recipe_.couplings, tail + vwidth_ - coupling_width(recipe_));
   }
+  // pyramid_features()'s speed factor: the window's mean joint speed (scaled), its ends one-sided.
+  double vscale = scale;
+  if (recipe_.speed_exponent > 0.0) {
+    double sum = T > 1 ? joint_speed(head) + joint_speed(tail) : 0.0;
+    for (long t = start_ + 1; t < frames_ - 1; ++t) {sum += speed_[static_cast<std::size_t>(slot(t))];}
+    vscale = scale * pyramid_speed_factor(scale * sum / (static_cast<double>(T) * std::max(1, joints_ - 1)),
+      recipe_.speed_exponent);
+  }
   // (The coarse ranges set here are let go at the next push(), before any slot of the ring is reused.)
   if (finest_only()) {combine_coarse_segments();}
   const int F = values_per_segment_, all = segment_count_ * F;
   const int unread = coarse_means ? 0 : coarse_segments(recipe_);
   for (int i = 0; i < segment_count_; ++i) {
-    read_segment(i, scale, first, head, tail, i < unread ? nullptr : out + i * F, out + all + i * F);
+    read_segment(i, scale, vscale, first, head, tail, i < unread ? nullptr : out + i * F, out + all + i * F);
   }
   const int X = extremes_per_segment_, extremes = recipe_.extremes ? segment_count_ * X : 0;
-  if (turning_on_) {read_angular_momentum(scale, head, tail, out + 2 * all + 2 * extremes);}
+  if (turning_on_) {read_angular_momentum(scale, vscale, head, tail, out + 2 * all + 2 * extremes);}
   if (dwidth_ > 0) {
-    read_direction_histograms(scale, head, tail, out + 2 * all + 2 * extremes + (turning_on_ ? segment_count_ * j3_ : 0));
+    read_direction_histograms(vscale, head, tail, out + 2 * all + 2 * extremes + (turning_on_ ? segment_count_ * j3_ : 0));
   }
   if (!recipe_.extremes) {return;}
   Out * minimum = out + 2 * all;
@@ -590,7 +612,7 @@ void IncrementalPyramid::unordered_features(Out * out, bool coarse_means)
       continue;
     }
     segment_extremes(i, head, tail);
-    read_extremes(scale, first, lo, hi);
+    read_extremes(scale, vscale, first, lo, hi);
   }
 }
 
@@ -620,11 +642,11 @@ void IncrementalPyramid::segment_extremes(int i, const double * head, const doub
 }
 
 template<typename Out>
-void IncrementalPyramid::read_extremes(double scale, const double * first, Out * minimum, Out * maximum) const
+void IncrementalPyramid::read_extremes(double scale, double vscale, const double * first, Out * minimum, Out * maximum) const
 {
   // The scalings of read_segment()'s means: positive factors, so they keep minima minima.
   const int j3 = j3_, j6 = 2 * j3_, products = 7 * joints_, w = xwidth_, vw = xvwidth_;
-  const double scale2 = scale * scale;
+  const double scale2 = scale * scale, vscale2 = vscale * vscale;
   const auto put = [&](int k, double s, double offset) {
       minimum[k] = static_cast<Out>(s * (low_[static_cast<std::size_t>(k)] - offset));
       maximum[k] = static_cast<Out>(s * (high_[static_cast<std::size_t>(k)] - offset));
@@ -633,8 +655,8 @@ void IncrementalPyramid::read_extremes(double scale, const double * first, Out *
   for (int k = j3; k < j6; ++k) {put(k, scale, first[k - j3]);}
   for (int k = j6; k < products; ++k) {put(k, scale, 0.0);}
   for (int k = products; k < w; ++k) {put(k, scale2, 0.0);}
-  for (int k = 0; k < j3; ++k) {put(w + k, scale, 0.0);}
-  for (int k = j3; k < vw; ++k) {put(w + k, scale2, 0.0);}
+  for (int k = 0; k < j3; ++k) {put(w + k, vscale, 0.0);}
+  for (int k = j3; k < vw; ++k) {put(w + k, vscale2, 0.0);}
 }
 
 IncrementalPyramid::EndShares IncrementalPyramid::end_shares(int i) const
@@ -649,12 +671,13 @@ IncrementalPyramid::EndShares IncrementalPyramid::end_shares(int i) const
 }
 
 template<typename Out>
-FABL_DISPATCH void IncrementalPyramid::read_angular_momentum(double scale, const double * head, const double * tail, Out * out)
+FABL_DISPATCH void IncrementalPyramid::read_angular_momentum(double scale, double vscale, const double * head,
+  const double * tail, Out * out)
 {
   // mean((p - p_mean) x v) = mean(p x v) - p_mean x mean(v) over each segment, the velocity and p x v of
   // its core joined with the one-sided values of a window end it touches (read_segment()'s joining).
   const int j3 = j3_;
-  const double scale2 = scale * scale;
+  const double scale2 = scale * vscale;   // pose x velocity
   const double * centre = mean_.data();   // segment 0 (the whole window): the mean pose, its first 3J
   turning_scratch_.resize(static_cast<std::size_t>(5 * j3));
   double * __restrict head_turn = turning_scratch_.data();
@@ -691,10 +714,10 @@ FABL_DISPATCH void IncrementalPyramid::read_angular_momentum(double scale, const
 }
 
 template<typename Out>
-void IncrementalPyramid::read_direction_histograms(double scale, const double * head, const double * tail, Out * out)
+void IncrementalPyramid::read_direction_histograms(double vscale, const double * head, const double * tail, Out * out)
 {
   // Each segment's mean over its core's histograms joined with those of the one-sided velocities at a
-  // window end it touches (read_segment()'s joining); the lengths scale by 1 / s.
+  // window end it touches (read_segment()'s joining); the lengths scale as the velocities.
   const int D = dwidth_;
   directions_scratch_.resize(static_cast<std::size_t>(2 * D));
   double * head_d = directions_scratch_.data();
@@ -707,10 +730,10 @@ void IncrementalPyramid::read_direction_histograms(double scale, const double * 
     Out * o = out + static_cast<std::size_t>(i) * D;
     if (w.single >= 0) {
       const double * one = w.single == 0 ? head_d : w.single == 1 ? tail_d : directions(have_[k].begin);
-      for (int q = 0; q < D; ++q) {o[q] = static_cast<Out>(scale * one[q]);}
+      for (int q = 0; q < D; ++q) {o[q] = static_cast<Out>(vscale * one[q]);}
       continue;
     }
-    const double wc = scale * w.core, wh = scale * w.head, wt = scale * w.tail;
+    const double wc = vscale * w.core, wh = vscale * w.head, wt = vscale * w.tail;
     const double * __restrict cd = &dmean_[k * static_cast<std::size_t>(D)];
     for (int q = 0; q < D; ++q) {o[q] = static_cast<Out>(wc * cd[q] + wh * head_d[q] + wt * tail_d[q]);}
   }
@@ -720,7 +743,7 @@ template void IncrementalPyramid::unordered_features<double>(double * out, bool 
 template void IncrementalPyramid::unordered_features<float>(float * out, bool coarse_means);
 
 template<typename Out>
-FABL_DISPATCH void IncrementalPyramid::read_segment(int i, double scale, const double * first, const double * head,
+FABL_DISPATCH void IncrementalPyramid::read_segment(int i, double scale, double vscale, const double * first, const double * head,
   const double * tail, Out * __restrict mean, Out * __restrict deviation) const
 {
   const auto & r = have_[static_cast<std::size_t>(i)];
@@ -728,7 +751,7 @@ FABL_DISPATCH void IncrementalPyramid::read_segment(int i, double scale, const d
   // First-order values scale by 1 / s, products by 1 / s^2: frame values [0, products) and velocity
   // values [0, j3) are first-order, the rest products.
   const int j3 = j3_, j6 = 2 * j3_, products = 7 * joints_, w = width_, vw = vwidth_;
-  const double scale2 = scale * scale;
+  const double scale2 = scale * scale, vscale2 = vscale * vscale;
   // The standard deviation of a variance, scaled; rounded to Out before the square root, so that float
   // read-outs take float square roots (this file is compiled without errno and FP-exception semantics,
   // so that these loops vectorise).
@@ -745,8 +768,8 @@ FABL_DISPATCH void IncrementalPyramid::read_segment(int i, double scale, const d
       for (int k = j6; k < products; ++k) {mean[k] = static_cast<Out>(scale * v[k]);}
       for (int k = products; k < w; ++k) {mean[k] = static_cast<Out>(scale2 * v[k]);}
       const double * one = at_head ? head : at_tail ? tail : velocity(r.begin);
-      for (int k = 0; k < j3; ++k) {mean[w + k] = static_cast<Out>(scale * one[k]);}
-      for (int k = j3; k < vw; ++k) {mean[w + k] = static_cast<Out>(scale2 * one[k]);}
+      for (int k = 0; k < j3; ++k) {mean[w + k] = static_cast<Out>(vscale * one[k]);}
+      for (int k = j3; k < vw; ++k) {mean[w + k] = static_cast<Out>(vscale2 * one[k]);}
     }
     std::fill(deviation, deviation + w + vw, Out(0));
     return;
@@ -773,11 +796,11 @@ FABL_DISPATCH void IncrementalPyramid::read_segment(int i, double scale, const d
   const double * __restrict cm2 = &vm2_[static_cast<std::size_t>(i) * vwidth_];
   if (nc == n) {   // a segment inside the window: its core is all of it
     if (mean) {
-      for (int k = 0; k < j3; ++k) {mean[w + k] = static_cast<Out>(scale * cmu[k]);}
-      for (int k = j3; k < vw; ++k) {mean[w + k] = static_cast<Out>(scale2 * cmu[k]);}
+      for (int k = 0; k < j3; ++k) {mean[w + k] = static_cast<Out>(vscale * cmu[k]);}
+      for (int k = j3; k < vw; ++k) {mean[w + k] = static_cast<Out>(vscale2 * cmu[k]);}
     }
-    for (int k = 0; k < j3; ++k) {vdeviation[k] = spread(scale, cm2[k] * inv_n);}
-    for (int k = j3; k < vw; ++k) {vdeviation[k] = spread(scale2, cm2[k] * inv_n);}
+    for (int k = 0; k < j3; ++k) {vdeviation[k] = spread(vscale, cm2[k] * inv_n);}
+    for (int k = j3; k < vw; ++k) {vdeviation[k] = spread(vscale2, cm2[k] * inv_n);}
     return;
   }
   const double dnc = static_cast<double>(nc);
@@ -792,8 +815,8 @@ FABL_DISPATCH void IncrementalPyramid::read_segment(int i, double scale, const d
         vdeviation[k] = spread(s, (m2_c + dnc * dc * dc + use_head * d0 * d0 + use_tail * d1 * d1) * inv_n);
       }
     };
-  join_ends(0, j3, scale);
-  join_ends(j3, vw, scale2);
+  join_ends(0, j3, vscale);
+  join_ends(j3, vw, vscale2);
 }
 
 }  // namespace detail

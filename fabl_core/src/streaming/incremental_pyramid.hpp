@@ -32,6 +32,10 @@
 ///  - the direction histograms (PyramidRecipe::has_direction_histograms()), of the central-difference
 ///    velocities: per-frame values kept like pose x velocity, segment means only, the one-sided ends'
 ///    histograms joined when read;
+///  - the speed normalisation (PyramidRecipe::speed_exponent): each frame keeps the summed speed of its
+///    central-difference velocity (the torso's left out), and a read joins the window's sum with the two
+///    one-sided ends' and scales every value made of the velocities by pyramid_speed_factor() (degree 1 or
+///    2 in them, as the body size): ~45 additions a decision;
 ///  - the extremes (PyramidRecipe::extremes), a segment's minimum and maximum of each value but the
 ///    couplings (which have none): a minimum
 ///    cannot be updated when its frame leaves, so each finest segment keeps a queue of two stacks
@@ -113,10 +117,10 @@ private:
   EndShares end_shares(int i) const;
   /// The angular momentum's segment means, scaled, [segments x 3J] segment by segment, into @p out.
   template<typename Out>
-  void read_angular_momentum(double scale, const double * head, const double * tail, Out * out);
+  void read_angular_momentum(double scale, double vscale, const double * head, const double * tail, Out * out);
   /// The direction histograms' segment means, scaled, [segments x dwidth_] segment by segment, into @p out.
   template<typename Out>
-  void read_direction_histograms(double scale, const double * head, const double * tail, Out * out);
+  void read_direction_histograms(double vscale, const double * head, const double * tail, Out * out);
   void frame_values(const double * x, double * row, double & body) const;
   /// The oldest frame the window or the statistics still need.
   long oldest_needed() const;
@@ -137,10 +141,11 @@ private:
   /// Median body size of the window: the element body_size()'s nth_element selects.
   double median_body_size() const {return sorted_body_[sorted_body_.size() / 2];}
   /// Segment i's means into @p mean (none when null) and standard deviations into @p deviation, both
-  /// scaled, [values_per_segment_] each. @p first: positions of the window's first frame; @p head, @p tail:
+  /// scaled (@p scale: 1 / body size; @p vscale: that times the speed factor, for the velocities' values),
+  /// [values_per_segment_] each. @p first: positions of the window's first frame; @p head, @p tail:
   /// the one-sided velocities (and their products) at the window's ends [vwidth_].
   template<typename Out>
-  void read_segment(int i, double scale, const double * first, const double * head, const double * tail,
+  void read_segment(int i, double scale, double vscale, const double * first, const double * head, const double * tail,
     Out * mean, Out * deviation) const;
   /// With PyramidRecipe::extremes: segment i's minima and maxima of the values kept per frame and of the
   /// velocities (the core's, and the one-sided value of a window end the segment touches), unscaled, into
@@ -152,7 +157,9 @@ private:
   bool queued_extremes() const;
   /// low_ and high_, scaled as read_segment() scales the means, into @p minimum and @p maximum.
   template<typename Out>
-  void read_extremes(double scale, const double * first, Out * minimum, Out * maximum) const;
+  void read_extremes(double scale, double vscale, const double * first, Out * minimum, Out * maximum) const;
+  /// Summed speed of the joints but the torso of velocity @p v [3J].
+  double joint_speed(const double * v) const;
 
   /// Values kept per frame for @p recipe: [rel 3J | position 3J | distance J (| rel products 3J)
   /// (| rel couplings 3 pairs)].
@@ -174,6 +181,7 @@ private:
   std::vector<double> values_;      // [cap x width]
   std::vector<double> velocity_;    // [cap x vwidth], central difference of each frame once its successor is in
   std::vector<double> body_;        // [cap] per-frame body size
+  std::vector<double> speed_;       // [cap] joint_speed() of each frame's velocity_, with it
   std::vector<double> sorted_body_; // the window's body sizes in ascending order (its median in O(1))
   std::vector<double> stamp_;       // [cap]
   std::vector<Range> have_, have_core_;   // [segments] frames the statistics below describe

@@ -124,6 +124,12 @@ void add_model_options(CLI::App & app, ModelOptions & o)
     fmt::format("{}", kDefaultFeatureClip) + " for the default recipe; the paper recipe's histograms are not "
     "standardised and take none")
   ->check(CLI::NonNegativeNumber);
+  app.add_option("--speed-exponent", o.speed_exponent, "Pyramid recipe: speed normalisation. Every feature made "
+    "of the velocities is computed from the velocities divided by the sequence's (in streaming, the window's) "
+    "mean joint speed to this power: 0 keeps absolute speeds (the recipe before 2026-12-24, 17:00), 1 divides "
+    "the speed out entirely; between, a fast or slow performer of an action looks more like the others while "
+    "speed still tells a jog from a walk. Stored in the model file (recipe.speed_exponent)")
+  ->check(CLI::Range(0.0, 1.0))->capture_default_str();
   app.add_option("--mirror", o.mirror, "Training augmentation: each training sequence (not its crops) also trains "
     "mirrored through the body's plane of symmetry, left and right joints swapped, as if done with the other "
     "hand, for people of either handedness (needs a layout with left and right joints). 'auto': chosen by an "
@@ -289,6 +295,7 @@ fabl_core::TrainingOptions make_training_options(const ModelOptions & o, const f
     t.pyramid.extremes = o.extremes;
     t.pyramid.angular_momentum = o.angular_momentum;   // with the second moments, whenever they are in
     t.pyramid.direction_histograms = o.direction_histograms;   // likewise
+    t.pyramid.speed_exponent = o.speed_exponent;
     t.couplings = o.couplings;
     t.standardize = true;
     t.feature_clip = o.feature_clip.value_or(kDefaultFeatureClip);

@@ -43,6 +43,9 @@ constexpr double kDefaultRecipeTemporalCrop = 0.1;
 /// clips 1, 1.5, 2, 3, 4 and 5 tried, 1.5 was the best on the six protocols together and better than none on
 /// five of them, as good on the sixth.
 constexpr double kDefaultFeatureClip = 1.5;
+/// The default recipe's PyramidRecipe::speed_exponent: decided on training subjects only (0, 0.25, 0.5,
+/// 0.75 and 1 measured; fabl_core/README.md).
+constexpr double kDefaultSpeedExponent = 0.25;
 /// The paper recipe's, the authors' settings of the Baxter reproduction.
 constexpr double kPaperRecipeGammaModality = 1.0;
 constexpr double kPaperRecipeGammaJoint = 0.1;
@@ -65,6 +68,7 @@ struct ModelOptions
   bool angular_momentum{true};            // PyramidRecipe::angular_momentum (with the second moments)
   bool direction_histograms{true};        // PyramidRecipe::direction_histograms (with the second moments)
   bool couplings{true};                   // TrainingOptions::couplings
+  double speed_exponent{kDefaultSpeedExponent};   // PyramidRecipe::speed_exponent
   int keep_joints{0};
   std::string ranges_csv;
   std::optional<double> gamma_modality;   // unset: the recipe's

@@ -44,6 +44,7 @@ nlohmann::json evaluation_to_json(const fabl_core::EvaluationResult & r, const f
     j["settings"]["angular_momentum"] = o.pyramid.angular_momentum;
     j["settings"]["direction_histograms"] = o.pyramid.direction_histograms;
     j["settings"]["couplings"] = o.couplings;
+    j["settings"]["speed_exponent"] = o.pyramid.speed_exponent;
     j["settings"]["feature_clip"] = o.feature_clip;
     j["settings"]["keep_joints"] = o.keep_joints;
   }

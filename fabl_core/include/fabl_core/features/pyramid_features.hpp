@@ -59,6 +59,14 @@ namespace fabl_core
 
 /// Below this median body size (metres) the skeleton is degenerate (all joints on the torso): no scaling then.
 constexpr double kPyramidMinBodySize = 1e-6;
+/// Mean joint speeds (body sizes per frame) below this count as this: a still window's jitter is not
+/// magnified without bound.
+constexpr double kPyramidMinMeanSpeed = 1e-6;
+
+/// The factor PyramidRecipe::speed_exponent puts on the velocities (already scaled by 1 / body size):
+/// max(mean speed, kPyramidMinMeanSpeed)^-exponent, the mean speed being the mean over frames and over the
+/// joints but the torso of |velocity|. The one formula of the batch and streaming features.
+double pyramid_speed_factor(double mean_speed, double exponent);
 
 /// Modalities of the pyramid recipe with second moments: the four of FABL, then the products.
 constexpr int kPyramidModalityCount = kModalityCount + 2;
@@ -96,6 +104,11 @@ struct PyramidRecipe
   /// Modality (9), the left-right couplings of these pairs of mirrored joints (empty: none). FablModel fills
   /// it from its layout's mirrors (mirrored_joint_pairs()); model files say only whether it is there.
   std::vector<JointPair> couplings;
+  /// Speed normalisation: every value made of the velocities (their statistics, products, couplings, the
+  /// angular momentum and the direction histograms) is computed from the velocities divided by the
+  /// sequence's (window's) mean joint speed to this power: 0, none (the struct's value, and model files
+  /// without the key); 1, the speed divided out entirely; the CLI's recipes 0.25. See pyramid_speed_factor().
+  double speed_exponent{0.0};
 
   /// @throws ConfigError naming the setting.
   void validate() const;
