@@ -246,6 +246,29 @@ TEST_F(FablCli, feature_clip_is_the_default_recipe_s_and_can_be_set_off_or_refus
   EXPECT_EQ(nlohmann::json::parse(e.out)["settings"]["feature_clip"].get<double>(), 1.5);
 }
 
+TEST_F(FablCli, speed_exponent_is_the_default_recipe_s_and_can_be_set_off_or_refused)
+{
+  const auto model = (scratch_ / "speed.yaml").string();
+  const auto base = "-q train --data " + data_.string() + " --subjects 1 --second-moments false ";
+  const auto standard = run(base + "-o " + model);
+  ASSERT_EQ(standard.exit_code, 0) << standard.err;
+  EXPECT_NE(slurp(model).find("speed_exponent: 0.25"), std::string::npos);   // the default recipe's
+  const auto off = run(base + "--speed-exponent 0 -o " + model);
+  ASSERT_EQ(off.exit_code, 0) << off.err;
+  EXPECT_NE(slurp(model).find("speed_exponent: 0\n"), std::string::npos);
+  for (const char * bad : {"-0.5", "1.5", "fast"}) {
+    const auto r = run(base + "--speed-exponent " + bad + " -o " + model);
+    EXPECT_NE(r.exit_code, 0) << bad;
+    EXPECT_NE(r.err.find("--speed-exponent"), std::string::npos) << bad << ": " << r.err;
+  }
+  const auto paper = run("-q train --data " + data_.string() + " --recipe paper --speed-exponent 0.5 -o " + model);
+  EXPECT_NE(paper.exit_code, 0);
+  EXPECT_NE(paper.err.find("--speed-exponent: recipe 'paper'"), std::string::npos) << paper.err;
+  const auto e = run("-q eval --data " + data_.string() + " --second-moments false --json");
+  ASSERT_EQ(e.exit_code, 0) << e.err;
+  EXPECT_EQ(nlohmann::json::parse(e.out)["settings"]["speed_exponent"].get<double>(), 0.25);
+}
+
 TEST_F(FablCli, train_select_chooses_on_the_training_data_and_the_model_recognises)
 {
   const auto model = (scratch_ / "selected.yaml").string();

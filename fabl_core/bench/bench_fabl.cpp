@@ -285,7 +285,7 @@ void BM_StreamingFrame(benchmark::State & state, bool recording_ranges)
 /// PyramidRecipe's; @p couplings: those of the layout's mirrored joints (8 pairs of 20), as
 /// TrainingOptions::couplings.
 void BM_StreamingFramePyramidModel(benchmark::State & state, std::vector<int> selection, bool second_moments,
-  bool extremes, int levels, bool angular_momentum, bool couplings, bool directions, double clip)
+  bool extremes, int levels, bool angular_momentum, bool couplings, bool directions, double clip, double speed)
 {
   const auto & f = stream_fixture();
   auto model = std::make_shared<fabl_core::FablModel>(*f.model);
@@ -296,6 +296,7 @@ void BM_StreamingFramePyramidModel(benchmark::State & state, std::vector<int> se
   model->pyramid.levels = levels;
   model->pyramid.angular_momentum = angular_momentum;
   model->pyramid.direction_histograms = directions;
+  model->pyramid.speed_exponent = speed;
   model->feature_joints = selection;
   model->pyramid.couplings.clear();
   if (couplings) {model->pyramid.couplings = fabl_core::mirrored_joint_pairs(model->layout, selection);}
@@ -373,33 +374,36 @@ int main(int argc, char ** argv)
   benchmark::RegisterBenchmark("Streaming/frame_20_joints_recording_ranges", BM_StreamingFrame, true)->Arg(1)
   ->Unit(benchmark::kNanosecond);
   benchmark::RegisterBenchmark("Streaming/frame_20_joints_pyramid_model", BM_StreamingFramePyramidModel,
-    std::vector<int>{}, false, false, 3, false, false, false, 0.0)->Arg(1)->Arg(3)->Arg(1000000)->Unit(benchmark::kNanosecond);
+    std::vector<int>{}, false, false, 3, false, false, false, 0.0, 0.0)->Arg(1)->Arg(3)->Arg(1000000)->Unit(benchmark::kNanosecond);
   // With the second moments, which the default recipe's inner cross-validation adds on MSR Action3D.
   benchmark::RegisterBenchmark("Streaming/frame_20_joints_pyramid_model_second_moments", BM_StreamingFramePyramidModel,
-    std::vector<int>{}, true, false, 3, false, false, false, 0.0)->Arg(1)->Arg(1000000)->Unit(benchmark::kNanosecond);
+    std::vector<int>{}, true, false, 3, false, false, false, 0.0, 0.0)->Arg(1)->Arg(1000000)->Unit(benchmark::kNanosecond);
   // With the segments' extremes, which models that `fabl train` makes have (read by a pass over the window).
   benchmark::RegisterBenchmark("Streaming/frame_20_joints_pyramid_model_extremes", BM_StreamingFramePyramidModel,
-    std::vector<int>{}, false, true, 3, false, false, false, 0.0)->Arg(1)->Arg(3)->Arg(1000000)->Unit(benchmark::kNanosecond);
+    std::vector<int>{}, false, true, 3, false, false, false, 0.0, 0.0)->Arg(1)->Arg(3)->Arg(1000000)->Unit(benchmark::kNanosecond);
   // What `fabl train` makes with no flags where the second moments are not chosen: 2 levels, extremes, the
-  // left-right couplings, the feature clip; and each baseline below the same but for one of them (its cost,
-  // in the same run).
+  // left-right couplings, the feature clip, the speed normalisation; and each baseline below the same but for
+  // one of them (its cost, in the same run).
   benchmark::RegisterBenchmark("Streaming/frame_20_joints_pyramid_model_cli_default", BM_StreamingFramePyramidModel,
-    std::vector<int>{}, false, true, 2, false, true, false, 1.5)->Arg(1)->Arg(3)->Arg(1000000)->Unit(benchmark::kNanosecond);
-  // Without the clip (--feature-clip 0, and models before it); then without the couplings.
+    std::vector<int>{}, false, true, 2, false, true, false, 1.5, 0.25)->Arg(1)->Arg(3)->Arg(1000000)->Unit(benchmark::kNanosecond);
+  // Without the speed normalisation (--speed-exponent 0, and models before it); without the clip as well
+  // (--feature-clip 0); then without the couplings.
+  benchmark::RegisterBenchmark("Streaming/frame_20_joints_pyramid_model_cli_default_no_speed", BM_StreamingFramePyramidModel,
+    std::vector<int>{}, false, true, 2, false, true, false, 1.5, 0.0)->Arg(1)->Unit(benchmark::kNanosecond);
   benchmark::RegisterBenchmark("Streaming/frame_20_joints_pyramid_model_cli_default_unclipped", BM_StreamingFramePyramidModel,
-    std::vector<int>{}, false, true, 2, false, true, false, 0.0)->Arg(1)->Unit(benchmark::kNanosecond);
+    std::vector<int>{}, false, true, 2, false, true, false, 0.0, 0.0)->Arg(1)->Unit(benchmark::kNanosecond);
   benchmark::RegisterBenchmark("Streaming/frame_20_joints_pyramid_model_cli_default_no_couplings", BM_StreamingFramePyramidModel,
-    std::vector<int>{}, false, true, 2, false, false, false, 1.5)->Arg(1)->Unit(benchmark::kNanosecond);
+    std::vector<int>{}, false, true, 2, false, false, false, 1.5, 0.25)->Arg(1)->Unit(benchmark::kNanosecond);
   // The same where the second moments are chosen too (as on MSR Action3D), with the angular momentum and
   // the direction histograms; and without the latter (their cost).
   benchmark::RegisterBenchmark("Streaming/frame_20_joints_pyramid_model_cli_default_second_moments",
-    BM_StreamingFramePyramidModel, std::vector<int>{}, true, true, 2, true, true, true, 1.5)->Arg(1)->Arg(3)->Unit(benchmark::kNanosecond);
+    BM_StreamingFramePyramidModel, std::vector<int>{}, true, true, 2, true, true, true, 1.5, 0.25)->Arg(1)->Arg(3)->Unit(benchmark::kNanosecond);
   benchmark::RegisterBenchmark("Streaming/frame_20_joints_pyramid_model_cli_default_second_moments_no_directions",
-    BM_StreamingFramePyramidModel, std::vector<int>{}, true, true, 2, true, true, false, 1.5)->Arg(1)->Unit(benchmark::kNanosecond);
+    BM_StreamingFramePyramidModel, std::vector<int>{}, true, true, 2, true, true, false, 1.5, 0.25)->Arg(1)->Unit(benchmark::kNanosecond);
   // The 10 joints (of 20) that `fabl train --dataset msr --subjects 1,3,5,7,9 --gamma-joint 10 --keep-joints 10`
   // keeps: right shoulder, spine (the torso), hip centre, both elbows, wrists and hands, head.
   benchmark::RegisterBenchmark("Streaming/frame_20_joints_pyramid_model_10_joints", BM_StreamingFramePyramidModel,
-    std::vector<int>{1, 3, 6, 7, 8, 9, 10, 11, 12, 19}, false, false, 3, false, false, false, 0.0)->Arg(1)->Arg(3)->Unit(benchmark::kNanosecond);
+    std::vector<int>{1, 3, 6, 7, 8, 9, 10, 11, 12, 19}, false, false, 3, false, false, false, 0.0, 0.0)->Arg(1)->Arg(3)->Unit(benchmark::kNanosecond);
   benchmark::RegisterBenchmark("Streaming/pyramid_scores_product_only/float", BM_PyramidScoresProductOnly<float>)
   ->Unit(benchmark::kNanosecond);
   benchmark::RegisterBenchmark("Streaming/pyramid_scores_product_only/double_baseline", BM_PyramidScoresProductOnly<double>)

@@ -128,8 +128,9 @@ void add_model_options(CLI::App & app, ModelOptions & o)
     "of the velocities is computed from the velocities divided by the sequence's (in streaming, the window's) "
     "mean joint speed to this power: 0 keeps absolute speeds (the recipe before 2026-12-24, 17:00), 1 divides "
     "the speed out entirely; between, a fast or slow performer of an action looks more like the others while "
-    "speed still tells a jog from a walk. Stored in the model file (recipe.speed_exponent)")
-  ->check(CLI::Range(0.0, 1.0))->capture_default_str();
+    "speed still tells a jog from a walk. Stored in the model file (recipe.speed_exponent). Default: " +
+    fmt::format("{}", kDefaultSpeedExponent) + " for the default recipe; the paper recipe's histograms take none")
+  ->check(CLI::Range(0.0, 1.0));
   app.add_option("--mirror", o.mirror, "Training augmentation: each training sequence (not its crops) also trains "
     "mirrored through the body's plane of symmetry, left and right joints swapped, as if done with the other "
     "hand, for people of either handedness (needs a layout with left and right joints). 'auto': chosen by an "
@@ -262,6 +263,7 @@ std::optional<fabl_core::HyperparameterGrid> selection_grid(const ModelOptions &
     paper.gamma_joint = kHistogramCandidateGammaJoint;
     paper.temporal_crop.reset();
     paper.feature_clip.reset();
+    paper.speed_exponent.reset();
     paper.ranges_csv.clear();   // then the layout is not needed; t holds the ranges read from the file
     grid.other_recipes.push_back(make_training_options(paper, fabl_core::JointLayout{}));
     grid.other_recipes.back().fixed_ranges = t.fixed_ranges;
@@ -295,13 +297,16 @@ fabl_core::TrainingOptions make_training_options(const ModelOptions & o, const f
     t.pyramid.extremes = o.extremes;
     t.pyramid.angular_momentum = o.angular_momentum;   // with the second moments, whenever they are in
     t.pyramid.direction_histograms = o.direction_histograms;   // likewise
-    t.pyramid.speed_exponent = o.speed_exponent;
+    t.pyramid.speed_exponent = o.speed_exponent.value_or(kDefaultSpeedExponent);
     t.couplings = o.couplings;
     t.standardize = true;
     t.feature_clip = o.feature_clip.value_or(kDefaultFeatureClip);
   } else if (o.feature_clip.value_or(0.0) > 0.0) {
     throw fabl_core::ConfigError("--feature-clip: recipe '" + o.recipe + "' does not standardise its features, so "
       "there is nothing to clamp (use the default recipe, or leave the option out)");
+  } else if (o.speed_exponent.value_or(0.0) > 0.0) {
+    throw fabl_core::ConfigError("--speed-exponent: recipe '" + o.recipe + "' is the paper's histograms, which "
+      "take no speed normalisation (use the default recipe, or leave the option out)");
   }
   t.keep_joints = o.keep_joints;
   t.mirror = o.mirror == "true";   // auto: the simpler candidate of selection_grid()'s choice

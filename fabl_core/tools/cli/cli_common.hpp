@@ -68,7 +68,7 @@ struct ModelOptions
   bool angular_momentum{true};            // PyramidRecipe::angular_momentum (with the second moments)
   bool direction_histograms{true};        // PyramidRecipe::direction_histograms (with the second moments)
   bool couplings{true};                   // TrainingOptions::couplings
-  double speed_exponent{kDefaultSpeedExponent};   // PyramidRecipe::speed_exponent
+  std::optional<double> speed_exponent;   // unset: kDefaultSpeedExponent (PyramidRecipe::speed_exponent)
   int keep_joints{0};
   std::string ranges_csv;
   std::optional<double> gamma_modality;   // unset: the recipe's
