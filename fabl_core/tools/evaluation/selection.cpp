@@ -52,6 +52,17 @@ std::vector<std::vector<int>> inner_folds(const std::vector<const LabeledSequenc
   return test;
 }
 
+/// The training sequences that are not among @p test (indices into them): an inner fold's training set.
+std::vector<const LabeledSequence *> fold_training(const std::vector<const LabeledSequence *> & training,
+  const std::vector<int> & test)
+{
+  std::vector<const LabeledSequence *> train;
+  for (std::size_t i = 0; i < training.size(); ++i) {
+    if (std::find(test.begin(), test.end(), static_cast<int>(i)) == test.end()) {train.push_back(training[i]);}
+  }
+  return train;
+}
+
 /// Per inner fold, the confusion of a model trained the ordinary way with @p o on the fold's other
 /// training sequences (the folds spread over the cores, one solver thread each).
 std::vector<ConfusionMatrix> inner_cross_validation(
@@ -62,10 +73,7 @@ std::vector<ConfusionMatrix> inner_cross_validation(
   std::vector<ConfusionMatrix> per_fold(static_cast<std::size_t>(folds), ConfusionMatrix(static_cast<int>(class_names.size())));
   detail::parallel_for(folds, threads, [&](int f, int) {
       const auto & test = fold_test[static_cast<std::size_t>(f)];
-      std::vector<const LabeledSequence *> train;
-      for (std::size_t i = 0; i < training.size(); ++i) {
-        if (std::find(test.begin(), test.end(), static_cast<int>(i)) == test.end()) {train.push_back(training[i]);}
-      }
+      const auto train = fold_training(training, test);
       if (train.empty() || test.empty()) {return;}
       const FablModel m = train_model(train, layout, class_names, o);
       for (int i : test) {
@@ -89,10 +97,7 @@ std::vector<std::vector<ConfusionMatrix>> body_part_cross_validation(
     std::vector<ConfusionMatrix>(static_cast<std::size_t>(folds), ConfusionMatrix(static_cast<int>(class_names.size()))));
   detail::parallel_for(folds, threads, [&](int f, int) {
       const auto & test = fold_test[static_cast<std::size_t>(f)];
-      std::vector<const LabeledSequence *> train;
-      for (std::size_t i = 0; i < training.size(); ++i) {
-        if (std::find(test.begin(), test.end(), static_cast<int>(i)) == test.end()) {train.push_back(training[i]);}
-      }
+      const auto train = fold_training(training, test);
       if (train.empty() || test.empty()) {return;}
       TrainingOptions all = o;
       all.keep_joints = 0;
