@@ -79,9 +79,11 @@ void PyramidRecipe::validate() const
   }
 }
 
-double pyramid_speed_factor(double mean_speed, double exponent)
+double pyramid_speed_factor(double summed_speed, int frames, int joints, double exponent)
 {
-  return exponent == 0.0 ? 1.0 : std::pow(std::max(mean_speed, kPyramidMinMeanSpeed), -exponent);
+  if (exponent == 0.0) {return 1.0;}
+  const double mean_speed = summed_speed / (static_cast<double>(frames) * std::max(1, joints - 1));
+  return std::pow(std::max(mean_speed, kPyramidMinMeanSpeed), -exponent);
 }
 
 int PyramidRecipe::dimension(int joints) const
@@ -174,7 +176,7 @@ Eigen::VectorXd pyramid_features(const SkeletonSequence & s, int torso, const Py
         if (j != torso) {sum += v[1].block<1, 3>(t, 3 * j).norm();}
       }
     }
-    v[1] *= pyramid_speed_factor(sum / (static_cast<double>(T) * std::max(1, J - 1)), recipe.speed_exponent);
+    v[1] *= pyramid_speed_factor(sum, T, J, recipe.speed_exponent);
   }
   if (recipe.second_moments) {
     v.push_back(axis_products(v[0]));

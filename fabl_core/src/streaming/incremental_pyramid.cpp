@@ -579,8 +579,7 @@ void IncrementalPyramid::unordered_features(Out * out, bool coarse_means)
   if (recipe_.speed_exponent > 0.0) {
     double sum = T > 1 ? joint_speed(head) + joint_speed(tail) : 0.0;
     for (long t = start_ + 1; t < frames_ - 1; ++t) {sum += speed_[static_cast<std::size_t>(slot(t))];}
-    vscale = scale * pyramid_speed_factor(scale * sum / (static_cast<double>(T) * std::max(1, joints_ - 1)),
-      recipe_.speed_exponent);
+    vscale = scale * pyramid_speed_factor(scale * sum, T, joints_, recipe_.speed_exponent);
   }
   // (The coarse ranges set here are let go at the next push(), before any slot of the ring is reused.)
   if (finest_only()) {combine_coarse_segments();}

@@ -64,9 +64,10 @@ constexpr double kPyramidMinBodySize = 1e-6;
 constexpr double kPyramidMinMeanSpeed = 1e-6;
 
 /// The factor PyramidRecipe::speed_exponent puts on the velocities (already scaled by 1 / body size):
-/// max(mean speed, kPyramidMinMeanSpeed)^-exponent, the mean speed being the mean over frames and over the
-/// joints but the torso of |velocity|. The one formula of the batch and streaming features.
-double pyramid_speed_factor(double mean_speed, double exponent);
+/// max(mean speed, kPyramidMinMeanSpeed)^-exponent, the mean speed being @p summed_speed (|velocity| summed
+/// over @p frames frames and over the joints but the torso of @p joints) over their count. The one formula
+/// of the batch and streaming features.
+double pyramid_speed_factor(double summed_speed, int frames, int joints, double exponent);
 
 /// Modalities of the pyramid recipe with second moments: the four of FABL, then the products.
 constexpr int kPyramidModalityCount = kModalityCount + 2;
